@@ -1,0 +1,10 @@
+// Each subcommand registers its options and its callback on the top-level CLI11 app.
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace tinopt::cli {
+
+void add_triangulate_command(CLI::App& app);
+void add_stats_command(CLI::App& app);
+
+}  // namespace tinopt::cli

@@ -1,0 +1,29 @@
+// tinopt: terrain TINs whose edges follow the sharp features of the ground.
+#include <cstdio>
+#include <new>
+
+#include "commands.h"
+#include "error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"tinopt - terrain TINs whose edges follow the sharp features of the ground"};
+  app.set_version_flag("--version", "tinopt " TINOPT_VERSION);
+  app.require_subcommand(1);
+  tinopt::cli::add_triangulate_command(app);
+  tinopt::cli::add_stats_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const tinopt::Error& e) {
+    std::fprintf(stderr, "tinopt: error: %s\n", e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "tinopt: error: out of memory\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "tinopt: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

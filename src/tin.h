@@ -1,0 +1,47 @@
+// The compact TIN: flat arrays the optimiser edits in place.
+//
+// Conventions (the same as CGAL's triangulation data structure):
+//   triangles[t] = {a, b, c}, counter-clockwise in XY for a terrain TIN;
+//   edge i of triangle t joins triangles[t][(i+1)%3] and triangles[t][(i+2)%3] (it is opposite vertex i);
+//   neighbours[t][i] is the triangle across edge i, or kNone on the boundary.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "vec3.h"
+
+namespace tinopt {
+
+using Index = std::int32_t;
+inline constexpr Index kNone = -1;
+
+using Triangle = std::array<Index, 3>;
+
+struct Tin {
+  std::vector<Vec3> vertices;
+  std::vector<Triangle> triangles;
+  std::vector<Triangle> neighbours;  // same length as triangles
+  std::string crs;                   // WKT of the horizontal/vertical CRS, empty when unknown
+};
+
+inline Index next3(Index i) { return i == 2 ? 0 : i + 1; }
+inline Index prev3(Index i) { return i == 0 ? 2 : i - 1; }
+
+// Index (0..2) of vertex v in triangle t, or kNone.
+inline Index vertex_slot(const Triangle& t, Index v) {
+  return t[0] == v ? 0 : t[1] == v ? 1 : t[2] == v ? 2 : kNone;
+}
+
+// Index (0..2) of the edge of triangle t whose neighbour is n, or kNone.
+inline Index neighbour_slot(const Triangle& nb, Index n) {
+  return nb[0] == n ? 0 : nb[1] == n ? 1 : nb[2] == n ? 2 : kNone;
+}
+
+// Fills tin.neighbours from tin.triangles by matching opposite half-edges.
+// Throws Error when an edge is shared by more than two triangles or used twice in the same direction
+// (non-manifold or inconsistently oriented input); `source` names the input in the message.
+void build_neighbours(Tin& tin, const std::string& source = "TIN");
+
+}  // namespace tinopt

@@ -1,0 +1,20 @@
+include(GoogleTest)
+
+# One executable for the whole suite keeps link time low; ctest still lists every test case.
+add_executable(tinopt_tests
+  test_cli.cpp
+  test_delaunay.cpp
+  test_duplicates.cpp
+  test_terrains.cpp
+  test_text_reader.cpp
+  test_tin.cpp
+  test_tin_io.cpp
+  test_validate.cpp
+)
+target_link_libraries(tinopt_tests PRIVATE tinopt_lib tinopt_terrains GTest::gtest_main)
+target_compile_definitions(tinopt_tests PRIVATE
+  TINOPT_EXE="$<TARGET_FILE:tinopt>"
+  TINOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TINOPT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+add_dependencies(tinopt_tests tinopt)
+gtest_discover_tests(tinopt_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
