@@ -1,5 +1,6 @@
 add_executable(tinopt
   main.cpp
+  cmd_optimize.cpp
   cmd_stats.cpp
   cmd_triangulate.cpp
 )

@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "energy.h"
 #include "error.h"
 #include "stats_json.h"
 #include "tin_io.h"
@@ -15,7 +16,18 @@ struct StatsArgs {
   bool json = false;
   bool general = false;
   bool check = false;
+  double gamma = 4;
 };
+
+void print_energies(const EnergyTable& e, double gamma, const DihedralHistogram& h) {
+  std::printf("F^c   gamma 1   %.10g\n", e.Fc_g1);
+  std::printf("F^c   gamma %-4g%.10g\n", gamma, e.Fc);
+  std::printf("F^a   gamma 1   %.10g\n", e.Fa_g1);
+  std::printf("F^a   gamma %-4g%.10g\n", gamma, e.Fa);
+  std::printf("dihedral angles  %zu interior edges, %zu flat, max %.3g deg\n", h.interior_edges, h.flat, h.max_deg);
+  for (std::size_t k = 0; k < h.counts.size(); ++k)
+    std::printf("  %5g - %-5g deg %zu\n", h.edges_deg[k], h.edges_deg[k + 1], h.counts[k]);
+}
 
 void print_text(const std::string& path, const TinStats& s, const Validation& v) {
   std::printf("TIN              %s\n", path.c_str());
@@ -36,14 +48,20 @@ int run_stats(const StatsArgs& a) {
   const Tin tin = read_tin(a.input);
   const TinStats s = compute_stats(tin);
   const Validation v = validate(tin, {.terrain = !a.general, .require_single_boundary = false});
+  const EnergyTable e = energy_table(tin, a.gamma);
+  const DihedralHistogram h = dihedral_histogram(tin);
   if (a.json) {
     nlohmann::json j = to_json(s);
     j["file"] = a.input;
     j["crs"] = tin.crs;
     j["validation"] = to_json(v);
+    j["gamma"] = a.gamma;
+    j["energies"] = to_json(e);
+    j["dihedral_histogram"] = to_json(h);
     std::cout << j.dump(2) << "\n";
   } else {
     print_text(a.input, s, v);
+    print_energies(e, a.gamma, h);
   }
   return a.check && !v.ok ? 2 : 0;
 }
@@ -57,6 +75,7 @@ void add_stats_command(CLI::App& app) {
   cmd->add_flag("--json", args->json, "Print JSON instead of text");
   cmd->add_flag("--general", args->general, "A general 3D mesh: skip the terrain (upward, planar) checks");
   cmd->add_flag("--check", args->check, "Exit with status 2 when the TIN is not valid");
+  cmd->add_option("--gamma", args->gamma, "Gamma for the F^c / F^a energies reported")->capture_default_str();
   cmd->callback([args] {
     if (const int rc = run_stats(*args); rc != 0) throw CLI::RuntimeError(rc);
   });

@@ -39,7 +39,7 @@ void run_triangulate(const TriangulateArgs& a) {
   TriangulateResult result;
   {
     TerminalProgress bar("Triangulating", a.quiet);
-    result = triangulate(cloud.points, tri_options, bar.fn());
+    result = triangulate(std::move(cloud.points), tri_options, bar.fn());
   }
   result.tin.crs = cloud.crs;
   write_tin(result.tin, a.output, {.ascii = a.ascii, .overwrite = a.overwrite});

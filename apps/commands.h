@@ -6,5 +6,6 @@ namespace tinopt::cli {
 
 void add_triangulate_command(CLI::App& app);
 void add_stats_command(CLI::App& app);
+void add_optimize_command(CLI::App& app);
 
 }  // namespace tinopt::cli

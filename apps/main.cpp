@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "tinopt " TINOPT_VERSION);
   app.require_subcommand(1);
   tinopt::cli::add_triangulate_command(app);
+  tinopt::cli::add_optimize_command(app);
   tinopt::cli::add_stats_command(app);
   try {
     app.parse(argc, argv);

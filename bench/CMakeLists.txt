@@ -1,6 +1,11 @@
 # Benchmarks: built with the project, run by hand (scripts/bench.sh), never by ctest.
 add_executable(tinopt_bench
+  bench_optimize.cpp
   bench_text_reader.cpp
   bench_triangulate.cpp
 )
 target_link_libraries(tinopt_bench PRIVATE tinopt_lib tinopt_terrains CGAL::CGAL benchmark::benchmark_main)
+
+# Not a Google Benchmark: a table of vertical RMSE against analytic ground truth (docs/optimizer.md).
+add_executable(tinopt_quality quality.cpp)
+target_link_libraries(tinopt_quality PRIVATE tinopt_lib tinopt_terrains)

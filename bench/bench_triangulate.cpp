@@ -39,7 +39,10 @@ void Triangulate(benchmark::State& state) {
   const auto pts = random_points(static_cast<std::size_t>(state.range(0)));
   double insert = 0, convert = 0;
   for (auto _ : state) {
-    auto r = tinopt::triangulate(pts);
+    state.PauseTiming();
+    std::vector<tinopt::Vec3> copy = pts;  // moved in, as the CLI does
+    state.ResumeTiming();
+    auto r = tinopt::triangulate(std::move(copy));
     insert += r.seconds_insert;
     convert += r.seconds_convert;
     benchmark::DoNotOptimize(r.tin.triangles.data());

@@ -1,8 +1,14 @@
 #!/usr/bin/env bash
-# The main job: install what is missing, build, and triangulate the bundled road terrain.
+# The main job: install what is missing, build, triangulate and optimise the bundled road terrain.
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 install_deps
 build build -DCMAKE_BUILD_TYPE=Release
 mkdir -p "$ROOT/out"
-"$ROOT/build/apps/tinopt" triangulate "$ROOT/testdata/road.xyz" -o "$ROOT/out/road-delaunay.ply" --overwrite
-"$ROOT/build/apps/tinopt" stats "$ROOT/out/road-delaunay.ply"
+tinopt="$ROOT/build/apps/tinopt"
+"$tinopt" triangulate "$ROOT/testdata/road.xyz" -o "$ROOT/out/road-delaunay.ply" --overwrite
+"$tinopt" optimize "$ROOT/out/road-delaunay.ply" -o "$ROOT/out/road-optimized.ply" \
+  --report "$ROOT/out/road-optimized.json" --overwrite
+for tin in road-delaunay road-optimized; do
+  echo
+  "$tinopt" stats "$ROOT/out/$tin.ply"
+done

@@ -3,17 +3,24 @@
 add_library(tinopt_lib
   atomic_file.cpp
   delaunay.cpp
+  anneal.cpp
   duplicates.cpp
+  energy.cpp
+  greedy.cpp
   obj.cpp
+  optimize.cpp
   off.cpp
   ply.cpp
   predicates.cpp
   point_reader.cpp
   progress.cpp
+  reorder.cpp
   text_reader.cpp
   tin.cpp
   tin_io.cpp
+  tin_sample.cpp
   stats_json.cpp
+  swap.cpp
   tin_stats.cpp
   validate.cpp
 )

@@ -33,7 +33,7 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-TriangulateResult triangulate(const std::vector<Vec3>& points, const TriangulateOptions& options,
+TriangulateResult triangulate(std::vector<Vec3> points, const TriangulateOptions& options,
                               const ProgressFn& progress) {
   const std::size_t n = points.size();
   if (n < 3) throw Error("need at least 3 points to triangulate, got " + std::to_string(n));
@@ -81,11 +81,15 @@ TriangulateResult triangulate(const std::vector<Vec3>& points, const Triangulate
   result.seconds_insert = seconds_since(t0);
   const auto t1 = std::chrono::steady_clock::now();
 
-  MergeResult merged = merge_duplicates(points, std::move(duplicates), options.duplicates);
+  MergeResult merged = merge_duplicates(std::move(points), std::move(duplicates), options.duplicates);
   result.duplicates_merged = merged.merged;
   Tin& tin = result.tin;
   tin.vertices = std::move(merged.points);
 
+  // Renumber CGAL's vertices once (n lookups in input order) rather than once per face corner (6n).
+  if (!merged.vertex_of_input.empty())
+    for (auto v = dt.finite_vertices_begin(); v != dt.finite_vertices_end(); ++v)
+      v->info().id = merged.vertex_of_input[v->info().id];
   Index nf = 0;
   for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f) f->info().id = nf++;
   tin.triangles.resize(nf);
@@ -94,7 +98,7 @@ TriangulateResult triangulate(const std::vector<Vec3>& points, const Triangulate
     Triangle& tri = tin.triangles[f->info().id];
     Triangle& nb = tin.neighbours[f->info().id];
     for (int i = 0; i < 3; ++i) {
-      tri[i] = merged.vertex_of_input[f->vertex(i)->info().id];
+      tri[i] = f->vertex(i)->info().id;
       const Dt::Face_handle g = f->neighbor(i);
       nb[i] = dt.is_infinite(g) ? kNone : g->info().id;
     }

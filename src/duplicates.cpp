@@ -28,15 +28,19 @@ const char* to_string(DuplicatePolicy policy) {
   return "?";
 }
 
-MergeResult merge_duplicates(const std::vector<Vec3>& points, std::vector<DuplicatePair> pairs,
-                             DuplicatePolicy policy) {
+MergeResult merge_duplicates(std::vector<Vec3> points, std::vector<DuplicatePair> pairs, DuplicatePolicy policy) {
+  MergeResult out;
+  if (pairs.empty()) {  // the common case: nothing to fold, nothing to allocate
+    out.points = std::move(points);
+    return out;
+  }
   const std::size_t n = points.size();
   constexpr std::size_t kSelf = std::numeric_limits<std::size_t>::max();
   // Each point's group leader: the earliest input index with its XY (pairs name whichever came first in
   // insertion order, which need not be input order).
   std::vector<std::size_t> leader(n, kSelf);
   std::vector<std::vector<std::size_t>> groups;
-  if (!pairs.empty()) {
+  {
     std::sort(pairs.begin(), pairs.end(), [](const DuplicatePair& a, const DuplicatePair& b) {
       return a.kept != b.kept ? a.kept < b.kept : a.point < b.point;
     });
@@ -60,7 +64,6 @@ MergeResult merge_duplicates(const std::vector<Vec3>& points, std::vector<Duplic
     }
   }
 
-  MergeResult out;
   out.points.reserve(n - pairs.size());
   out.vertex_of_input.resize(n);
   for (std::size_t i = 0; i < n; ++i)
@@ -71,7 +74,7 @@ MergeResult merge_duplicates(const std::vector<Vec3>& points, std::vector<Duplic
       out.vertex_of_input[i] = out.vertex_of_input[leader[i]];  // leader[i] < i, already numbered
     }
   out.merged = pairs.size();
-  if (groups.empty() || policy == DuplicatePolicy::First) return out;
+  if (policy == DuplicatePolicy::First) return out;
 
   for (const auto& g : groups) {
     double z = points[g[0]].z;

@@ -23,13 +23,13 @@ struct DuplicatePair {
 
 struct MergeResult {
   std::vector<Vec3> points;                 // the distinct points, in input order of their first occurrence
-  std::vector<std::int32_t> vertex_of_input;  // input point i became points[vertex_of_input[i]]
+  std::vector<std::int32_t> vertex_of_input;  // input point i became points[vertex_of_input[i]]; empty: i
   std::size_t merged = 0;                   // input points folded into another one
 };
 
 // Folds every duplicate into the first occurrence of its XY and sets that point's z by the policy.
 // With DuplicatePolicy::Error, throws Error naming the first pair (by 1-based point number).
-MergeResult merge_duplicates(const std::vector<Vec3>& points, std::vector<DuplicatePair> pairs,
-                             DuplicatePolicy policy);
+// Takes the points by value so that, with no duplicates, they move through without a copy.
+MergeResult merge_duplicates(std::vector<Vec3> points, std::vector<DuplicatePair> pairs, DuplicatePolicy policy);
 
 }  // namespace tinopt

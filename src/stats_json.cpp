@@ -28,4 +28,48 @@ nlohmann::json to_json(const Validation& v) {
   };
 }
 
+nlohmann::json to_json(const EnergyTable& e) {
+  return {{"Fc_g1", e.Fc_g1}, {"Fc", e.Fc}, {"Fa_g1", e.Fa_g1}, {"Fa", e.Fa}};
+}
+
+nlohmann::json to_json(const DihedralHistogram& h) {
+  nlohmann::json bins = nlohmann::json::array();
+  for (std::size_t k = 0; k < h.counts.size(); ++k)
+    bins.push_back({{"from_deg", h.edges_deg[k]}, {"to_deg", h.edges_deg[k + 1]}, {"count", h.counts[k]}});
+  return {{"interior_edges", h.interior_edges}, {"flat", h.flat}, {"max_deg", h.max_deg}, {"bins", bins}};
+}
+
+nlohmann::json to_json(const OptimizeReport& r) {
+  nlohmann::json rejected;
+  for (int k = 1; k < kRejectionKinds; ++k) rejected[to_string(static_cast<Rejection>(k))] = r.rejected[k];
+  nlohmann::json log = nlohmann::json::array();
+  for (const LevelLog& l : r.log)
+    log.push_back({{"level", l.level}, {"temperature", l.temperature}, {"attempts", l.attempts}, {"swaps", l.swaps},
+                   {"energy", l.energy}});
+  return {
+      {"faces", r.faces},
+      {"strategy", r.strategy},
+      {"energy", r.energy},
+      {"gamma", r.gamma},
+      {"max_dihedral_deg", r.max_dihedral_deg},
+      {"seed", r.seed},
+      {"schedule", r.schedule},
+      {"t0", r.t0},
+      {"t0_factor", r.t0_factor},
+      {"sweeps_per_level", r.sweeps_per_level},
+      {"cooling", r.cooling},
+      {"levels", r.levels},
+      {"max_levels_hit", r.max_levels_hit},
+      {"restored_input", r.restored_best},
+      {"attempts", r.attempts},
+      {"swaps", r.swaps},
+      {"rejected", rejected},
+      {"seconds", r.seconds},
+      {"F_before", r.energy_before},
+      {"F_after", r.energy_after},
+      {"energies", {{"before", to_json(r.before)}, {"after", to_json(r.after)}}},
+      {"log", log},
+  };
+}
+
 }  // namespace tinopt

@@ -2,6 +2,7 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
+#include "optimize.h"
 #include "tin_stats.h"
 #include "validate.h"
 
@@ -9,5 +10,9 @@ namespace tinopt {
 
 nlohmann::json to_json(const TinStats& stats);
 nlohmann::json to_json(const Validation& validation);
+nlohmann::json to_json(const EnergyTable& energies);
+nlohmann::json to_json(const DihedralHistogram& histogram);
+// The optimiser's report: the paper's Table 1 (energies before/after) and Table 2 (levels, swaps, time).
+nlohmann::json to_json(const OptimizeReport& report);
 
 }  // namespace tinopt

@@ -1,6 +1,7 @@
 #include "tin.h"
 
 #include <string>
+#include <utility>
 
 #include "error.h"
 
@@ -52,6 +53,21 @@ void build_neighbours(Tin& tin, const std::string& source) {
       if (twin != kNone) tin.neighbours[t][i] = twin / 3;
     }
   }
+}
+
+bool make_counter_clockwise(Tin& tin) {
+  long double area = 0;
+  for (const Triangle& t : tin.triangles) {
+    const Vec3 &a = tin.vertices[t[0]], &b = tin.vertices[t[1]], &c = tin.vertices[t[2]];
+    area += static_cast<long double>(b.x - a.x) * (c.y - a.y) - static_cast<long double>(b.y - a.y) * (c.x - a.x);
+  }
+  if (area >= 0) return false;
+  // Swapping corners 1 and 2 reverses a triangle; the edges opposite them swap slots with them.
+  for (std::size_t t = 0; t < tin.triangles.size(); ++t) {
+    std::swap(tin.triangles[t][1], tin.triangles[t][2]);
+    if (t < tin.neighbours.size()) std::swap(tin.neighbours[t][1], tin.neighbours[t][2]);
+  }
+  return true;
 }
 
 }  // namespace tinopt

@@ -44,4 +44,8 @@ inline Index neighbour_slot(const Triangle& nb, Index n) {
 // (non-manifold or inconsistently oriented input); `source` names the input in the message.
 void build_neighbours(Tin& tin, const std::string& source = "TIN");
 
+// Tools differ in winding: when the triangles' signed XY area is negative overall (clockwise), reverses
+// every triangle so the TIN faces up. Returns true when it did.
+bool make_counter_clockwise(Tin& tin);
+
 }  // namespace tinopt

@@ -1,6 +1,7 @@
 // Summary measures of a TIN (what `tinopt stats` prints).
 #pragma once
 #include <cstddef>
+#include <vector>
 
 #include "tin.h"
 
@@ -15,5 +16,15 @@ struct TinStats {
 };
 
 TinStats compute_stats(const Tin& tin);
+
+// Dihedral angles of the interior edges (degrees), the paper's suggested guide for choosing gamma.
+struct DihedralHistogram {
+  std::vector<double> edges_deg;    // bin boundaries, ascending: bin k is [edges_deg[k], edges_deg[k+1])
+  std::vector<std::size_t> counts;  // one per bin (the last bin includes 180)
+  std::size_t interior_edges = 0;
+  std::size_t flat = 0;             // exactly coplanar neighbours (angle 0 after snapping)
+  double max_deg = 0;
+};
+DihedralHistogram dihedral_histogram(const Tin& tin);
 
 }  // namespace tinopt

@@ -5,8 +5,12 @@ add_executable(tinopt_tests
   test_cli.cpp
   test_delaunay.cpp
   test_duplicates.cpp
+  test_energy.cpp
+  test_optimize.cpp
+  test_swap.cpp
   test_terrains.cpp
   test_text_reader.cpp
+  test_truth.cpp
   test_tin.cpp
   test_tin_io.cpp
   test_validate.cpp

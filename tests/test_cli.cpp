@@ -104,6 +104,71 @@ TEST(Cli, RejectsUnknownFormatsAndPolicies) {
   EXPECT_FALSE(std::filesystem::exists(tmp / "x.ply"));
 }
 
+// A Delaunay TIN of the road testdata, written by the CLI into tmp.
+std::string road_tin(const test::TempDir& tmp) {
+  const std::string tin = tmp / "road.ply";
+  const auto r = test::run_tinopt("triangulate -q '" + kRoad + "' -o '" + tin + "'", tmp);
+  EXPECT_EQ(r.status, 0) << r.err;
+  return tin;
+}
+
+TEST(Cli, OptimizeWritesAValidTinAndTheReport) {
+  test::TempDir tmp;
+  const std::string in = road_tin(tmp), out = tmp / "opt.ply", rep = tmp / "rep.json";
+  auto r = test::run_tinopt("optimize '" + in + "' -o '" + out + "' --report '" + rep + "'", tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("anneal"), std::string::npos) << r.err;  // the one-line summary
+  const auto j = nlohmann::json::parse(test::read_file(rep));
+  for (const char* key : {"faces", "strategy", "energy", "gamma", "max_dihedral_deg", "seed", "levels", "attempts",
+                          "swaps", "rejected", "seconds", "energies"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"valence", "existing_edge", "dihedral", "upward"}) EXPECT_TRUE(j["rejected"].contains(key));
+  EXPECT_EQ(j["strategy"], "anneal");
+  EXPECT_EQ(j["gamma"].get<double>(), 4.0);
+  EXPECT_DOUBLE_EQ(j["max_dihedral_deg"].get<double>(), 120.0);
+  EXPECT_LT(j["energies"]["after"]["Fc"].get<double>(), j["energies"]["before"]["Fc"].get<double>());
+  EXPECT_GT(j["levels"].get<int>(), 0);
+
+  r = test::run_tinopt("stats --json --gamma 4 '" + out + "'", tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto s = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(s["validation"]["ok"].get<bool>());
+  EXPECT_EQ(s["faces"], j["faces"]);
+  // stats recomputes the energy of the written TIN: it must match what the optimiser reported.
+  EXPECT_NEAR(s["energies"]["Fc"].get<double>(), j["energies"]["after"]["Fc"].get<double>(),
+              1e-9 * j["energies"]["after"]["Fc"].get<double>());
+  std::size_t binned = 0;
+  for (const auto& b : s["dihedral_histogram"]["bins"]) binned += b["count"].get<std::size_t>();
+  EXPECT_EQ(binned, s["interior_edges"].get<std::size_t>());
+}
+
+TEST(Cli, OptimizeIsReproducibleBySeed) {
+  test::TempDir tmp;
+  const std::string in = road_tin(tmp);
+  for (const char* name : {"a.ply", "b.ply"})
+    ASSERT_EQ(test::run_tinopt("optimize -q --seed 7 '" + in + "' -o '" + (tmp / name) + "'", tmp).status, 0);
+  ASSERT_EQ(test::run_tinopt("optimize -q --seed 8 '" + in + "' -o '" + (tmp / "c.ply") + "'", tmp).status, 0);
+  EXPECT_EQ(test::read_file(tmp / "a.ply"), test::read_file(tmp / "b.ply"));
+  EXPECT_NE(test::read_file(tmp / "a.ply"), test::read_file(tmp / "c.ply"));
+}
+
+TEST(Cli, OptimizeRejectsBadOptionsAndNonTerrainInput) {
+  test::TempDir tmp;
+  const std::string in = road_tin(tmp), out = tmp / "o.ply";
+  auto r = test::run_tinopt("optimize '" + in + "' -o '" + out + "' --gamma 0.5", tmp);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("gamma"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // A closed tetrahedron is no terrain: some faces point down.
+  const std::string tet = tmp / "tet.off";
+  test::write_file(tet, "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n");
+  r = test::run_tinopt("optimize '" + tet + "' -o '" + out + "'", tmp);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--general"), std::string::npos) << r.err;
+  r = test::run_tinopt("optimize '" + tet + "' -o '" + out + "' --general -q", tmp);
+  EXPECT_EQ(r.status, 0) << r.err;  // nothing to improve on a tetrahedron, but it is accepted
+}
+
 TEST(Cli, CollinearInputIsAClearError) {
   test::TempDir tmp;
   const std::string in = tmp / "line.csv";

@@ -49,7 +49,7 @@ TEST(Duplicates, KeepsInputOrderAndMapsEveryInputPoint) {
   // Distinct points in order of first occurrence: inputs 0, 1, 2, 4, 7.
   const std::vector<std::size_t> firsts = {0, 1, 2, 4, 7};
   for (std::size_t k = 0; k < firsts.size(); ++k) EXPECT_EQ(r.tin.vertices[k], pts[firsts[k]]);
-  ASSERT_EQ(r.vertex_of_input.size(), pts.size());
+  ASSERT_EQ(r.vertex_of_input.size(), pts.size());  // filled because points were merged
   for (std::size_t i = 0; i < pts.size(); ++i) {
     EXPECT_EQ(r.tin.vertices[r.vertex_of_input[i]].x, pts[i].x);
     EXPECT_EQ(r.tin.vertices[r.vertex_of_input[i]].y, pts[i].y);

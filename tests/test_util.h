@@ -10,23 +10,12 @@
 #include <string>
 #include <vector>
 
+#include "rng.h"
 #include "vec3.h"
 
 namespace tinopt::test {
 
-// splitmix64: tiny, and the same numbers on every platform (std distributions are not).
-struct Rng {
-  std::uint64_t s;
-  explicit Rng(std::uint64_t seed) : s(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (s += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-};
+using Rng = tinopt::Rng;
 
 inline std::vector<Vec3> random_points(std::size_t n, std::uint64_t seed, double size = 100.0) {
   Rng rng(seed);

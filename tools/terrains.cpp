@@ -12,38 +12,7 @@
 
 namespace tinopt::terrains {
 
-// ---------------------------------------------------------------------------------------------------
-// RNG
 
-namespace {
-std::uint64_t splitmix64(std::uint64_t& x) {
-  std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-}  // namespace
-
-Rng::Rng(std::uint64_t seed) {
-  // splitmix64 expands the seed so that nearby seeds give unrelated, never all-zero, states.
-  for (auto& w : s) w = splitmix64(seed);
-}
-
-std::uint64_t Rng::next() {
-  const std::uint64_t result = std::rotl(s[1] * 5, 7) * 9;
-  const std::uint64_t t = s[1] << 17;
-  s[2] ^= s[0];
-  s[3] ^= s[1];
-  s[1] ^= s[2];
-  s[0] ^= s[3];
-  s[2] ^= t;
-  s[3] = std::rotl(s[3], 45);
-  return result;
-}
-
-double Rng::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-
-double Rng::uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
 
 // ---------------------------------------------------------------------------------------------------
 // Common helpers

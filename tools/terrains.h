@@ -14,20 +14,14 @@
 #include <cstdint>
 #include <vector>
 
+#include "rng.h"
 #include "vec3.h"
 
 namespace tinopt::terrains {
 
 // ---------------------------------------------------------------------------------------------------
-// Deterministic RNG: xoshiro256** seeded by splitmix64; same seed => same stream on every platform.
-
-struct Rng {
-  std::uint64_t s[4];
-  explicit Rng(std::uint64_t seed);
-  std::uint64_t next();
-  double uniform();                    // [0, 1), from the top 53 bits
-  double uniform(double lo, double hi);  // [lo, hi)
-};
+// Deterministic RNG: the project's xoshiro256** seeded by splitmix64 (src/rng.h).
+using Rng = tinopt::Rng;
 
 // ---------------------------------------------------------------------------------------------------
 // Common value types.

@@ -1,0 +1,148 @@
+// Quality benchmark: vertical RMSE of optimised TINs against the analytic ground truth of several
+// terrains, for several strategies and schedules. Prints a Markdown table (docs/optimizer.md quotes it).
+//   build/bench/tinopt_quality [filter]      filter: substring of the configuration names to run
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "delaunay.h"
+#include "optimize.h"
+#include "terrains.h"
+#include "tin_sample.h"
+#include "validate.h"
+
+namespace {
+
+using namespace tinopt;
+
+struct Case {
+  std::string name;
+  std::vector<Vec3> points;
+  std::function<double(double, double)> truth;
+  std::function<double(double, double)> crease_distance;  // empty for smooth terrains
+  terrains::Extent extent;
+};
+
+struct Errors {
+  double all = 0, near = 0, far = 0;  // mm: everywhere, within 2 m of a crease, farther
+};
+
+Errors rmse(const Tin& tin, const Case& c) {
+  const double step = 0.25;
+  Grid g{c.extent.x0 + step / 2, c.extent.y0 + step / 2, step, step,
+         static_cast<std::size_t>((c.extent.x1 - c.extent.x0) / step) - 1,
+         static_cast<std::size_t>((c.extent.y1 - c.extent.y0) / step) - 1};
+  const std::vector<double> z = sample_grid(tin, g);
+  double s[3] = {0, 0, 0};
+  std::size_t n[3] = {0, 0, 0};
+  for (std::size_t j = 0; j < g.ny; ++j)
+    for (std::size_t i = 0; i < g.nx; ++i) {
+      const double v = z[j * g.nx + i];
+      if (std::isnan(v)) continue;
+      const double x = g.x0 + static_cast<double>(i) * g.dx, y = g.y0 + static_cast<double>(j) * g.dy;
+      const double d = v - c.truth(x, y);
+      s[0] += d * d, ++n[0];
+      if (!c.crease_distance) continue;
+      const int k = c.crease_distance(x, y) < 2 ? 1 : 2;
+      s[k] += d * d, ++n[k];
+    }
+  auto r = [&](int k) { return n[k] ? 1000 * std::sqrt(s[k] / static_cast<double>(n[k])) : 0.0; };
+  return {r(0), r(1), r(2)};
+}
+
+Case road_case(const std::string& name, double z_scale, std::size_t n_random) {
+  terrains::RoadParams p;
+  p.z_scale = z_scale;
+  terrains::SampleParams s = terrains::kRoadSampling;
+  s.n_random = n_random;
+  return {name, terrains::sample_road(p, s), [p](double x, double y) { return terrains::road_height(p, x, y); },
+          [p](double x, double y) { return terrains::distance_to_crease(p, x, y); }, terrains::extent(p)};
+}
+
+Case roof_case(const std::string& name, std::size_t n_random) {
+  terrains::RoofParams p;
+  terrains::SampleParams s = terrains::kRoofSampling;
+  s.n_random = n_random;
+  return {name, terrains::sample_roof(p, s), [p](double x, double y) { return terrains::roof_height(p, x, y); },
+          [p](double x, double y) { return terrains::distance_to_crease(p, x, y); }, terrains::extent(p)};
+}
+
+// The hillside without the road: a smooth surface, sampled at random or on a DEM-like grid.
+Case hill_case(const std::string& name, bool grid) {
+  terrains::RoadParams p;
+  const terrains::Extent e = terrains::extent(p);
+  std::vector<Vec3> pts;
+  if (grid) {
+    for (double y = e.y0; y <= e.y1; y += 4)
+      for (double x = e.x0; x <= e.x1; x += 4) pts.push_back({x, y, terrains::hill_height(p, x, y)});
+  } else {
+    terrains::Rng rng(7);
+    for (double t : {0.0, 1.0})
+      for (double u = 0; u <= 1; u += 0.025) {
+        pts.push_back({e.x0 + u * (e.x1 - e.x0), e.y0 + t * (e.y1 - e.y0), 0});
+        pts.push_back({e.x0 + t * (e.x1 - e.x0), e.y0 + u * (e.y1 - e.y0), 0});
+      }
+    for (int k = 0; k < 4500; ++k) pts.push_back({rng.uniform(e.x0, e.x1), rng.uniform(e.y0, e.y1), 0});
+    for (Vec3& v : pts) v.z = terrains::hill_height(p, v.x, v.y);
+  }
+  return {name, pts, [p](double x, double y) { return terrains::hill_height(p, x, y); }, {}, e};
+}
+
+struct Config {
+  std::string name;
+  Strategy strategy;
+  EnergyParams energy;
+  Schedule schedule = Schedule::Adaptive;
+  double t0_factor = 2;
+  int sweeps = 5;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const char* filter = argc > 1 ? argv[1] : "";
+  std::vector<Case> cases = {
+      road_case("road (testdata)", 1.0, 4500),   road_case("road dense", 1.0, 15000),
+      road_case("road sparse", 1.0, 1500),       road_case("gentle road dense", 0.1, 15000),
+      roof_case("roof (testdata)", 1200),        roof_case("roof dense", 4000),
+      hill_case("smooth hill, random", false),   hill_case("smooth hill, 4 m grid", true),
+  };
+  const EnergyParams c4{EnergyKind::Cosine, 4}, c1{EnergyKind::Cosine, 1}, curv{EnergyKind::Curvature, 1};
+  std::vector<Config> configs = {
+      {"delaunay", Strategy::None, c4},
+      {"greedy c g4", Strategy::Greedy, c4},
+      {"greedy curvature", Strategy::Greedy, curv},
+      {"anneal paper c g1", Strategy::Anneal, c1, Schedule::Paper},
+      {"anneal paper c g4", Strategy::Anneal, c4, Schedule::Paper},
+      {"anneal adaptive c g4", Strategy::Anneal, c4, Schedule::Adaptive, 2},
+      {"anneal adaptive c g4 t0x0.5", Strategy::Anneal, c4, Schedule::Adaptive, 0.5},
+      {"anneal adaptive c g4 t0x0.2", Strategy::Anneal, c4, Schedule::Adaptive, 0.2},
+  };
+  std::printf("| terrain | configuration | RMSE all (mm) | near creases | elsewhere | F after / before | levels | seconds | valid |\n");
+  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---|\n");
+  for (const Case& c : cases) {
+    const Tin delaunay = triangulate(c.points).tin;
+    for (const Config& k : configs) {
+      if (k.name != "delaunay" && !std::strstr(k.name.c_str(), filter)) continue;
+      Tin tin = delaunay;
+      OptimizeOptions o;
+      o.strategy = k.strategy;
+      o.energy = k.energy;
+      o.schedule = k.schedule;
+      o.t0_factor = k.t0_factor;
+      o.sweeps_per_level = k.sweeps;
+      const OptimizeReport r = optimize(tin, o);
+      const Errors e = rmse(tin, c);
+      std::printf("| %s | %s | %.2f | %s | %s | %.3f | %d | %.2f | %s |\n", c.name.c_str(), k.name.c_str(), e.all,
+                  c.crease_distance ? std::to_string(e.near).substr(0, 5).c_str() : "-",
+                  c.crease_distance ? std::to_string(e.far).substr(0, 5).c_str() : "-",
+                  r.energy_before > 0 ? r.energy_after / r.energy_before : 1.0, r.levels, r.seconds,
+                  validate(tin).ok ? "yes" : "NO");
+      std::fflush(stdout);
+    }
+  }
+}

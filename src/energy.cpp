@@ -1,0 +1,97 @@
+#include "energy.h"
+
+#include <algorithm>
+#include <vector>
+
+namespace tinopt {
+
+Vec3 triangle_normal(const Tin& tin, Index a, Index b, Index c) {
+  // Rotate (keeping orientation) so the smallest index leads: one bit pattern per oriented triangle.
+  if (b < a && b < c) {
+    const Index t = a;
+    a = b, b = c, c = t;
+  } else if (c < a && c < b) {
+    const Index t = c;
+    c = b, b = a, a = t;
+  }
+  const Vec3& pa = tin.vertices[a];
+  const Vec3 u = tin.vertices[b] - pa, w = tin.vertices[c] - pa;
+  const Vec3 n = cross(u, w);
+  const double len = norm(n);
+  // |n| = 2 * area. Below kSliver * (longest edge)^2 the direction is rounding noise, not geometry.
+  const double longest2 = std::max({dot(u, u), dot(w, w), dot(u - w, u - w)});
+  if (!(len > kSliver * longest2) || !std::isfinite(len)) return {0, 0, 0};
+  return (1.0 / len) * n;
+}
+
+double signed_dihedral(const Tin& tin, const Vec3& np, const Vec3& nq, Index p, Index s) {
+  if (is_zero(np) || is_zero(nq)) return 0;
+  const double a = angle_from_gap2(normal_gap2(np, nq));
+  if (a == 0) return 0;
+  // Convex (a ridge) when the far corner of the other face lies below this face's plane.
+  return dot(np, tin.vertices[s] - tin.vertices[p]) < 0 ? a : -a;
+}
+
+namespace {
+
+// Calls f(t, i, n) once for every interior edge: slot i of triangle t, neighbour n > t.
+template <class F>
+void for_each_interior_edge(const Tin& tin, F&& f) {
+  for (std::size_t t = 0; t < tin.triangles.size(); ++t)
+    for (Index i = 0; i < 3; ++i) {
+      const Index n = tin.neighbours[t][i];
+      if (n != kNone && n > static_cast<Index>(t)) f(static_cast<Index>(t), i, n);
+    }
+}
+
+std::vector<Vec3> all_normals(const Tin& tin) {
+  std::vector<Vec3> normals(tin.triangles.size());
+  for (std::size_t t = 0; t < tin.triangles.size(); ++t) {
+    const Triangle& tri = tin.triangles[t];
+    normals[t] = triangle_normal(tin, tri[0], tri[1], tri[2]);
+  }
+  return normals;
+}
+
+}  // namespace
+
+double total_energy(const Tin& tin, const EnergyParams& params) {
+  const std::vector<Vec3> normals = all_normals(tin);
+  if (params.kind == EnergyKind::Curvature) {
+    std::vector<double> h(tin.vertices.size(), 0.0);
+    for_each_interior_edge(tin, [&](Index t, Index i, Index n) {
+      const Index p = tin.triangles[t][next3(i)], q = tin.triangles[t][prev3(i)];
+      const Index s = tin.triangles[n][neighbour_slot(tin.neighbours[n], t)];
+      const double lb = edge_length(tin, p, q) * signed_dihedral(tin, normals[t], normals[n], p, s);
+      h[p] += lb / 4;
+      h[q] += lb / 4;
+    });
+    double f = 0;
+    for (double v : h) f += std::fabs(v);
+    return f;
+  }
+  double f = 0;
+  for_each_interior_edge(tin, [&](Index t, Index i, Index n) {
+    const Index p = tin.triangles[t][next3(i)], q = tin.triangles[t][prev3(i)];
+    f += edge_energy(params.kind, params.gamma, edge_length(tin, p, q), normals[t], normals[n]);
+  });
+  return f;
+}
+
+EnergyTable energy_table(const Tin& tin, double gamma) {
+  // One pass for all four: normals and lengths once (this runs twice per optimisation, on large TINs).
+  const std::vector<Vec3> normals = all_normals(tin);
+  EnergyTable e;
+  for_each_interior_edge(tin, [&](Index t, Index i, Index n) {
+    const double l = edge_length(tin, tin.triangles[t][next3(i)], tin.triangles[t][prev3(i)]);
+    const Vec3 &a = normals[t], &b = normals[n];
+    const double c1 = edge_energy(EnergyKind::Cosine, 1.0, l, a, b), a1 = edge_energy(EnergyKind::Angle, 1.0, l, a, b);
+    e.Fc_g1 += c1;
+    e.Fa_g1 += a1;
+    e.Fc += bias(c1, gamma);  // [l x]^(1/gamma) = bias of the gamma = 1 energy
+    e.Fa += bias(a1, gamma);
+  });
+  return e;
+}
+
+}  // namespace tinopt

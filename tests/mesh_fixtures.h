@@ -1,0 +1,149 @@
+// Meshes and independent reference computations shared by the optimiser's tests (energy, swap, optimize).
+#pragma once
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "delaunay.h"
+#include "energy.h"
+#include "test_util.h"
+#include "text_reader.h"
+#include "tin.h"
+
+namespace tinopt::test {
+
+// Delaunay TIN of n random points (xy in [0, 100], z in [0, 10]).
+inline Tin random_terrain(std::size_t n, std::uint64_t seed) { return triangulate(random_points(n, seed)).tin; }
+
+// The bundled road testdata, triangulated.
+inline Tin road_tin() {
+  const std::string path = std::string(TINOPT_SOURCE_DIR) + "/testdata/road.xyz";
+  return triangulate(read_text_points(path, {}).points).tin;
+}
+
+// Closed genus-0 mesh: an octahedron with every face cut k x k, pushed onto the unit sphere with radial
+// noise of relative amplitude `noise`; faces oriented outward, neighbours filled.
+inline Tin noisy_sphere(int k, double noise, std::uint64_t seed) {
+  Tin tin;
+  Rng rng(seed);
+  // A point of the subdivided octahedron is an integer vector with |X| + |Y| + |Z| = k: a unique key.
+  std::map<std::array<int, 3>, Index> index;
+  auto vertex = [&](std::array<int, 3> p) {
+    auto [it, fresh] = index.emplace(p, static_cast<Index>(tin.vertices.size()));
+    if (fresh) {
+      const Vec3 v{double(p[0]), double(p[1]), double(p[2])};
+      tin.vertices.push_back(((1.0 + noise * rng.uniform(-1, 1)) / norm(v)) * v);
+    }
+    return it->second;
+  };
+  for (int sx : {-1, 1})
+    for (int sy : {-1, 1})
+      for (int sz : {-1, 1}) {
+        std::array<int, 3> a{sx, 0, 0}, b{0, sy, 0}, c{0, 0, sz};
+        // (b - a) x (c - a) . (a + b + c) = sx sy sz: outward when positive.
+        if (sx * sy * sz < 0) std::swap(b, c);
+        auto at = [&](int i, int j) {
+          std::array<int, 3> p{};
+          for (int d = 0; d < 3; ++d) p[d] = (k - i - j) * a[d] + i * b[d] + j * c[d];
+          return vertex(p);
+        };
+        for (int i = 0; i < k; ++i)
+          for (int j = 0; i + j < k; ++j) {
+            tin.triangles.push_back({at(i, j), at(i + 1, j), at(i, j + 1)});
+            if (i + j + 2 <= k) tin.triangles.push_back({at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
+          }
+      }
+  build_neighbours(tin, "sphere");
+  return tin;
+}
+
+// Builds a TIN from vertices and triangles, filling the neighbour table.
+inline Tin make_tin(std::vector<Vec3> vertices, std::vector<Triangle> triangles) {
+  Tin tin;
+  tin.vertices = std::move(vertices);
+  tin.triangles = std::move(triangles);
+  build_neighbours(tin, "fixture");
+  return tin;
+}
+
+using EdgeKey = std::pair<Index, Index>;  // unordered vertex pair, smaller first
+inline EdgeKey edge_key(Index a, Index b) { return a < b ? EdgeKey{a, b} : EdgeKey{b, a}; }
+
+// Every edge of the TIN with the triangles on either side: {left, right}, right = kNone on the boundary.
+struct EdgeSides {
+  Index t0 = kNone, t1 = kNone;
+};
+inline std::map<EdgeKey, EdgeSides> edge_sides(const Tin& tin) {
+  std::map<EdgeKey, EdgeSides> sides;
+  for (std::size_t t = 0; t < tin.triangles.size(); ++t)
+    for (int i = 0; i < 3; ++i) {
+      EdgeSides& s = sides[edge_key(tin.triangles[t][(i + 1) % 3], tin.triangles[t][(i + 2) % 3])];
+      (s.t0 == kNone ? s.t0 : s.t1) = static_cast<Index>(t);
+    }
+  return sides;
+}
+
+inline std::set<EdgeKey> boundary_edges(const Tin& tin) {
+  std::set<EdgeKey> out;
+  for (const auto& [key, s] : edge_sides(tin))
+    if (s.t1 == kNone) out.insert(key);
+  return out;
+}
+
+inline std::set<EdgeKey> all_edges(const Tin& tin) {
+  std::set<EdgeKey> out;
+  for (const auto& [key, s] : edge_sides(tin)) out.insert(key);
+  return out;
+}
+
+// ---- reference geometry, written independently of src/energy.cpp ----
+
+// Unit normal of a stored triangle (no canonical rotation); zero when degenerate by the kSliver rule.
+inline Vec3 ref_normal(const Tin& tin, Index t) {
+  const Vec3 a = tin.vertices[tin.triangles[t][0]], b = tin.vertices[tin.triangles[t][1]],
+             c = tin.vertices[tin.triangles[t][2]];
+  const Vec3 n = cross(b - a, c - a);
+  const double longest2 = std::max({dot(b - a, b - a), dot(c - a, c - a), dot(c - b, c - b)});
+  if (!(norm(n) > kSliver * longest2)) return {0, 0, 0};
+  return (1.0 / norm(n)) * n;
+}
+
+// Angle between two unit normals, accurate at both ends of [0, pi].
+inline double ref_angle(const Vec3& n0, const Vec3& n1) { return std::atan2(norm(cross(n0, n1)), dot(n0, n1)); }
+
+inline bool is_zero_vec(const Vec3& v) { return v.x == 0 && v.y == 0 && v.z == 0; }
+
+// The functional of energy.h computed the slow, obvious way: per edge map, atan2 angles.
+inline double ref_energy(const Tin& tin, EnergyKind kind, double gamma) {
+  std::vector<double> h(tin.vertices.size(), 0.0);
+  double f = 0;
+  for (const auto& [key, s] : edge_sides(tin)) {
+    if (s.t1 == kNone) continue;
+    const Vec3 n0 = ref_normal(tin, s.t0), n1 = ref_normal(tin, s.t1);
+    if (is_zero_vec(n0) || is_zero_vec(n1)) continue;  // a degenerate face adds no energy (energy.h)
+    const double l = norm(tin.vertices[key.second] - tin.vertices[key.first]);
+    const double a = ref_angle(n0, n1);
+    if (kind == EnergyKind::Curvature) {
+      // Convex when the other face's far corner lies below the first face's plane.
+      Index far = kNone;
+      for (Index v : tin.triangles[s.t1])
+        if (v != key.first && v != key.second) far = v;
+      const double b = dot(n0, tin.vertices[far] - tin.vertices[key.first]) < 0 ? a : -a;
+      h[key.first] += l * b / 4;
+      h[key.second] += l * b / 4;
+    } else {
+      const double x = kind == EnergyKind::Cosine ? 2 * std::sin(a / 2) * std::sin(a / 2) : a;
+      f += std::pow(l * x, 1.0 / gamma);
+    }
+  }
+  for (double v : h) f += std::fabs(v);
+  return f;
+}
+
+}  // namespace tinopt::test
