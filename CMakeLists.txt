@@ -25,6 +25,7 @@ if(TINOPT_SANITIZE)
 endif()
 
 list(APPEND CMAKE_MODULE_PATH /usr/share/cmake/geographiclib)
+find_package(Threads REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(GDAL CONFIG REQUIRED)
 find_package(GeographicLib REQUIRED)

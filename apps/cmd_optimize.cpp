@@ -21,7 +21,7 @@ struct OptimizeArgs {
   std::string input, output, report;
   std::string strategy = "anneal", energy = "c", schedule = "adaptive";
   double gamma = 4, max_dihedral_deg = 120, t0_factor = 0, cooling = 0.9;
-  int sweeps_per_level = 0, max_levels = 1000;
+  int sweeps_per_level = 0, max_levels = 1000, threads = 2;
   std::size_t swaps = 1000;
   std::uint64_t seed = 1;
   bool general = false, ascii = false, overwrite = false, quiet = false;
@@ -44,6 +44,7 @@ OptimizeOptions to_options(const OptimizeArgs& a) {
   o.cooling = a.cooling;
   o.max_levels = a.max_levels;
   o.random_swaps = a.swaps;
+  o.threads = a.threads;
   return o;
 }
 
@@ -123,6 +124,11 @@ void add_optimize_command(CLI::App& app) {
                   "Visits of every edge per temperature (default: paper 5, adaptive 2)");
   cmd->add_option("--cooling", a->cooling, "T <- cooling * T after each level")->capture_default_str();
   cmd->add_option("--max-levels", a->max_levels, "Safety cap on temperature levels")->capture_default_str();
+  cmd->add_option("--threads", a->threads,
+                  "Anneal large TINs (>= 50 k edges) in this many parts on as many threads; 1 or 2 "
+                  "(the output depends on it, not on the machine)")
+      ->check(CLI::Range(1, 2))
+      ->capture_default_str();
   cmd->add_option("--swaps", a->swaps, "randomize: number of random allowed swaps")->capture_default_str();
   cmd->add_flag("--ascii", a->ascii, "Write ASCII PLY instead of binary");
   cmd->add_flag("--overwrite", a->overwrite, "Replace existing output files");

@@ -2,6 +2,7 @@
 //   build/bench/tinopt_bench --benchmark_filter='Greedy|Anneal'
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -13,13 +14,14 @@
 
 namespace {
 
-// A road terrain with about `faces` triangles: the extent grows with the count, the spacing stays ~3 m.
+// A road terrain with about `faces` triangles: the extent grows with the count (spacing ~3 m) up to
+// 2200 m, where the analytic terrain's hill and embankments are still well formed; beyond, denser.
 const tinopt::Tin& road_tin(std::size_t faces) {
   static std::size_t cached_faces = 0;
   static tinopt::Tin tin;
   if (cached_faces != faces) {
     tinopt::terrains::RoadParams p;
-    const double side = std::sqrt(static_cast<double>(faces) / 2 * 9.0);
+    const double side = std::min(2200.0, std::sqrt(static_cast<double>(faces) / 2 * 9.0));
     p.size_x = p.size_y = side;
     p.offset = 0;
     tinopt::terrains::SampleParams s = tinopt::terrains::kRoadSampling;

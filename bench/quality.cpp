@@ -1,7 +1,8 @@
 // Quality benchmark: vertical RMSE of optimised TINs against the analytic ground truth of several
 // terrains, for several strategies and schedules. Prints a Markdown table (docs/optimizer.md quotes it).
+// Annealing is a random search: its rows give the run with the median near-crease RMSE of seeds 1-3.
 //   build/bench/tinopt_quality [filter]      filter: substring of the configuration names to run
-#include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -97,8 +98,8 @@ struct Config {
   Strategy strategy;
   EnergyParams energy;
   Schedule schedule = Schedule::Adaptive;
-  double t0_factor = 2;
-  int sweeps = 5;
+  double t0_factor = 0;  // 0: the schedule's default
+  int sweeps = 0;
 };
 
 }  // namespace
@@ -118,9 +119,9 @@ int main(int argc, char** argv) {
       {"greedy curvature", Strategy::Greedy, curv},
       {"anneal paper c g1", Strategy::Anneal, c1, Schedule::Paper},
       {"anneal paper c g4", Strategy::Anneal, c4, Schedule::Paper},
-      {"anneal adaptive c g4", Strategy::Anneal, c4, Schedule::Adaptive, 2},
-      {"anneal adaptive c g4 t0x0.5", Strategy::Anneal, c4, Schedule::Adaptive, 0.5},
-      {"anneal adaptive c g4 t0x0.2", Strategy::Anneal, c4, Schedule::Adaptive, 0.2},
+      {"anneal adaptive c g1", Strategy::Anneal, c1},
+      {"anneal adaptive c g4 (default)", Strategy::Anneal, c4},
+      {"anneal adaptive c g4 t0x2 sw5", Strategy::Anneal, c4, Schedule::Adaptive, 2, 5},
   };
   std::printf("| terrain | configuration | RMSE all (mm) | near creases | elsewhere | F after / before | levels | seconds | valid |\n");
   std::printf("|---|---|---:|---:|---:|---:|---:|---:|---|\n");
@@ -128,20 +129,33 @@ int main(int argc, char** argv) {
     const Tin delaunay = triangulate(c.points).tin;
     for (const Config& k : configs) {
       if (k.name != "delaunay" && !std::strstr(k.name.c_str(), filter)) continue;
-      Tin tin = delaunay;
-      OptimizeOptions o;
-      o.strategy = k.strategy;
-      o.energy = k.energy;
-      o.schedule = k.schedule;
-      o.t0_factor = k.t0_factor;
-      o.sweeps_per_level = k.sweeps;
-      const OptimizeReport r = optimize(tin, o);
-      const Errors e = rmse(tin, c);
+      struct Run {
+        Errors e;
+        OptimizeReport r;
+        bool valid;
+      };
+      std::vector<Run> runs;
+      for (std::uint64_t seed = 1; seed <= (k.strategy == Strategy::Anneal ? 3u : 1u); ++seed) {
+        Tin tin = delaunay;
+        OptimizeOptions o;
+        o.strategy = k.strategy;
+        o.energy = k.energy;
+        o.schedule = k.schedule;
+        o.t0_factor = k.t0_factor;
+        o.sweeps_per_level = k.sweeps;
+        o.seed = seed;
+        OptimizeReport r = optimize(tin, o);
+        runs.push_back({rmse(tin, c), r, validate(tin).ok});
+      }
+      std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.e.near < b.e.near; });
+      const Errors& e = runs[runs.size() / 2].e;
+      const OptimizeReport& r = runs[runs.size() / 2].r;
+      const bool valid = std::all_of(runs.begin(), runs.end(), [](const Run& x) { return x.valid; });
       std::printf("| %s | %s | %.2f | %s | %s | %.3f | %d | %.2f | %s |\n", c.name.c_str(), k.name.c_str(), e.all,
                   c.crease_distance ? std::to_string(e.near).substr(0, 5).c_str() : "-",
                   c.crease_distance ? std::to_string(e.far).substr(0, 5).c_str() : "-",
                   r.energy_before > 0 ? r.energy_after / r.energy_before : 1.0, r.levels, r.seconds,
-                  validate(tin).ok ? "yes" : "NO");
+                  valid ? "yes" : "NO");
       std::fflush(stdout);
     }
   }

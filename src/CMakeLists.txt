@@ -14,6 +14,7 @@ add_library(tinopt_lib
   predicates.cpp
   point_reader.cpp
   progress.cpp
+  regions.cpp
   reorder.cpp
   text_reader.cpp
   tin.cpp
@@ -28,6 +29,6 @@ set_target_properties(tinopt_lib PROPERTIES OUTPUT_NAME tinopt)
 target_include_directories(tinopt_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tinopt_lib
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL GDAL::GDAL ${GeographicLib_LIBRARIES})
+  PRIVATE CGAL::CGAL GDAL::GDAL ${GeographicLib_LIBRARIES} Threads::Threads)
 target_include_directories(tinopt_lib PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_compile_definitions(tinopt_lib PRIVATE TINOPT_VERSION="${PROJECT_VERSION}")

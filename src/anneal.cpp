@@ -1,8 +1,12 @@
 #include "anneal.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numeric>
+#include <thread>
+
+#include "regions.h"
 
 namespace tinopt {
 namespace {
@@ -11,38 +15,84 @@ namespace {
 enum Code : std::uint8_t { kStale = 0, kAllowed = 1, kTie = 2, kRejected = 3 /* + Rejection */ };
 
 struct EvalCache {
-  std::vector<std::uint8_t> code;
+  std::vector<std::uint8_t> code;  // accessed through atomic_ref: two regions may mark a border edge stale
   std::vector<double> delta;
   explicit EvalCache(std::size_t edges) : code(edges, kStale), delta(edges, 0) {}
+  std::uint8_t get(Index e) { return std::atomic_ref<std::uint8_t>(code[e]).load(std::memory_order_relaxed); }
+  void set(Index e, std::uint8_t c) { std::atomic_ref<std::uint8_t>(code[e]).store(c, std::memory_order_relaxed); }
 };
 
-// Visiting order for one sweep: blocks of nearby edge ids in random order, shuffled within each block,
-// so a sweep is random yet walks memory a block at a time.
-class SweepOrder {
- public:
-  static constexpr std::size_t kBlock = 2048;
-  explicit SweepOrder(std::size_t edges) : order_(edges), blocks_((edges + kBlock - 1) / kBlock) {
-    std::iota(order_.begin(), order_.end(), Index{0});
-    std::iota(blocks_.begin(), blocks_.end(), std::uint32_t{0});
-  }
-  template <class F>
-  void sweep(Rng& rng, F&& visit) {
-    shuffle(blocks_.data(), blocks_.size(), rng);
-    for (std::uint32_t b : blocks_) {
-      const std::size_t lo = b * kBlock, n = std::min(kBlock, order_.size() - lo);
-      shuffle(order_.data() + lo, n, rng);
-      for (std::size_t k = 0; k < n; ++k) visit(order_[lo + k]);
-    }
-  }
+template <class T>
+void shuffle(T* a, std::size_t n, Rng& rng) {
+  for (std::size_t i = n; i > 1; --i) std::swap(a[i - 1], a[rng.below(static_cast<std::uint32_t>(i))]);
+}
 
- private:
-  template <class T>
-  static void shuffle(T* a, std::size_t n, Rng& rng) {
-    for (std::size_t i = n; i > 1; --i) std::swap(a[i - 1], a[rng.below(static_cast<std::uint32_t>(i))]);
+// One sweep over `edges`: blocks of nearby edge ids in random order, shuffled within each block, so a
+// sweep is random yet walks memory a block at a time (the TIN is in Hilbert order, see reorder.h).
+template <class F>
+void sweep(std::vector<Index>& edges, std::vector<std::uint32_t>& blocks, Rng& rng, F&& visit) {
+  constexpr std::size_t kBlock = 2048;
+  blocks.resize((edges.size() + kBlock - 1) / kBlock);
+  std::iota(blocks.begin(), blocks.end(), std::uint32_t{0});
+  shuffle(blocks.data(), blocks.size(), rng);
+  for (std::uint32_t b : blocks) {
+    const std::size_t lo = b * kBlock, n = std::min(kBlock, edges.size() - lo);
+    shuffle(edges.data() + lo, n, rng);
+    for (std::size_t k = 0; k < n; ++k) visit(edges[lo + k]);
   }
-  std::vector<Index> order_;
-  std::vector<std::uint32_t> blocks_;
+}
+
+// What one region did in one temperature level.
+struct RegionLevel {
+  SwapCounters counters;
+  double delta = 0;  // energy change
+  bool quiet = false;  // some sweep made no swap
 };
+
+// The sweeps of one level over one region's edges. With `owner` set, only swaps whose four corners are
+// owned by `region` are made: the region then reads and writes nothing another region touches.
+RegionLevel sweep_region(OptMesh& m, std::vector<Index>& edges, const std::uint8_t* owner, std::uint8_t region,
+                         double temperature, int sweeps, double floor, Rng rng, EvalCache& cache,
+                         std::vector<double>* trace) {
+  RegionLevel out;
+  out.counters.trace = trace;
+  std::vector<std::uint32_t> blocks;
+  for (int k = 0; k < sweeps && !out.quiet; ++k) {
+    std::size_t swaps = 0;
+    sweep(edges, blocks, rng, [&](Index e) {
+      ++out.counters.attempts;
+      SwapEval ev;
+      bool fresh = false;
+      std::uint8_t code = cache.get(e);
+      if (code == kStale) {
+        ev = evaluate_swap(m, e);
+        fresh = true;
+        code = !ev.allowed()       ? static_cast<std::uint8_t>(kRejected + static_cast<int>(ev.rejection))
+               : is_tie(ev, floor) ? std::uint8_t{kTie}
+                                   : std::uint8_t{kAllowed};
+        cache.set(e, code);
+        cache.delta[e] = ev.delta;
+      }
+      if (code != kAllowed) {
+        if (code >= kRejected) ++out.counters.rejected[code - kRejected];
+        return;
+      }
+      const double d = cache.delta[e];
+      // exp(-40) < 1e-17: such a swap would never be accepted, so skip the random number.
+      if (d > 0 && (d >= 40 * temperature || rng.uniform() >= std::exp(-d / temperature))) return;
+      if (!fresh) ev = evaluate_swap(m, e);  // a cache hit has only the delta; apply needs the rest
+      if (owner && (owner[ev.quad.r] != region || owner[ev.quad.s] != region)) return;  // on the border
+      apply_swap(m, e, ev);
+      out.delta += ev.delta;
+      if (out.counters.trace) out.counters.trace->push_back(ev.delta);
+      ++swaps;
+      for_each_affected_edge(m, ev.quad.t, ev.quad.n, [&](Index a) { cache.set(a, kStale); });
+    });
+    out.counters.swaps += swaps;
+    out.quiet = swaps == 0;
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -69,11 +119,20 @@ AnnealResult anneal(OptMesh& m, const OptimizeOptions& o, double floor, SwapCoun
   AnnealResult result;
   result.t0 = initial_temperature(m, o, floor);
   if (result.t0 <= 0) return result;
-  Rng rng(o.seed);
   EvalCache cache(m.edges());
-  SweepOrder order(m.edges());
+  // Two regions on two threads for large TINs; the result depends on the region count, not on timing.
+  const bool two = o.threads >= 2 && m.edges() >= kParallelEdges && !counters.trace;
+  result.regions = two ? 2 : 1;
+  Split split;
+  std::vector<Index>* edges = split.edges;
+  if (!two) {
+    edges[0].resize(m.edges());
+    std::iota(edges[0].begin(), edges[0].end(), Index{0});
+  }
   double energy = cached_energy(m);
   std::vector<double> level_energy{energy};
+  const int sweeps = effective_sweeps_per_level(o);
+  const std::size_t nt = m.tin->triangles.size();
 
   double temperature = result.t0;
   for (int level = 0;; ++level) {
@@ -81,53 +140,47 @@ AnnealResult anneal(OptMesh& m, const OptimizeOptions& o, double floor, SwapCoun
       result.max_levels_hit = true;
       break;
     }
-    LevelLog entry{level, temperature, 0, 0, 0};
-    bool quiet_sweep = false;
-    const int sweeps = effective_sweeps_per_level(o);
-    for (int sweep = 0; sweep < sweeps; ++sweep) {
-      std::size_t swaps = 0;
-      order.sweep(rng, [&](Index e) {
-        ++entry.attempts;
-        ++counters.attempts;
-        SwapEval ev;
-        bool fresh = false;
-        if (cache.code[e] == kStale) {
-          ev = evaluate_swap(m, e);
-          fresh = true;
-          cache.code[e] = !ev.allowed()       ? static_cast<std::uint8_t>(kRejected + static_cast<int>(ev.rejection))
-                          : is_tie(ev, floor) ? std::uint8_t{kTie}
-                                              : std::uint8_t{kAllowed};
-          cache.delta[e] = ev.delta;
+    // A level's random numbers depend only on (seed, level, region).
+    auto rng_for = [&](int region) {
+      return Rng(o.seed ^ (0x9e3779b97f4a7c15ull * static_cast<std::uint64_t>(2 * level + region + 1)));
+    };
+    RegionLevel parts[2];
+    if (two) {
+      // The split moves by the golden ratio each level, so no edge stays on the border for long.
+      split_in_two(m, static_cast<std::size_t>(std::fmod(level * 0.6180339887498949, 1.0) * static_cast<double>(nt)),
+                   split);
+      const std::uint8_t* owner = split.owner.data();
+      std::exception_ptr failure;
+      std::thread other([&] {
+        try {
+          parts[1] = sweep_region(m, edges[1], owner, 1, temperature, sweeps, floor, rng_for(1), cache, nullptr);
+        } catch (...) {
+          failure = std::current_exception();
         }
-        if (cache.code[e] != kAllowed) {
-          if (cache.code[e] >= kRejected) ++counters.rejected[cache.code[e] - kRejected];
-          return;
-        }
-        const double d = cache.delta[e];
-        // exp(-40) < 1e-17: such a swap would never be accepted, so skip the random number.
-        if (d > 0 && (d >= 40 * temperature || rng.uniform() >= std::exp(-d / temperature))) return;
-        if (!fresh) ev = evaluate_swap(m, e);  // a cache hit has only the delta; apply needs the rest
-        apply_swap(m, e, ev);
-        energy += ev.delta;
-        if (counters.trace) counters.trace->push_back(ev.delta);
-        ++swaps;
-        for_each_affected_edge(m, ev.quad.t, ev.quad.n, [&](Index a) { cache.code[a] = kStale; });
       });
-      entry.swaps += swaps;
-      if (swaps == 0) {
-        quiet_sweep = true;
-        break;
-      }
+      parts[0] = sweep_region(m, edges[0], owner, 0, temperature, sweeps, floor, rng_for(0), cache, nullptr);
+      other.join();
+      if (failure) std::rethrow_exception(failure);
+    } else {
+      parts[0] = sweep_region(m, edges[0], nullptr, 0, temperature, sweeps, floor, rng_for(0), cache, counters.trace);
     }
-    counters.swaps += entry.swaps;
+    LevelLog entry{level, temperature, 0, 0, 0};
+    bool quiet = true;
+    for (int r = 0; r < result.regions; ++r) {
+      counters.add(parts[r].counters);
+      entry.attempts += parts[r].counters.attempts;
+      entry.swaps += parts[r].counters.swaps;
+      energy += parts[r].delta;
+      quiet = quiet && parts[r].quiet;
+    }
     entry.energy = energy;
     log.push_back(entry);
     level_energy.push_back(energy);
     result.levels = level + 1;
     if (on_level) on_level(entry);
-    if (quiet_sweep) break;  // a whole sweep without a swap: frozen
+    if (quiet) break;  // a whole sweep without a swap (in every region): frozen
     if (o.schedule == Schedule::Adaptive && level + 1 >= o.calm_levels) {
-      // Calm: F moved less than rel_tol over the last calm_levels levels (and is not rising).
+      // Calm: F moved less than rel_tol over the last calm_levels levels.
       const double then = level_energy[level_energy.size() - 1 - o.calm_levels];
       if (std::fabs(then - energy) <= o.rel_tol * std::fabs(then)) break;
     }

@@ -7,6 +7,7 @@ namespace tinopt {
 
 struct AnnealResult {
   int levels = 0;
+  int regions = 1;  // 2: the TIN was split in two halves annealed on two threads, borders shifting per level
   bool max_levels_hit = false;
   double t0 = 0;
 };

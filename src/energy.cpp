@@ -1,6 +1,8 @@
 #include "energy.h"
 
 #include <algorithm>
+#include <thread>
+#include <utility>
 #include <vector>
 
 namespace tinopt {
@@ -79,19 +81,45 @@ double total_energy(const Tin& tin, const EnergyParams& params) {
 }
 
 EnergyTable energy_table(const Tin& tin, double gamma) {
-  // One pass for all four: normals and lengths once (this runs twice per optimisation, on large TINs).
-  const std::vector<Vec3> normals = all_normals(tin);
-  EnergyTable e;
-  for_each_interior_edge(tin, [&](Index t, Index i, Index n) {
-    const double l = edge_length(tin, tin.triangles[t][next3(i)], tin.triangles[t][prev3(i)]);
-    const Vec3 &a = normals[t], &b = normals[n];
-    const double c1 = edge_energy(EnergyKind::Cosine, 1.0, l, a, b), a1 = edge_energy(EnergyKind::Angle, 1.0, l, a, b);
-    e.Fc_g1 += c1;
-    e.Fa_g1 += a1;
-    e.Fc += bias(c1, gamma);  // [l x]^(1/gamma) = bias of the gamma = 1 energy
-    e.Fa += bias(a1, gamma);
+  // One pass for all four: normals and lengths once. It runs twice per optimisation, so large TINs
+  // split it over two threads (always two parts above the threshold: the sums do not depend on the machine).
+  const std::size_t nt = tin.triangles.size();
+  const int parts = nt >= 100'000 ? 2 : 1;
+  std::vector<Vec3> normals(nt);
+  EnergyTable partial[2];
+  auto run = [&](auto&& work) {
+    if (parts == 1) return work(0);
+    std::thread other(work, 1);
+    work(0);
+    other.join();
+  };
+  auto range = [&](int k) { return std::pair<std::size_t, std::size_t>{k * nt / parts, (k + 1) * nt / parts}; };
+  run([&](int k) {
+    const auto [lo, hi] = range(k);
+    for (std::size_t t = lo; t < hi; ++t) {
+      const Triangle& tri = tin.triangles[t];
+      normals[t] = triangle_normal(tin, tri[0], tri[1], tri[2]);
+    }
   });
-  return e;
+  run([&](int k) {
+    const auto [lo, hi] = range(k);
+    EnergyTable& e = partial[k];
+    for (std::size_t t = lo; t < hi; ++t)
+      for (Index i = 0; i < 3; ++i) {
+        const Index n = tin.neighbours[t][i];
+        if (n == kNone || n < static_cast<Index>(t)) continue;
+        const double l = edge_length(tin, tin.triangles[t][next3(i)], tin.triangles[t][prev3(i)]);
+        const Vec3 &a = normals[t], &b = normals[n];
+        const double c1 = edge_energy(EnergyKind::Cosine, 1.0, l, a, b), a1 = edge_energy(EnergyKind::Angle, 1.0, l, a, b);
+        e.Fc_g1 += c1;
+        e.Fa_g1 += a1;
+        e.Fc += bias(c1, gamma);  // [l x]^(1/gamma) = bias of the gamma = 1 energy
+        e.Fa += bias(a1, gamma);
+      }
+  });
+  if (parts == 1) return partial[0];
+  return {partial[0].Fc_g1 + partial[1].Fc_g1, partial[0].Fc + partial[1].Fc, partial[0].Fa_g1 + partial[1].Fa_g1,
+          partial[0].Fa + partial[1].Fa};
 }
 
 }  // namespace tinopt

@@ -111,6 +111,7 @@ void check_options(const OptimizeOptions& o) {
   if (o.t0_factor < 0 || !std::isfinite(o.t0_factor)) throw Error("t0-factor must be positive");
   if (o.sweeps_per_level < 0) throw Error("sweeps-per-level must be at least 1");
   if (o.max_levels < 1) throw Error("max-levels must be at least 1");
+  if (o.threads < 1) throw Error("threads must be at least 1");
 }
 
 }  // namespace
@@ -147,7 +148,7 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
     case Strategy::None:  // handled above
       break;
     case Strategy::Greedy:
-      greedy(m, floor, counters);
+      greedy(m, floor, counters, o.threads);
       break;
     case Strategy::Randomize:
       randomize(m, o.random_swaps, o.seed, counters);
@@ -155,12 +156,13 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
     case Strategy::Anneal: {
       const AnnealResult a = anneal(m, o, floor, counters, rep.log, on_level);
       rep.levels = a.levels;
+      rep.regions = a.regions;
       rep.max_levels_hit = a.max_levels_hit;
       rep.t0 = a.t0;
       rep.t0_factor = effective_t0_factor(o);
       rep.sweeps_per_level = effective_sweeps_per_level(o);
       rep.cooling = o.cooling;
-      greedy(m, floor, counters);  // settle into the local minimum the cooling left us near
+      greedy(m, floor, counters, o.threads);  // settle into the local minimum the cooling left us near
       break;
     }
   }

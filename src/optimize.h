@@ -30,6 +30,9 @@ struct OptimizeOptions {
   double rel_tol = 1e-4;      // adaptive: stop when F moved less than this (relative) over `calm_levels`
   int calm_levels = 3;
   std::size_t random_swaps = 0;      // Strategy::Randomize: how many random allowed swaps
+  // Annealing of large TINs (50 k edges and more) in two halves on two threads. The result depends on
+  // this setting, never on the machine or the timing: 1 anneals the whole TIN as one region.
+  int threads = 2;
   std::vector<std::array<Index, 2>> locked_edges;  // vertex pairs never swapped (breaklines)
 };
 
@@ -47,6 +50,7 @@ struct OptimizeReport {
   double gamma = 0, max_dihedral_deg = 0;
   std::uint64_t seed = 0;
   int levels = 0;
+  int regions = 1;
   bool max_levels_hit = false;
   bool restored_best = false;  // annealing ended above the best state seen and went back to it
   std::size_t attempts = 0, swaps = 0;
@@ -84,10 +88,17 @@ struct SwapCounters {
     ++attempts;
     ++rejected[static_cast<int>(ev.rejection)];
   }
+  void add(const SwapCounters& o) {
+    attempts += o.attempts;
+    swaps += o.swaps;
+    for (int k = 0; k < kRejectionKinds; ++k) rejected[k] += o.rejected[k];
+  }
 };
 
-// Greedy descent to a local minimum: always the best improving swap first (priority queue).
-void greedy(OptMesh& m, double tie_floor, SwapCounters& counters);
+// Greedy descent to a local minimum: always the best improving swap first (priority queue). With
+// threads = 2 and a large TIN, the two halves of split_in_two (regions.h) descend in parallel, each
+// best-first, and a last pass settles what they left: the result is still a local minimum.
+void greedy(OptMesh& m, double tie_floor, SwapCounters& counters, int threads = 1);
 
 // A floor under which energy changes are ties: a tiny fraction of the mean edge energy.
 double tie_floor(const OptMesh& m);

@@ -59,6 +59,7 @@ nlohmann::json to_json(const OptimizeReport& r) {
       {"sweeps_per_level", r.sweeps_per_level},
       {"cooling", r.cooling},
       {"levels", r.levels},
+      {"regions", r.regions},
       {"max_levels_hit", r.max_levels_hit},
       {"restored_input", r.restored_best},
       {"attempts", r.attempts},

@@ -64,25 +64,25 @@ OptMesh make_opt_mesh(Tin& tin, const EnergyParams& energy, const SwapRules& rul
     }
   m.locked.assign(m.edges(), 0);
   m.gap2_max = 2.0 * (1.0 - std::cos(rules.max_dihedral));
+  m.edge_len.resize(m.edges());
+  for (std::size_t e = 0; e < m.edges(); ++e) {
+    const Quad q = quad_of(m, static_cast<Index>(e));
+    m.edge_len[e] = edge_length(tin, q.p, q.q);
+  }
   if (energy.kind == EnergyKind::Curvature) {
     m.vertex_h.assign(tin.vertices.size(), 0.0);
     for (std::size_t e = 0; e < m.edges(); ++e) {
       const Quad q = quad_of(m, static_cast<Index>(e));
-      const double lb = quarter_lb(tin, edge_length(tin, q.p, q.q), m.normals[q.t], m.normals[q.n], q.p, q.s);
+      const double lb = quarter_lb(tin, m.edge_len[e], m.normals[q.t], m.normals[q.n], q.p, q.s);
       m.vertex_h[q.p] += lb;
       m.vertex_h[q.q] += lb;
     }
   } else {
     m.edge_energy.resize(m.edges());
     for (std::size_t e = 0; e < m.edges(); ++e) {
-      const Quad q = quad_of(m, static_cast<Index>(e));
-      m.edge_energy[e] = edge_energy(energy.kind, energy.gamma, edge_length(tin, q.p, q.q), m.normals[q.t], m.normals[q.n]);
+      const Index h = m.edge_half[e], t = h / 3, n = tin.neighbours[t][h % 3];
+      m.edge_energy[e] = edge_energy(energy.kind, energy.gamma, m.edge_len[e], m.normals[t], m.normals[n]);
     }
-  }
-  m.edge_len.resize(m.edges());
-  for (std::size_t e = 0; e < m.edges(); ++e) {
-    const Quad q = quad_of(m, static_cast<Index>(e));
-    m.edge_len[e] = edge_length(tin, q.p, q.q);
   }
   return m;
 }
@@ -141,14 +141,11 @@ SwapEval evaluate_swap(const OptMesh& m, Index e) {
       return ev.rejection = Rejection::Dihedral, ev;
 
   const double l_rs = ev.new_length = edge_length(tin, q.r, q.s), l_pq = m.edge_len[e];
-  // Lengths of the outer edges (boundary ones are never needed: they carry no energy).
+  // Ids and lengths of the outer edges (boundary ones are never needed: they carry no energy).
+  const Index outer_id[4] = {m.edge_of[3 * q.t + prev3(q.i)], m.edge_of[3 * q.t + next3(q.i)],
+                             m.edge_of[3 * q.n + prev3(q.j)], m.edge_of[3 * q.n + next3(q.j)]};
   double outer_len[4];
-  for (int k = 0; k < 4; ++k) {
-    const Index side = k < 2 ? q.t : q.n;
-    const Index slot = k == 0 ? prev3(q.i) : k == 1 ? next3(q.i) : k == 2 ? prev3(q.j) : next3(q.j);
-    const Index id = m.edge_of[3 * side + slot];
-    outer_len[k] = id == kNone ? 0 : m.edge_len[id];
-  }
+  for (int k = 0; k < 4; ++k) outer_len[k] = outer_id[k] == kNone ? 0 : m.edge_len[outer_id[k]];
   if (m.energy.kind == EnergyKind::Curvature) {
     // Each changed edge moves l*b/4 at both its ends; only r, p, q, s are touched.
     const double new_rs = quarter_lb(tin, l_rs, ev.nt, ev.nn, q.r, q.q);
@@ -185,9 +182,7 @@ SwapEval evaluate_swap(const OptMesh& m, Index e) {
     const Index o = outer_tri[k];
     double before = 0, after = 0;
     if (o != kNone) {
-      const Index side = k < 2 ? q.t : q.n;
-      const Index slot = k == 0 ? prev3(q.i) : k == 1 ? next3(q.i) : k == 2 ? prev3(q.j) : next3(q.j);
-      before = m.edge_energy[m.edge_of[3 * side + slot]];
+      before = m.edge_energy[outer_id[k]];
       after = edge_energy(m.energy.kind, m.energy.gamma, outer_len[k], *after_n[k], m.normals[o]);
     }
     ev.new_energy[k + 1] = after;

@@ -246,6 +246,24 @@ TEST(OptimizeAnneal, SameSeedSameResultDifferentSeedDifferentResult) {
   EXPECT_FALSE(same_mesh(a, c));  // ~1200 triangles: two anneals never end in the same mesh
 }
 
+TEST(OptimizeAnneal, TwoRegionsAreDeterministicAndKeepTheInvariants) {
+  // ~60 k triangles (~90 k edges): above the size where annealing splits the TIN over two threads.
+  const Tin tin = test::random_terrain(30000, 83);
+  OptimizeOptions o = options(Strategy::Anneal);
+  o.max_levels = 4;  // a few levels exercise the split and its moving border; keep it quick
+  OptimizeReport r1, r2, r3;
+  const Tin a = run_checked(tin, o, &r1);  // run_checked asserts validity, vertices, boundary, tau
+  const Tin b = run_checked(tin, o, &r2);
+  EXPECT_EQ(r1.regions, 2);
+  EXPECT_GT(r1.swaps, 0u);
+  EXPECT_TRUE(same_connectivity(a, b));
+  EXPECT_EQ(r1.energy_after, r2.energy_after);
+  EXPECT_LT(r1.energy_after, r1.energy_before);
+  o.threads = 1;
+  run_checked(tin, o, &r3);
+  EXPECT_EQ(r3.regions, 1);
+}
+
 TEST(OptimizeAnneal, NeverEndsAboveTheInput) {
   for (std::uint64_t seed : {1, 2, 3}) {
     const Tin tin = test::random_terrain(300, 90 + seed);
