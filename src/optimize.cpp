@@ -144,6 +144,7 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
   lock_edges(m, order.old_vertex, o.locked_edges);
   const double floor = tie_floor(m);
   SwapCounters counters;
+  const auto t1 = std::chrono::steady_clock::now();
   switch (o.strategy) {
     case Strategy::None:  // handled above
       break;
@@ -166,6 +167,7 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
       break;
     }
   }
+  const auto t2 = std::chrono::steady_clock::now();
   restore_order(tin, order);
   rep.after = energy_table(tin, o.energy.gamma);
   rep.energy_after = functional(rep.after, tin, o.energy);
@@ -181,7 +183,11 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
   rep.attempts = counters.attempts;
   rep.swaps = counters.swaps;
   rep.rejected = counters.rejected;
-  rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto t3 = std::chrono::steady_clock::now();
+  rep.seconds = std::chrono::duration<double>(t3 - t0).count();
+  rep.seconds_setup = std::chrono::duration<double>(t1 - t0).count();
+  rep.seconds_search = std::chrono::duration<double>(t2 - t1).count();
+  rep.seconds_finish = std::chrono::duration<double>(t3 - t2).count();
   return rep;
 }
 

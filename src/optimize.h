@@ -56,6 +56,7 @@ struct OptimizeReport {
   std::size_t attempts = 0, swaps = 0;
   std::array<std::size_t, kRejectionKinds> rejected{};  // indexed by Rejection
   double seconds = 0;
+  double seconds_setup = 0, seconds_search = 0, seconds_finish = 0;  // energies + reordering | swaps | back
   double t0 = 0;
   double t0_factor = 0, cooling = 0;
   int sweeps_per_level = 0;

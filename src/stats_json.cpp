@@ -66,6 +66,7 @@ nlohmann::json to_json(const OptimizeReport& r) {
       {"swaps", r.swaps},
       {"rejected", rejected},
       {"seconds", r.seconds},
+      {"stage_seconds", {{"setup", r.seconds_setup}, {"search", r.seconds_search}, {"finish", r.seconds_finish}}},
       {"F_before", r.energy_before},
       {"F_after", r.energy_after},
       {"energies", {{"before", to_json(r.before)}, {"after", to_json(r.after)}}},

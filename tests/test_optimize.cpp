@@ -218,6 +218,32 @@ TEST(OptimizeGreedy, TraceIsDownhillAndEndsInALocalMinimum) {
   }
 }
 
+TEST(OptimizeGreedy, TwoHalvesStillEndInALocalMinimum) {
+  // ~60 k triangles: greedy descends in two halves on two threads, then settles the border.
+  Tin tin = test::random_terrain(30000, 73);
+  OptMesh m = make_opt_mesh(tin, {}, {});
+  const double floor = tie_floor(m);
+  const double before = total_energy(tin, m.energy);
+  SwapCounters counters;  // no trace: a trace forces one thread
+  greedy(m, floor, counters, 2);
+  EXPECT_GT(counters.swaps, 0u);
+  EXPECT_LT(total_energy(tin, m.energy), before);
+  std::size_t improving = 0;
+  for (Index e = 0; e < static_cast<Index>(m.edges()); ++e) {
+    const SwapEval ev = evaluate_swap(m, e);
+    if (ev.allowed() && ev.delta < 0 && !is_tie(ev, floor)) ++improving;
+  }
+  EXPECT_EQ(improving, 0u);
+  EXPECT_LT(cache_discrepancy(m), 1e-9);
+  EXPECT_TRUE(validate(tin).ok);
+  // Run again: the two-thread result does not depend on timing.
+  Tin again = test::random_terrain(30000, 73);
+  OptMesh m2 = make_opt_mesh(again, {}, {});
+  SwapCounters c2;
+  greedy(m2, tie_floor(m2), c2, 2);
+  EXPECT_EQ(again.triangles, tin.triangles);
+}
+
 TEST(OptimizeGreedy, TraceIsDownhillOnAClosedMesh) {
   Tin tin = test::noisy_sphere(10, 0.03, 72);
   SwapRules rules;
