@@ -125,7 +125,7 @@ void add_optimize_command(CLI::App& app) {
   cmd->add_option("--cooling", a->cooling, "T <- cooling * T after each level")->capture_default_str();
   cmd->add_option("--max-levels", a->max_levels, "Safety cap on temperature levels")->capture_default_str();
   cmd->add_option("--threads", a->threads,
-                  "Anneal large TINs (>= 50 k edges) in this many parts on as many threads; 1 or 2 "
+                  "Optimise large TINs (>= 50 k edges) in this many parts on as many threads; 1 or 2 "
                   "(the output depends on it, not on the machine)")
       ->check(CLI::Range(1, 2))
       ->capture_default_str();
