@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <thread>
-#include <utility>
 #include <vector>
 
 namespace tinopt {
@@ -36,29 +35,36 @@ double signed_dihedral(const Tin& tin, const Vec3& np, const Vec3& nq, Index p, 
 
 namespace {
 
-// Calls f(t, i, n) once for every interior edge: slot i of triangle t, neighbour n > t.
-template <class F>
-void for_each_interior_edge(const Tin& tin, F&& f) {
-  for (std::size_t t = 0; t < tin.triangles.size(); ++t)
-    for (Index i = 0; i < 3; ++i) {
-      const Index n = tin.neighbours[t][i];
-      if (n != kNone && n > static_cast<Index>(t)) f(static_cast<Index>(t), i, n);
-    }
+// Runs work(0) and work(1) on two threads, or work(0) alone when `split` is false.
+template <class W>
+void in_halves(bool split, W&& work) {
+  if (!split) return work(0);
+  std::thread other(work, 1);
+  work(0);
+  other.join();
 }
 
-std::vector<Vec3> all_normals(const Tin& tin) {
-  std::vector<Vec3> normals(tin.triangles.size());
-  for (std::size_t t = 0; t < tin.triangles.size(); ++t) {
-    const Triangle& tri = tin.triangles[t];
-    normals[t] = triangle_normal(tin, tri[0], tri[1], tri[2]);
-  }
-  return normals;
-}
+// Large TINs: the linear passes over all triangles are cut in two at the middle.
+bool worth_splitting(const Tin& tin) { return tin.triangles.size() >= 100'000; }
 
 }  // namespace
 
+std::vector<Vec3> triangle_normals(const Tin& tin) {
+  const std::size_t nt = tin.triangles.size();
+  const bool split = worth_splitting(tin);
+  std::vector<Vec3> normals(nt);
+  in_halves(split, [&](int k) {
+    const std::size_t lo = split ? k * nt / 2 : 0, hi = split ? (k + 1) * nt / 2 : nt;
+    for (std::size_t t = lo; t < hi; ++t) {
+      const Triangle& tri = tin.triangles[t];
+      normals[t] = triangle_normal(tin, tri[0], tri[1], tri[2]);
+    }
+  });
+  return normals;
+}
+
 double total_energy(const Tin& tin, const EnergyParams& params) {
-  const std::vector<Vec3> normals = all_normals(tin);
+  const std::vector<Vec3> normals = triangle_normals(tin);
   if (params.kind == EnergyKind::Curvature) {
     std::vector<double> h(tin.vertices.size(), 0.0);
     for_each_interior_edge(tin, [&](Index t, Index i, Index n) {
@@ -82,42 +88,28 @@ double total_energy(const Tin& tin, const EnergyParams& params) {
 
 EnergyTable energy_table(const Tin& tin, double gamma) {
   // One pass for all four: normals and lengths once. It runs twice per optimisation, so large TINs
-  // split it over two threads (always two parts above the threshold: the sums do not depend on the machine).
+  // sum two halves on two threads (always cut the same way: the sums do not depend on the machine).
+  const std::vector<Vec3> normals = triangle_normals(tin);
   const std::size_t nt = tin.triangles.size();
-  const int parts = nt >= 100'000 ? 2 : 1;
-  std::vector<Vec3> normals(nt);
+  const bool split = worth_splitting(tin);
   EnergyTable partial[2];
-  auto run = [&](auto&& work) {
-    if (parts == 1) return work(0);
-    std::thread other(work, 1);
-    work(0);
-    other.join();
-  };
-  auto range = [&](int k) { return std::pair<std::size_t, std::size_t>{k * nt / parts, (k + 1) * nt / parts}; };
-  run([&](int k) {
-    const auto [lo, hi] = range(k);
-    for (std::size_t t = lo; t < hi; ++t) {
-      const Triangle& tri = tin.triangles[t];
-      normals[t] = triangle_normal(tin, tri[0], tri[1], tri[2]);
-    }
-  });
-  run([&](int k) {
-    const auto [lo, hi] = range(k);
+  in_halves(split, [&](int k) {
     EnergyTable& e = partial[k];
-    for (std::size_t t = lo; t < hi; ++t)
-      for (Index i = 0; i < 3; ++i) {
-        const Index n = tin.neighbours[t][i];
-        if (n == kNone || n < static_cast<Index>(t)) continue;
-        const double l = edge_length(tin, tin.triangles[t][next3(i)], tin.triangles[t][prev3(i)]);
-        const Vec3 &a = normals[t], &b = normals[n];
-        const double c1 = edge_energy(EnergyKind::Cosine, 1.0, l, a, b), a1 = edge_energy(EnergyKind::Angle, 1.0, l, a, b);
-        e.Fc_g1 += c1;
-        e.Fa_g1 += a1;
-        e.Fc += bias(c1, gamma);  // [l x]^(1/gamma) = bias of the gamma = 1 energy
-        e.Fa += bias(a1, gamma);
-      }
+    for_each_interior_edge(
+        tin,
+        [&](Index t, Index i, Index n) {
+          const double l = edge_length(tin, tin.triangles[t][next3(i)], tin.triangles[t][prev3(i)]);
+          const Vec3 &a = normals[t], &b = normals[n];
+          const double c1 = edge_energy(EnergyKind::Cosine, 1.0, l, a, b);
+          const double a1 = edge_energy(EnergyKind::Angle, 1.0, l, a, b);
+          e.Fc_g1 += c1;
+          e.Fa_g1 += a1;
+          e.Fc += bias(c1, gamma);  // [l x]^(1/gamma) = bias of the gamma = 1 energy
+          e.Fa += bias(a1, gamma);
+        },
+        split ? k * nt / 2 : 0, split ? (k + 1) * nt / 2 : nt);
   });
-  if (parts == 1) return partial[0];
+  if (!split) return partial[0];
   return {partial[0].Fc_g1 + partial[1].Fc_g1, partial[0].Fc + partial[1].Fc, partial[0].Fa_g1 + partial[1].Fa_g1,
           partial[0].Fa + partial[1].Fa};
 }

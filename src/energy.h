@@ -6,6 +6,7 @@
 // a_e is the angle between the unit normals of the two triangles at e.
 #pragma once
 #include <cmath>
+#include <vector>
 
 #include "tin.h"
 
@@ -58,6 +59,10 @@ inline double edge_energy(EnergyKind kind, double gamma, double length, const Ve
 // first) so that the same triangle always gets the same bits however it is stored. Zero when degenerate
 // (see kSliver).
 Vec3 triangle_normal(const Tin& tin, Index a, Index b, Index c);
+
+// triangle_normal of every triangle. Large TINs are done in two halves on two threads (each normal
+// depends only on its triangle, so the result is the same either way).
+std::vector<Vec3> triangle_normals(const Tin& tin);
 
 // 3D length of edge (a, b), computed in a canonical order so (a, b) and (b, a) agree to the bit.
 inline double edge_length(const Tin& tin, Index a, Index b) {

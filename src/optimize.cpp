@@ -1,8 +1,8 @@
 #include "optimize.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <algorithm>
 #include <numbers>
 
 #include "anneal.h"

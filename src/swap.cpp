@@ -43,11 +43,7 @@ OptMesh make_opt_mesh(Tin& tin, const EnergyParams& energy, const SwapRules& rul
   m.energy = energy;
   m.rules = rules;
   const std::size_t nt = tin.triangles.size();
-  m.normals.resize(nt);
-  for (std::size_t t = 0; t < nt; ++t) {
-    const Triangle& tri = tin.triangles[t];
-    m.normals[t] = triangle_normal(tin, tri[0], tri[1], tri[2]);
-  }
+  m.normals = triangle_normals(tin);
   m.edge_of.assign(3 * nt, kNone);
   m.valence.assign(tin.vertices.size(), 0);
   for (std::size_t t = 0; t < nt; ++t)

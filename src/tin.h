@@ -5,6 +5,7 @@
 //   edge i of triangle t joins triangles[t][(i+1)%3] and triangles[t][(i+2)%3] (it is opposite vertex i);
 //   neighbours[t][i] is the triangle across edge i, or kNone on the boundary.
 #pragma once
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <string>
@@ -37,6 +38,18 @@ inline Index vertex_slot(const Triangle& t, Index v) {
 // Index (0..2) of the edge of triangle t whose neighbour is n, or kNone.
 inline Index neighbour_slot(const Triangle& nb, Index n) {
   return nb[0] == n ? 0 : nb[1] == n ? 1 : nb[2] == n ? 2 : kNone;
+}
+
+// Calls f(t, i, n) once for every interior edge whose lower-numbered triangle t lies in [lo, hi):
+// slot i of triangle t, neighbour n > t.
+template <class F>
+void for_each_interior_edge(const Tin& tin, F&& f, std::size_t lo = 0, std::size_t hi = static_cast<std::size_t>(-1)) {
+  hi = std::min(hi, tin.triangles.size());
+  for (std::size_t t = lo; t < hi; ++t)
+    for (Index i = 0; i < 3; ++i) {
+      const Index n = tin.neighbours[t][i];
+      if (n != kNone && n > static_cast<Index>(t)) f(static_cast<Index>(t), i, n);
+    }
 }
 
 // Fills tin.neighbours from tin.triangles by matching opposite half-edges.

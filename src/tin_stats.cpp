@@ -45,19 +45,15 @@ DihedralHistogram dihedral_histogram(const Tin& tin) {
   // Terrain angles are mostly small: fine bins near 0, coarse ones beyond.
   h.edges_deg = {0, 0.5, 1, 2, 5, 10, 20, 45, 90, 180};
   h.counts.assign(h.edges_deg.size() - 1, 0);
-  std::vector<Vec3> normals(tin.triangles.size());
-  for (std::size_t t = 0; t < tin.triangles.size(); ++t)
-    normals[t] = triangle_normal(tin, tin.triangles[t][0], tin.triangles[t][1], tin.triangles[t][2]);
-  for (std::size_t t = 0; t < tin.triangles.size(); ++t)
-    for (Index n : tin.neighbours[t]) {
-      if (n == kNone || n < static_cast<Index>(t)) continue;
-      ++h.interior_edges;
-      const double deg = angle_from_gap2(normal_gap2(normals[t], normals[n])) * 180 / std::numbers::pi;
-      h.flat += deg == 0;
-      h.max_deg = std::max(h.max_deg, deg);
-      std::size_t k = std::upper_bound(h.edges_deg.begin(), h.edges_deg.end(), deg) - h.edges_deg.begin() - 1;
-      h.counts[std::min(k, h.counts.size() - 1)]++;
-    }
+  const std::vector<Vec3> normals = triangle_normals(tin);
+  for_each_interior_edge(tin, [&](Index t, Index, Index n) {
+    ++h.interior_edges;
+    const double deg = angle_from_gap2(normal_gap2(normals[t], normals[n])) * 180 / std::numbers::pi;
+    h.flat += deg == 0;
+    h.max_deg = std::max(h.max_deg, deg);
+    std::size_t k = std::upper_bound(h.edges_deg.begin(), h.edges_deg.end(), deg) - h.edges_deg.begin() - 1;
+    h.counts[std::min(k, h.counts.size() - 1)]++;
+  });
   return h;
 }
 
