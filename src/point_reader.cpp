@@ -30,7 +30,8 @@ PointCloud read_points(const std::vector<std::string>& paths, const PointReadOpt
     if (progress)
       part = [&, k](double f) { progress((static_cast<double>(k) + f) / static_cast<double>(paths.size())); };
     PointCloud cloud;
-    InputFileReport file{path, "", 0, ""};
+    InputFileReport file;
+    file.path = path;
     if (is_text(ext)) {
       cloud = read_text_points(path, options.text, nullptr, part);
       file.format = "text";
@@ -42,6 +43,7 @@ PointCloud read_points(const std::vector<std::string>& paths, const PointReadOpt
     if (all.crs.empty()) all.crs = cloud.crs;
     all.lonlat_named = all.lonlat_named || cloud.lonlat_named;
     file.points = cloud.points.size();
+    if (file.records == 0) file.records = file.points;
     file.crs = cloud.crs;
     if (all.points.empty())
       all.points = std::move(cloud.points);

@@ -1,5 +1,6 @@
 // Reads points from any supported source, chosen by extension, and says what it found.
 #pragma once
+#include <map>
 #include <string>
 #include <vector>
 
@@ -11,12 +12,16 @@ namespace tinopt {
 
 struct PointReadOptions {
   TextReadOptions text;
+  // Readers for LAS, GDAL rasters and OGR point layers add their option structs here.
+  std::string crs;  // --crs: assigns or overrides the CRS of every input (any SetFromUserInput string)
 };
 
 struct InputFileReport {
   std::string path;
-  std::string format;  // "text", ...
-  std::size_t points = 0;
+  std::string format;  // "text", "las", "raster", "vector"
+  std::size_t records = 0;  // records / pixels / features seen
+  std::size_t points = 0;   // points kept
+  std::map<std::string, std::size_t> dropped;  // why points were not kept -> how many ("class", "nodata", ...)
   std::string crs;
 };
 
