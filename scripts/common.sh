@@ -7,7 +7,7 @@ export CCACHE_BASEDIR="$ROOT"  # cache hits across clones in different folders
 DEPS=(cmake g++ ninja-build ccache pkg-config
       libcgal-dev libgmp-dev libmpfr-dev libboost-dev
       libgdal-dev libgeographiclib-dev libcli11-dev nlohmann-json3-dev
-      libgtest-dev libgmock-dev libbenchmark-dev)
+      libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev)
 
 install_deps() {
   local missing=()
