@@ -2,6 +2,10 @@
 # GDAL/OGR only in the readers and writers at the edges.
 add_library(tinopt_lib
   atomic_file.cpp
+  base64.cpp
+  contour_interval.cpp
+  report_html.cpp
+  tin_diff.cpp
   delaunay.cpp
   anneal.cpp
   duplicates.cpp

@@ -7,6 +7,7 @@ add_executable(tinopt_tests
   test_duplicates.cpp
   test_energy.cpp
   test_optimize.cpp
+  test_report_pieces.cpp
   test_swap.cpp
   test_terrains.cpp
   test_text_reader.cpp
