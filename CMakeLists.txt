@@ -31,6 +31,8 @@ find_package(GDAL CONFIG REQUIRED)
 find_package(GeographicLib REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 add_subdirectory(src)
 add_subdirectory(tools)

@@ -1,6 +1,11 @@
 add_executable(tinopt
   main.cpp
+  cmd_contour.cpp
   cmd_optimize.cpp
+  cmd_rasterize.cpp
+  cmd_render.cpp
+  cmd_run.cpp
+  options.cpp
   cmd_stats.cpp
   cmd_triangulate.cpp
 )

@@ -5,6 +5,7 @@
 #include "commands.h"
 #include "energy.h"
 #include "error.h"
+#include "frame.h"
 #include "stats_json.h"
 #include "tin_io.h"
 
@@ -29,7 +30,7 @@ void print_energies(const EnergyTable& e, double gamma, const DihedralHistogram&
     std::printf("  %5g - %-5g deg %zu\n", h.edges_deg[k], h.edges_deg[k + 1], h.counts[k]);
 }
 
-void print_text(const std::string& path, const TinStats& s, const Validation& v) {
+void print_text(const std::string& path, const TinStats& s, const MetreAreas& m, const Validation& v) {
   std::printf("TIN              %s\n", path.c_str());
   std::printf("vertices         %zu\n", s.vertices);
   std::printf("faces            %zu\n", s.faces);
@@ -39,6 +40,10 @@ void print_text(const std::string& path, const TinStats& s, const Validation& v)
   std::printf("z                %.17g .. %.17g\n", s.min.z, s.max.z);
   std::printf("xy area          %.10g\n", s.xy_area);
   std::printf("surface area     %.10g\n", s.surface_area);
+  if (m.converted) {  // the CRS's units are degrees or not metres: the true areas as well
+    std::printf("xy area m2       %.10g (%s)\n", m.xy_area, m.method.c_str());
+    std::printf("surface area m2  %.10g\n", m.surface_area);
+  }
   std::printf("boundary loops   %zu\n", v.boundary_loops);
   std::printf("valid            %s\n", v.ok ? "yes" : ("no (" + std::to_string(v.problem_count) + " problems)").c_str());
   for (const std::string& p : v.problems) std::printf("  - %s\n", p.c_str());
@@ -47,6 +52,7 @@ void print_text(const std::string& path, const TinStats& s, const Validation& v)
 int run_stats(const StatsArgs& a) {
   const Tin tin = read_tin(a.input);
   const TinStats s = compute_stats(tin);
+  const MetreAreas m = metre_areas(tin);
   const Validation v = validate(tin, {.terrain = !a.general, .require_single_boundary = false});
   const EnergyTable e = energy_table(tin, a.gamma);
   const DihedralHistogram h = dihedral_histogram(tin);
@@ -54,13 +60,15 @@ int run_stats(const StatsArgs& a) {
     nlohmann::json j = to_json(s);
     j["file"] = a.input;
     j["crs"] = tin.crs;
+    if (m.converted)  // xy_area / surface_area are in the CRS's units; these are square metres
+      j["metres"] = {{"xy_area", m.xy_area}, {"surface_area", m.surface_area}, {"method", m.method}};
     j["validation"] = to_json(v);
     j["gamma"] = a.gamma;
     j["energies"] = to_json(e);
     j["dihedral_histogram"] = to_json(h);
     std::cout << j.dump(2) << "\n";
   } else {
-    print_text(a.input, s, v);
+    print_text(a.input, s, m, v);
     print_energies(e, a.gamma, h);
   }
   return a.check && !v.ok ? 2 : 0;
@@ -71,7 +79,7 @@ int run_stats(const StatsArgs& a) {
 void add_stats_command(CLI::App& app) {
   auto args = std::make_shared<StatsArgs>();
   CLI::App* cmd = app.add_subcommand("stats", "Sizes, extent, areas and validity of a TIN");
-  cmd->add_option("tin", args->input, "TIN file (.ply, .obj or .off)")->required();
+  cmd->add_option("tin", args->input, "TIN file (.ply, .obj, .off or .xml LandXML)")->required();
   cmd->add_flag("--json", args->json, "Print JSON instead of text");
   cmd->add_flag("--general", args->general, "A general 3D mesh: skip the terrain (upward, planar) checks");
   cmd->add_flag("--check", args->check, "Exit with status 2 when the TIN is not valid");

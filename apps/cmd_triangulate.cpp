@@ -1,10 +1,13 @@
-// tinopt triangulate INPUT... -o OUT.{ply,obj,off}
+// tinopt triangulate INPUT... -o OUT.{ply,obj,off,xml,gpkg,shp,fgb,geojson}
 #include <chrono>
 #include <cstdio>
 
 #include "atomic_file.h"
 #include "commands.h"
+#include "crs.h"
 #include "delaunay.h"
+#include "frame.h"
+#include "options.h"
 #include "point_reader.h"
 #include "tin_io.h"
 
@@ -13,9 +16,8 @@ namespace {
 
 struct TriangulateArgs {
   std::vector<std::string> inputs;
-  std::string output;
-  std::string duplicates = "mean";
-  std::string columns;
+  std::string output, t_srs;  // --t_srs: output CRS
+  PointArgs points;
   bool ascii = false;
   bool overwrite = false;
   bool quiet = false;
@@ -25,10 +27,9 @@ void run_triangulate(const TriangulateArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
   tin_format_from_path(a.output);  // fail on a bad extension before reading anything
   check_output_path(a.output, a.overwrite);
-  PointReadOptions read_options;
-  if (!a.columns.empty()) read_options.text.columns = parse_column_list(a.columns);
-  TriangulateOptions tri_options;
-  tri_options.duplicates = parse_duplicate_policy(a.duplicates);
+  const PointReadOptions read_options = to_read_options(a.points);
+  const std::string target_crs = a.t_srs.empty() ? std::string() : crs_from_user_input(a.t_srs);
+  const TriangulateOptions tri_options = to_triangulate_options(a.points);
 
   PointReadReport report;
   PointCloud cloud;
@@ -36,17 +37,38 @@ void run_triangulate(const TriangulateArgs& a) {
     TerminalProgress bar("Reading points", a.quiet);
     cloud = read_points(a.inputs, read_options, &report, bar.fn());
   }
+  for (const InputFileReport& file : report.files) {
+    for (const std::string& w : file.warnings) std::fprintf(stderr, "tinopt: warning: %s: %s\n", file.path.c_str(), w.c_str());
+    std::string drops;
+    for (const auto& [why, n] : file.dropped)
+      if (n > 0) drops += (drops.empty() ? "" : ", ") + std::to_string(n) + " " + why;
+    if (!a.quiet && !drops.empty())
+      std::fprintf(stderr, "tinopt: %s: %zu of %zu records kept; dropped: %s\n", file.path.c_str(), file.points,
+                   file.records, drops.c_str());
+  }
+  if (!a.quiet && cloud.lonlat_named && cloud.crs.empty())
+    std::fprintf(stderr, "tinopt: note: the columns are named lon/lat but no CRS is known: give --crs EPSG:4326 to "
+                         "triangulate in metres\n");
+  // Lon/lat: triangulate in a metric frame, then put the input's exact coordinates back.
+  std::vector<Vec3> lonlat;
+  if (crs_is_geographic(cloud.crs)) lonlat = cloud.points;
+  const GeometryFrame frame = prepare_for_geometry(cloud.points, cloud.crs, {.scale_z = false});
+  if (!a.quiet && !frame.note.empty()) std::fprintf(stderr, "tinopt: %s\n", frame.note.c_str());
+  if (!a.quiet && !frame.units_note.empty()) std::fprintf(stderr, "tinopt: note: %s\n", frame.units_note.c_str());
   TriangulateResult result;
   {
     TerminalProgress bar("Triangulating", a.quiet);
     result = triangulate(std::move(cloud.points), tri_options, bar.fn());
   }
-  result.tin.crs = cloud.crs;
+  if (frame.geographic)
+    restore_exact(frame, result.tin, lonlat, result.vertex_of_input, target_crs);
+  else
+    restore(frame, result.tin, target_crs);
   write_tin(result.tin, a.output, {.ascii = a.ascii, .overwrite = a.overwrite});
   if (!a.quiet) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::fprintf(stderr, "tinopt: %zu points read from %zu file(s), %zu duplicates merged (%s); ", report.points,
-                 report.files.size(), result.duplicates_merged, a.duplicates.c_str());
+                 report.files.size(), result.duplicates_merged, a.points.duplicates.c_str());
     std::fprintf(stderr, "TIN of %zu vertices, %zu triangles written to %s in %.2f s\n", result.tin.vertices.size(),
                  result.tin.triangles.size(), a.output.c_str(), s);
   }
@@ -57,12 +79,12 @@ void run_triangulate(const TriangulateArgs& a) {
 void add_triangulate_command(CLI::App& app) {
   auto args = std::make_shared<TriangulateArgs>();
   CLI::App* cmd = app.add_subcommand("triangulate", "Delaunay TIN of elevation points");
-  cmd->add_option("inputs", args->inputs, "Point files (.xyz .txt .csv .pts)")->required();
-  cmd->add_option("-o,--output", args->output, "Output TIN (.ply, .obj or .off)")->required();
-  cmd->add_option("--duplicates", args->duplicates, "Points with the same XY: first|min|max|mean|error")
-      ->check(CLI::IsMember({"first", "min", "max", "mean", "error"}))
-      ->capture_default_str();
-  cmd->add_option("--columns", args->columns, "1-based columns of x,y,z in text files, e.g. 2,3,4");
+  cmd->add_option("inputs", args->inputs,
+                  "Point files (.xyz .txt .csv .pts .las; rasters .tif .asc .img ...; point layers .shp .gpkg ...)")
+      ->required();
+  cmd->add_option("-o,--output", args->output, "Output TIN (.ply, .obj, .off, .xml LandXML; .gpkg .shp .fgb .geojson: one polygon per triangle)")->required();
+  add_point_options(cmd, args->points);
+  cmd->add_option("--t_srs", args->t_srs, "Write the TIN in this CRS (the input's by default)");
   cmd->add_flag("--ascii", args->ascii, "Write ASCII PLY instead of binary");
   cmd->add_flag("--overwrite", args->overwrite, "Replace an existing output file");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress or summary on stderr");

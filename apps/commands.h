@@ -7,5 +7,10 @@ namespace tinopt::cli {
 void add_triangulate_command(CLI::App& app);
 void add_stats_command(CLI::App& app);
 void add_optimize_command(CLI::App& app);
+void add_rasterize_command(CLI::App& app);
+void add_contour_command(CLI::App& app);
+void add_render_command(CLI::App& app);
+// run records the whole command line in its report.
+void add_run_command(CLI::App& app, int argc, char** argv);
 
 }  // namespace tinopt::cli

@@ -18,6 +18,10 @@ int main(int argc, char** argv) {
   tinopt::cli::add_triangulate_command(app);
   tinopt::cli::add_optimize_command(app);
   tinopt::cli::add_stats_command(app);
+  tinopt::cli::add_rasterize_command(app);
+  tinopt::cli::add_contour_command(app);
+  tinopt::cli::add_render_command(app);
+  tinopt::cli::add_run_command(app, argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,10 +1,16 @@
 # Benchmarks: built with the project, run by hand (scripts/bench.sh), never by ctest.
 add_executable(tinopt_bench
+  bench_contour.cpp
+  bench_las_reader.cpp
   bench_optimize.cpp
+  bench_point_inputs.cpp
+  bench_rasterize.cpp
+  bench_render.cpp
   bench_text_reader.cpp
   bench_triangulate.cpp
 )
 target_link_libraries(tinopt_bench PRIVATE tinopt_lib tinopt_terrains CGAL::CGAL benchmark::benchmark_main)
+target_link_libraries(tinopt_bench PRIVATE GDAL::GDAL)  # bench_point_inputs.cpp writes its GeoTIFF
 
 # Not a Google Benchmark: a table of vertical RMSE against analytic ground truth (docs/optimizer.md).
 add_executable(tinopt_quality quality.cpp)

@@ -4,14 +4,20 @@
 #include <string>
 #include <vector>
 
+#include "las_reader.h"
+#include "ogr_points.h"
 #include "point_cloud.h"
 #include "progress.h"
+#include "raster_points.h"
 #include "text_reader.h"
 
 namespace tinopt {
 
 struct PointReadOptions {
   TextReadOptions text;
+  LasReadOptions las;
+  RasterReadOptions raster;        // GDAL rasters (DEMs)
+  VectorPointReadOptions vector;   // OGR point layers
   // Readers for LAS, GDAL rasters and OGR point layers add their option structs here.
   std::string crs;  // --crs: assigns or overrides the CRS of every input (any SetFromUserInput string)
 };
@@ -23,6 +29,7 @@ struct InputFileReport {
   std::size_t points = 0;   // points kept
   std::map<std::string, std::size_t> dropped;  // why points were not kept -> how many ("class", "nodata", ...)
   std::string crs;
+  std::vector<std::string> warnings;  // problems that did not stop the read (e.g. an unreadable CRS record)
 };
 
 struct PointReadReport {

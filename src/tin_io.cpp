@@ -14,7 +14,9 @@
 
 #include "atomic_file.h"
 #include "error.h"
+#include "landxml.h"
 #include "tin_formats.h"
+#include "vector_writer.h"
 
 namespace tinopt {
 
@@ -50,6 +52,13 @@ void write_stream(const Tin& tin, std::ostream& out, TinFormat format, const Tin
     case TinFormat::Ply: write_ply(tin, buffer, options.ascii); break;
     case TinFormat::Obj: write_obj(tin, buffer); break;
     case TinFormat::Off: write_off(tin, buffer); break;
+    case TinFormat::LandXml: {
+      std::string surface = options.name;
+      if (surface.empty()) surface = name == "TIN output" ? "TIN" : std::filesystem::path(name).stem().string();
+      write_landxml(tin, buffer, surface);
+      break;
+    }
+    case TinFormat::OgrPolygons: throw Error(name + ": polygon layers are written to a path by GDAL, not to a stream");
   }
   buffer.flush();
   out.flush();
@@ -239,7 +248,10 @@ TinFormat tin_format_from_path(const std::string& path) {
   if (ext == ".ply") return TinFormat::Ply;
   if (ext == ".obj") return TinFormat::Obj;
   if (ext == ".off") return TinFormat::Off;
-  throw Error(path + ": unknown TIN format '" + ext + "' (use .ply, .obj or .off)");
+  if (ext == ".xml") return TinFormat::LandXml;
+  if (ext == ".gpkg" || ext == ".shp" || ext == ".fgb" || ext == ".geojson") return TinFormat::OgrPolygons;
+  throw Error(path + ": unknown TIN format '" + ext +
+              "' (use .ply, .obj, .off or .xml; .gpkg, .shp, .fgb or .geojson for polygons, output only)");
 }
 
 void write_tin(const Tin& tin, std::ostream& out, TinFormat format, const TinWriteOptions& options) {
@@ -249,6 +261,12 @@ void write_tin(const Tin& tin, std::ostream& out, TinFormat format, const TinWri
 
 void write_tin(const Tin& tin, const std::string& path, const TinWriteOptions& options) {
   const TinFormat format = tin_format_from_path(path);
+  if (format == TinFormat::OgrPolygons) {
+    validate_for_writing(tin, path);
+    // One POLYGON Z per triangle through OGR, with slope and aspect (vector_writer.cpp).
+    write_tin_polygons(tin, path, {.driver = "", .crs = tin.crs, .overwrite = options.overwrite});
+    return;
+  }
   AtomicFile file(path, options.overwrite);
   std::ofstream out(file.temp_path(), std::ios::binary | std::ios::trunc);
   if (!out) throw Error(path + ": cannot create " + file.temp_path() + ": " + std::strerror(errno));
@@ -267,6 +285,8 @@ Tin read_tin(std::istream& in, TinFormat format, const std::string& name) {
       case TinFormat::Ply: read_ply(buffer, tin); break;
       case TinFormat::Obj: read_obj(buffer, tin); break;
       case TinFormat::Off: read_off(buffer, tin); break;
+      case TinFormat::LandXml: read_landxml(buffer, tin); break;
+      case TinFormat::OgrPolygons: buffer.fail("write-only format, use .ply/.obj/.off/.xml");
     }
   } catch (const std::bad_alloc&) {
     throw Error(name + ": out of memory while reading");
@@ -279,6 +299,7 @@ Tin read_tin(std::istream& in, TinFormat format, const std::string& name) {
 
 Tin read_tin(const std::string& path) {
   const TinFormat format = tin_format_from_path(path);
+  if (format == TinFormat::OgrPolygons) throw Error(path + ": write-only format, use .ply/.obj/.off/.xml");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open: " + std::strerror(errno));
   return read_tin(in, format, path);

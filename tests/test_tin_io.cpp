@@ -557,7 +557,8 @@ TEST_F(TinIoFiles, FormatFromExtension) {
     read_tin(p);
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()), p + ": unknown TIN format '.xyz' (use .ply, .obj or .off)");
+    EXPECT_EQ(std::string(e.what()), p + ": unknown TIN format '.xyz' (use .ply, .obj, .off or .xml; "
+                                  ".gpkg, .shp, .fgb or .geojson for polygons, output only)");
   }
   EXPECT_THROW(write_tin(sample_tin(3), p), Error);
   EXPECT_THROW(write_tin(sample_tin(3), path("noext")), Error);

@@ -1,0 +1,100 @@
+// tinopt run INPUT... -o OUTDIR: points -> Delaunay and optimised TINs, their height curves, a report.
+#include <cstdio>
+#include <memory>
+
+#include "commands.h"
+#include "options.h"
+#include "run_pipeline.h"
+
+namespace tinopt::cli {
+namespace {
+
+struct RunArgs {
+  std::vector<std::string> inputs;
+  std::string outdir, t_srs, tin_format = "ply", contour_format = "shp";
+  PointArgs points;
+  OptimizeArgs optimize;
+  ContourArgs contours;
+  int image_px = 900;
+  bool no_html = false, overwrite = false, quiet = false;
+  std::string command_line;
+};
+
+void run_run(const RunArgs& a) {
+  RunOptions o;
+  o.inputs = a.inputs;
+  o.outdir = a.outdir;
+  o.overwrite = a.overwrite;
+  o.read = to_read_options(a.points);
+  o.triangulate = to_triangulate_options(a.points);
+  o.optimize = to_optimize_options(a.optimize);
+  o.t_srs = a.t_srs;
+  o.levels = to_contour_levels(a.contours, false);
+  o.simplify = a.contours.simplify;
+  o.contour_write = to_contour_write_options(a.contours);
+  o.tin_format = a.tin_format;
+  o.contour_format = a.contour_format;
+  o.html = !a.no_html;
+  o.image_px = a.image_px;
+  o.command_line = a.command_line;
+
+  RunHooks hooks;
+  std::unique_ptr<TerminalProgress> bar;
+  if (!a.quiet) {
+    hooks.message = [](const std::string& s) { std::fprintf(stderr, "tinopt: %s\n", s.c_str()); };
+    hooks.progress = [&bar](const std::string& label) {
+      bar = std::make_unique<TerminalProgress>(label);
+      return bar->fn();
+    };
+    hooks.stage_done = [&bar] { bar.reset(); };
+    hooks.on_level = level_display(a.quiet);
+  }
+  const RunResult r = run_pipeline(o, hooks);
+  if (a.quiet) return;
+  if (hooks.on_level && r.report["optimize"]["levels"].get<int>() > 0) std::fputc('\n', stderr);
+  const auto& opt = r.report["optimize"];
+  const auto& c = r.report["contours"];
+  std::fprintf(stderr, "tinopt: %zu points, %zu triangles; F^%s %.6g -> %.6g (%+.1f %%) in %.2f s\n",
+               r.report["input"]["points_read"].get<std::size_t>(), opt["faces"].get<std::size_t>(),
+               opt["energy"].get<std::string>().c_str(), opt["F_before"].get<double>(), opt["F_after"].get<double>(),
+               opt["F_before"].get<double>() != 0
+                   ? 100 * (opt["F_after"].get<double>() / opt["F_before"].get<double>() - 1)
+                   : 0.0,
+               opt["seconds"].get<double>());
+  std::fprintf(stderr, "tinopt: %zu contour levels; %zu lines (Delaunay), %zu lines (optimised)\n",
+               c["levels"].get<std::size_t>(), c["delaunay"]["features"].get<std::size_t>(),
+               c["optimized"]["features"].get<std::size_t>());
+  std::fprintf(stderr, "tinopt: %zu files written to %s in %.2f s\n", r.files.size(), a.outdir.c_str(),
+               r.report["timings"]["total"].get<double>());
+  if (!r.report_html.empty()) std::printf("%s\n", r.report_html.c_str());
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app, int argc, char** argv) {
+  auto a = std::make_shared<RunArgs>();
+  for (int i = 0; i < argc; ++i) a->command_line += (i ? " " : "") + std::string(argv[i]);
+  CLI::App* cmd = app.add_subcommand(
+      "run", "Points -> Delaunay and optimised TINs, their height curves and a report (report.json, report.html)");
+  cmd->add_option("inputs", a->inputs, "Point files (text, LAS, rasters, point layers)")->required();
+  cmd->add_option("-o,--output", a->outdir, "Output folder")->required();
+  add_point_options(cmd, a->points);
+  add_optimize_options(cmd, a->optimize, false);
+  add_contour_options(cmd, a->contours);
+  cmd->add_option("--t_srs", a->t_srs, "Write every output in this CRS (the input's by default)");
+  cmd->add_option("--tin-format", a->tin_format, "TIN files: ply | gpkg | xml | obj | off")
+      ->check(CLI::IsMember({"ply", "gpkg", "xml", "obj", "off"}))
+      ->capture_default_str();
+  cmd->add_option("--contour-format", a->contour_format, "Contour files: shp | gpkg | geojson | fgb | dxf")
+      ->check(CLI::IsMember({"shp", "gpkg", "geojson", "fgb", "dxf"}))
+      ->capture_default_str();
+  cmd->add_option("--image-size", a->image_px, "Longest side of each picture in report.html (pixels)")
+      ->check(CLI::Range(64, 8192))
+      ->capture_default_str();
+  cmd->add_flag("--no-html", a->no_html, "Skip report.html and its pictures");
+  cmd->add_flag("--overwrite", a->overwrite, "Write into an output folder that is not empty");
+  cmd->add_flag("-q,--quiet", a->quiet, "No progress or summary on stderr");
+  cmd->callback([a] { run_run(*a); });
+}
+
+}  // namespace tinopt::cli
