@@ -9,6 +9,7 @@
 #include "atomic_file.h"
 #include "commands.h"
 #include "error.h"
+#include "path_util.h"
 #include "geotiff_writer.h"
 #include "rasterize.h"
 #include "tin_formats.h"
@@ -45,8 +46,7 @@ std::array<double, 4> parse_bounds(const std::string& text) {
 
 void run_rasterize(const RasterizeArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  std::string ext = std::filesystem::path(a.output).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string ext = lower_extension(a.output);
   if (ext != ".tif" && ext != ".tiff") throw Error(a.output + ": the raster output must be a GeoTIFF (.tif or .tiff)");
   check_output_path(a.output, a.overwrite);
   if (!(a.res > 0) || !std::isfinite(a.res)) throw Error("--res must be a positive number of CRS units per pixel");

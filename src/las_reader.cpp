@@ -15,6 +15,7 @@
 #include <sys/stat.h>
 
 #include "error.h"
+#include "path_util.h"
 #include "las_crs.h"
 
 namespace tinopt {
@@ -46,12 +47,6 @@ std::string printable(const std::string& s) {
   std::string out;
   for (unsigned char c : s) out += (c >= 32 && c < 127) ? static_cast<char>(c) : '?';
   return out;
-}
-
-std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext;
 }
 
 [[noreturn]] void refuse_laz(const std::string& path) {

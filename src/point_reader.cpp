@@ -5,15 +5,10 @@
 
 #include "crs.h"
 #include "error.h"
+#include "path_util.h"
 
 namespace tinopt {
 namespace {
-
-std::string lower_extension(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  return ext;
-}
 
 bool is_text(const std::string& ext) { return ext == ".xyz" || ext == ".txt" || ext == ".csv" || ext == ".pts"; }
 bool is_las(const std::string& ext) { return ext == ".las" || ext == ".laz"; }

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "error.h"
+#include "path_util.h"
 
 namespace tinopt {
 
@@ -57,8 +58,7 @@ ImageSize image_size(const Window& window, int size_px) {
 }
 
 ImageFormat image_format_from_path(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string ext = lower_extension(path);
   if (ext == ".png") return ImageFormat::png;
   if (ext == ".svg") return ImageFormat::svg;
   if (ext == ".pdf") return ImageFormat::pdf;

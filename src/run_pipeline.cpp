@@ -254,8 +254,10 @@ RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   r["tinopt_version"] = TINOPT_VERSION;
   r["command_line"] = o.command_line;
   r["input"] = input_json(read_report, tri, o.triangulate, cloud.crs, frame);
+  stages.begin("stats", "Checking");
   r["tins"] = {{"delaunay", tin_json(del_out, del_name, o.optimize.energy.gamma)},
                {"optimized", tin_json(opt_out, opt_name, o.optimize.energy.gamma)}};
+  stages.end();
   r["optimize"] = to_json(opt_report);
   r["contours"] = {{"interval", spec.interval > 0 ? json(spec.interval) : json()},
                    {"offset", spec.offset},
@@ -283,10 +285,12 @@ RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
     r["pictures"] = pictures.info;
     stages.end();
   }
+  // The page shows the timings, so it is built with the figures up to here; report.json then adds its own cost.
   r["timings"] = stages.timings(seconds_since(t0));
   r["peak_memory_bytes"] = peak_memory_bytes();
-  write_text(out.staged("report.json"), r.dump(2) + "\n");
   if (o.html) write_text(out.staged("report.html"), report_html(r, pictures.images));
+  r["timings"] = stages.timings(seconds_since(t0));
+  write_text(out.staged("report.json"), r.dump(2) + "\n");
 
   RunResult result;
   result.files = out.commit();

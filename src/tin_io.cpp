@@ -14,6 +14,7 @@
 
 #include "atomic_file.h"
 #include "error.h"
+#include "path_util.h"
 #include "landxml.h"
 #include "tin_formats.h"
 #include "vector_writer.h"
@@ -243,8 +244,7 @@ bool parse_crs_comment(std::string_view comment, std::string& crs) {
 // ---- public interface ----
 
 TinFormat tin_format_from_path(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string ext = lower_extension(path);
   if (ext == ".ply") return TinFormat::Ply;
   if (ext == ".obj") return TinFormat::Obj;
   if (ext == ".off") return TinFormat::Off;

@@ -14,6 +14,7 @@ add_executable(tinopt_tests
   test_optimize.cpp
   test_output_dir.cpp
   test_report_pieces.cpp
+  test_run.cpp
   test_raster_points.cpp
   test_rasterize.cpp
   test_render.cpp

@@ -1,5 +1,6 @@
 // make_testdata OUTDIR: writes the analytic test terrains of testdata/ (see testdata/README.md).
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <fstream>
@@ -48,9 +49,34 @@ void write_xyz(const std::string& path, const std::string& comment, const std::v
 
 }  // namespace
 
+// make_testdata --road N FILE: the road terrain at the density of testdata/road.xyz, about N points (benchmarks).
+int write_big_road(const std::string& count, const std::string& path) {
+  const double n = std::stod(count);
+  if (!(n >= 1000)) throw std::runtime_error("--road needs a point count of at least 1000");
+  terrains::RoadParams road{};
+  terrains::SampleParams sampling = terrains::kRoadSampling;
+  const double grow = std::sqrt(n / static_cast<double>(sampling.n_random));  // same density, larger extent
+  road.size_x *= grow;
+  road.size_y *= grow;
+  sampling.n_random = static_cast<std::size_t>(n);
+  write_xyz(path, "road terrain, " + count + " random points over " + std::to_string(road.size_x) + " m square",
+            terrains::sample_road(road, sampling));
+  return 0;
+}
+
 int main(int argc, char** argv) {
+  if (argc == 4 && std::string(argv[1]) == "--road") {
+    try {
+      return write_big_road(argv[2], argv[3]);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "make_testdata: %s\n", e.what());
+      return 1;
+    }
+  }
   if (argc != 2 || std::string(argv[1]).starts_with("-")) {
-    std::fprintf(stderr, "usage: make_testdata OUTDIR\n  writes road.xyz, road_gentle.xyz and roof.xyz into OUTDIR\n");
+    std::fprintf(stderr,
+                 "usage: make_testdata OUTDIR\n  writes road.xyz, road_gentle.xyz and roof.xyz into OUTDIR\n"
+                 "       make_testdata --road N FILE\n  writes the road terrain with N random points to FILE\n");
     return 2;
   }
   const std::string dir = argv[1];
