@@ -65,7 +65,7 @@ void run_render(const RenderArgs& a) {
 void add_render_command(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand("render", "Top-view picture of a TIN: hillshade, tint, wireframe, contours");
-  cmd->add_option("tin", args->input, "TIN file (.ply, .obj or .off)")->required();
+  cmd->add_option("tin", args->input, "TIN file (.ply, .obj, .off or .xml)")->required();
   cmd->add_option("-o,--output", args->output, "Image (.png, .svg or .pdf)")->required();
   cmd->add_flag("--hillshade", args->hillshade, "Grey hillshade, light from the north-west (the default layer)");
   cmd->add_flag("--tint", args->tint, "Hypsometric colours (under the hillshade when both are given)");

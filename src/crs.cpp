@@ -66,12 +66,17 @@ double crs_linear_unit_metres(const std::string& wkt) {
   return srs.GetTargetLinearUnits("PROJCS", nullptr);
 }
 
-double crs_vertical_unit_metres(const std::string& wkt) {
-  if (wkt.empty()) return 1;
+double crs_vertical_unit_metres(const std::string& wkt, double no_vertical) {
+  if (wkt.empty()) return no_vertical;
   const OGRSpatialReference srs = parse(wkt, "the CRS ");
-  if (!has_vertical(srs)) return 1;
+  if (!has_vertical(srs)) return no_vertical;
   const double u = srs.GetTargetLinearUnits("VERT_CS", nullptr);
   return u > 0 ? u : 1;
+}
+
+double crs_z_unit_metres(const std::string& wkt) {
+  if (wkt.empty() || crs_is_geographic(wkt)) return crs_vertical_unit_metres(wkt, 1);
+  return crs_vertical_unit_metres(wkt, crs_linear_unit_metres(wkt));
 }
 
 std::string crs_name(const std::string& wkt) {

@@ -24,8 +24,13 @@ bool crs_is_geographic(const std::string& wkt);  // lon/lat degrees (also as the
 // Metres per horizontal unit of a projected CRS (0.3048006096012192 for US survey feet); 1 for a
 // geographic CRS (whose unit is the degree: test crs_is_geographic first) and for "".
 double crs_linear_unit_metres(const std::string& wkt);
-// Metres per vertical unit: the vertical CRS, or the vertical part of a compound CRS; 1 when there is none.
-double crs_vertical_unit_metres(const std::string& wkt);
+// Metres per vertical unit: the vertical CRS, or the vertical part of a compound CRS; `no_vertical` when
+// there is none.
+double crs_vertical_unit_metres(const std::string& wkt, double no_vertical = 1);
+// Metres per z unit as the data most likely means it: the vertical CRS's unit when there is one; else
+// metres for lon/lat, and the horizontal unit for a projected CRS (LAS and survey files in US feet
+// give z in feet too, and say so only through the horizontal CRS).
+double crs_z_unit_metres(const std::string& wkt);
 std::string crs_name(const std::string& wkt);  // "ETRS89 / UTM zone 32N"; "unknown CRS" for ""
 Ellipsoid crs_ellipsoid(const std::string& wkt);  // WGS 84 for ""
 

@@ -22,7 +22,7 @@ GeometryFrame prepare_for_geometry(std::vector<Vec3>& points, const std::string&
   GeometryFrame f;
   f.crs = crs;
   if (crs.empty()) return f;
-  const double v_unit = crs_vertical_unit_metres(crs);
+  const double v_unit = crs_z_unit_metres(crs);
   if (crs_is_geographic(crs)) {
     f.geographic = true;
     f.metric = metric_frame_for(points, crs_ellipsoid(crs));
@@ -89,7 +89,7 @@ void restore_exact(const GeometryFrame& frame, Tin& tin, const std::vector<Vec3>
 MetreAreas metre_areas(const Tin& tin) {
   MetreAreas m;
   if (tin.crs.empty()) return m;
-  const double v_unit = crs_vertical_unit_metres(tin.crs);
+  const double v_unit = crs_z_unit_metres(tin.crs);
   if (crs_is_geographic(tin.crs)) {
     const Ellipsoid e = crs_ellipsoid(tin.crs);
     const GeodesicTinAreas g = geodesic_tin_areas(tin, v_unit, e);

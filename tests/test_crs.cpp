@@ -68,6 +68,22 @@ TEST(Crs, UsSurveyFeet) {
   EXPECT_NEAR(tinopt::crs_linear_unit_metres(tinopt::crs_from_user_input("EPSG:2263")), kUsFoot, 1e-15);
 }
 
+// Without a vertical CRS, z is taken in the horizontal unit of a projected CRS (lidar in feet has z in
+// feet) and in metres for lon/lat; the frame then leaves z alone.
+TEST(Crs, ZUnitWithoutAVerticalCrs) {
+  const std::string feet = tinopt::crs_from_user_input("EPSG:2263");
+  EXPECT_NEAR(tinopt::crs_z_unit_metres(feet), kUsFoot, 1e-15);
+  EXPECT_EQ(tinopt::crs_vertical_unit_metres(feet), 1.0);
+  EXPECT_EQ(tinopt::crs_z_unit_metres(tinopt::crs_from_user_input("EPSG:4326")), 1.0);
+  EXPECT_NEAR(tinopt::crs_z_unit_metres(tinopt::crs_from_user_input("EPSG:26915+6360")), kUsFoot, 1e-15);
+  EXPECT_EQ(tinopt::crs_z_unit_metres(""), 1.0);
+  std::vector<tinopt::Vec3> pts{{1000, 2000, 30}};
+  const tinopt::GeometryFrame f = tinopt::prepare_for_geometry(pts, feet);
+  EXPECT_EQ(f.z_scale, 1.0);
+  EXPECT_TRUE(f.units_note.empty()) << f.units_note;
+  EXPECT_EQ(pts[0].z, 30.0);
+}
+
 TEST(Crs, BadTextNamed) {
   EXPECT_THAT(error_of([] { tinopt::crs_from_user_input("EPSG:99999999"); }), HasSubstr("'EPSG:99999999'"));
   EXPECT_THAT(error_of([] { tinopt::crs_from_user_input("no such crs"); }),
