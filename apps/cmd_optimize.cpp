@@ -5,6 +5,7 @@
 
 #include "atomic_file.h"
 #include "commands.h"
+#include "crs.h"
 #include "error.h"
 #include "frame.h"
 #include "optimize.h"
@@ -17,7 +18,7 @@ namespace tinopt::cli {
 namespace {
 
 struct OptimizeCommandArgs {
-  std::string input, output, report;
+  std::string input, output, report, t_srs;
   OptimizeArgs optimize;
   bool ascii = false, overwrite = false, quiet = false;
 };
@@ -34,11 +35,13 @@ void write_report(const OptimizeReport& r, const std::string& path, bool overwri
 
 void run_optimize(const OptimizeCommandArgs& a) {
   const OptimizeOptions options = to_optimize_options(a.optimize);
+  const std::string target = a.t_srs.empty() ? std::string() : crs_from_user_input(a.t_srs);  // fails early
   tin_format_from_path(a.output);  // a bad extension fails before the work
   check_output_path(a.output, a.overwrite);
   if (!a.report.empty()) check_output_path(a.report, a.overwrite);
 
   Tin tin = read_tin(a.input);
+  if (!target.empty() && tin.crs.empty()) throw Error(a.input + ": --t_srs needs the TIN's CRS, and it has none");
   if (!a.optimize.general) {
     if (make_counter_clockwise(tin) && !a.quiet)
       std::fprintf(stderr, "tinopt: %s is wound clockwise; reversed its triangles to face up\n", a.input.c_str());
@@ -56,6 +59,10 @@ void run_optimize(const OptimizeCommandArgs& a) {
   const OptimizeReport r = optimize(tin, options, on_level);
   if (on_level && !r.log.empty()) std::fputc('\n', stderr);
   tin.vertices = original;  // the optimiser changes only the connectivity
+  if (!target.empty()) {
+    transform_points(tin.vertices, tin.crs, target);
+    tin.crs = target;
+  }
 
   write_tin(tin, a.output, {.ascii = a.ascii, .overwrite = a.overwrite});
   if (!a.report.empty()) write_report(r, a.report, a.overwrite);
@@ -80,6 +87,7 @@ void add_optimize_command(CLI::App& app) {
       ->required();
   add_optimize_options(cmd, a->optimize);
   cmd->add_option("--report", a->report, "Write the optimiser's report (JSON)");
+  cmd->add_option("--t_srs", a->t_srs, "Write the TIN in this CRS (the input's by default)");
   cmd->add_flag("--ascii", a->ascii, "Write ASCII PLY instead of binary");
   cmd->add_flag("--overwrite", a->overwrite, "Replace existing output files");
   cmd->add_flag("-q,--quiet", a->quiet, "No progress or summary on stderr");

@@ -33,14 +33,15 @@ FrameCurves contour_in_frame(const Tin& frame_tin, const GeometryFrame& frame, c
 }
 
 std::vector<ContourLine> contour_tin(const Tin& tin, const std::vector<double>& levels, double simplify,
-                                     std::string* frame_note, const ProgressFn& progress) {
+                                     std::string* frame_note, const ProgressFn& progress,
+                                     const std::string& target_crs) {
   Tin frame_tin;
   frame_tin.triangles = tin.triangles;
   frame_tin.neighbours = tin.neighbours;
   frame_tin.vertices = tin.vertices;
   const GeometryFrame frame = prepare_for_geometry(frame_tin.vertices, tin.crs, {.verb = "contoured"});
   if (frame_note) *frame_note = frame.note;
-  return contour_in_frame(frame_tin, frame, levels, simplify, "", progress).output;
+  return contour_in_frame(frame_tin, frame, levels, simplify, target_crs, progress).output;
 }
 
 CurveStats curve_stats(const std::vector<ContourLine>& lines, const std::string& crs) {

@@ -21,8 +21,10 @@ FrameCurves contour_in_frame(const Tin& frame_tin, const GeometryFrame& frame, c
                              double simplify, const std::string& target_crs = "", const ProgressFn& progress = {});
 
 // For a TIN as read from a file: builds its frame from tin.crs and returns the output curves.
+// The curves are in target_crs when it is not empty (--t_srs), else in the TIN's CRS.
 std::vector<ContourLine> contour_tin(const Tin& tin, const std::vector<double>& levels, double simplify,
-                                     std::string* frame_note = nullptr, const ProgressFn& progress = {});
+                                     std::string* frame_note = nullptr, const ProgressFn& progress = {},
+                                     const std::string& target_crs = "");
 
 // Lines, closed rings, vertices and total length in metres (geodesic for lon/lat, units converted otherwise).
 struct CurveStats {

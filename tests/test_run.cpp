@@ -283,5 +283,40 @@ TEST(LonLatRoundTrip, CurvesLandWhereTheUtmCurvesDo) {
   EXPECT_LT(worst, 1e-3) << "metres";
 }
 
+// --t_srs on optimize and contour: the outputs land in the target CRS (here UTM -> lon/lat).
+TEST(LonLatRoundTrip, OptimizeAndContourTransformToTSrs) {
+  test::TempDir tmp;
+  test::RunResult r = test::run_tinopt("triangulate '" + kRoad + "' --crs EPSG:32632 -o '" + (tmp / "utm.ply") + "'", tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = test::run_tinopt("optimize '" + (tmp / "utm.ply") + "' --strategy greedy --t_srs EPSG:4326 -o '" +
+                           (tmp / "ll.ply") + "'",
+                       tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Tin utm = read_tin(tmp / "utm.ply"), ll = read_tin(tmp / "ll.ply");
+  ASSERT_EQ(ll.vertices.size(), utm.vertices.size());
+  for (std::size_t i = 0; i < ll.vertices.size(); i += 97) {
+    double lat = 0, lon = 0;
+    GeographicLib::UTMUPS::Reverse(32, true, utm.vertices[i].x, utm.vertices[i].y, lat, lon);
+    EXPECT_NEAR(ll.vertices[i].x, lon, 1e-9);
+    EXPECT_NEAR(ll.vertices[i].y, lat, 1e-9);
+    EXPECT_EQ(ll.vertices[i].z, utm.vertices[i].z);
+  }
+  r = test::run_tinopt("contour '" + (tmp / "utm.ply") + "' -i 2 --t_srs EPSG:4326 -o '" + (tmp / "c.gpkg") + "'", tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Layer c = read_layer(tmp / "c.gpkg");
+  ASSERT_GT(c.features, 0u);
+  for (const auto& line : c.lines)
+    for (const auto& p : line) {
+      EXPECT_NEAR(p[0], 9.0, 0.1);   // zone 32's central meridian
+      EXPECT_NEAR(p[1], 48.75, 0.1);
+    }
+  r = test::run_tinopt("triangulate '" + kRoad + "' -o '" + (tmp / "nocrs.ply") + "'", tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = test::run_tinopt("contour '" + (tmp / "nocrs.ply") + "' -i 2 --t_srs EPSG:4326 -o '" + (tmp / "x.gpkg") + "'", tmp);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--t_srs needs the TIN's CRS"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "x.gpkg"));
+}
+
 }  // namespace
 }  // namespace tinopt
