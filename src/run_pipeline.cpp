@@ -35,7 +35,7 @@ class Stages {
   ProgressFn begin(const std::string& name, const std::string& label) {
     name_ = name;
     start_ = Clock::now();
-    return hooks_.progress ? hooks_.progress(label) : ProgressFn{};
+    return hooks_.progress && !label.empty() ? hooks_.progress(label) : ProgressFn{};
   }
   void end() {
     timings_[name_] = timings_.value(name_, 0.0) + seconds_since(start_);
@@ -192,7 +192,7 @@ RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   Tin opt = tri.tin;
   OptimizeReport opt_report;
   {
-    stages.begin("optimize", "Optimising");
+    stages.begin("optimize", "");  // the optimiser shows its temperature levels instead of a bar
     opt_report = optimize(opt, o.optimize, hooks.on_level);
     stages.end();
   }
