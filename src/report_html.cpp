@@ -57,6 +57,12 @@ std::string percent_change(const json& before, const json& after) {
   return buf;
 }
 
+std::string strategy_words(const json& s) {
+  if (s == "anneal") return "simulated annealing";
+  if (s == "greedy") return "greedy descent";
+  return num(s);
+}
+
 std::string image(const std::string& png, const std::string& alt) {
   if (png.empty()) return "";
   return "<img alt=\"" + escape(alt) + "\" src=\"data:image/png;base64," + base64_encode(png) + "\">";
@@ -155,7 +161,7 @@ std::string report_html(const json& r, const ReportImages& im) {
   h += "<h1>tinopt: Delaunay and optimised TIN</h1>\n";
   h += "<p class=\"note\">The optimised TIN has the same points and boundary as the Delaunay TIN; only the edges "
        "differ. Edges were swapped to minimise F<sup>" + num(at(r, "/optimize/energy")) +
-       "</sup> with &gamma; = " + num(at(r, "/optimize/gamma"), "%g") + " by " + num(at(r, "/optimize/strategy")) +
+       "</sup> with &gamma; = " + num(at(r, "/optimize/gamma"), "%g") + " by " + strategy_words(at(r, "/optimize/strategy")) +
        ", so that they follow creases (road edges, embankments, ridges) instead of cutting across them.</p>\n";
   h += "<h2>Input</h2>\n" + input_summary(r);
   h += "<h2>TINs over a hillshade (Figure 7)</h2>\n";

@@ -83,6 +83,7 @@ TEST(ReportHtml, TablesFromTheJsonAndImagesEmbedded) {
   ReportImages im;
   im.difference = "\x89PNG";
   const std::string html = report_html(r, im);
+  EXPECT_NE(html.find("by simulated annealing"), std::string::npos);
   EXPECT_NE(html.find("-50.0 %"), std::string::npos);  // F^c at gamma 1 halved
   EXPECT_NE(html.find("-25.0 %"), std::string::npos);
   EXPECT_NE(html.find("4&#8201;567"), std::string::npos);
