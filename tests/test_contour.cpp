@@ -417,8 +417,8 @@ std::pair<std::size_t, std::size_t> degenerate_triangles(const Tin& tin) {
   return {flat, edge};
 }
 
-TEST(Contour, RoundedRandomTerrainIsValid) {
-  const Tin tin = random_tin(1500, 21, [](double x, double y) { return std::round(hills(x, y)); });
+// Rounded heights: many flat triangles and edges at a level, which is where contouring goes wrong.
+void expect_valid_at_every_unit(const Tin& tin) {
   const auto [flat, edge] = degenerate_triangles(tin);
   EXPECT_GT(flat, 100u);
   EXPECT_GT(edge, 500u);
@@ -429,17 +429,14 @@ TEST(Contour, RoundedRandomTerrainIsValid) {
   check_valid(tin, levels, lines);
 }
 
+TEST(Contour, RoundedRandomTerrainIsValid) {
+  expect_valid_at_every_unit(random_tin(1500, 21, [](double x, double y) { return std::round(hills(x, y)); }));
+}
+
 TEST(Contour, RoundedGridTerrainWithFlatsIsValid) {
   // Heights rounded to 2 on a grid, contoured at 1: flats, edges and vertices on every other level.
-  const Tin tin = grid_tin(40, 40, 0, 0, [](double x, double y) { return 2 * std::round(hills(x * 2, y * 2) / 2); });
-  const auto [flat, edge] = degenerate_triangles(tin);
-  EXPECT_GT(flat, 100u);
-  EXPECT_GT(edge, 500u);
-  const auto [zmin, zmax] = z_range(tin);
-  const std::vector<double> levels = contour_levels(zmin, zmax, every(1));
-  const std::vector<ContourLine> lines = contour(tin, levels);
-  ASSERT_GT(lines.size(), 5u);
-  check_valid(tin, levels, lines);
+  expect_valid_at_every_unit(
+      grid_tin(40, 40, 0, 0, [](double x, double y) { return 2 * std::round(hills(x * 2, y * 2) / 2); }));
 }
 
 TEST(Contour, IsolatedPeakAndRidgeAtTheLevelGiveNoCurve) {
