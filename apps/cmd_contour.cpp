@@ -36,11 +36,7 @@ void run_contour(const ContourCommandArgs& a) {
   const Tin tin = read_tin(a.input);
   if (!target.empty() && tin.crs.empty()) throw Error(a.input + ": --t_srs needs the TIN's CRS, and it has none");
   if (wo.vector.crs.empty()) wo.vector.crs = tin.crs;
-  double zmin = INFINITY, zmax = -INFINITY;
-  for (const Vec3& v : tin.vertices) {
-    zmin = std::min(zmin, v.z);
-    zmax = std::max(zmax, v.z);
-  }
+  const auto [zmin, zmax] = height_range(tin);
   const std::vector<double> levels = contour_levels(zmin, zmax, spec);
   std::vector<ContourLine> lines;
   {

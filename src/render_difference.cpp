@@ -11,10 +11,10 @@ namespace {
 
 using namespace render_detail;
 
-double height_range(const Tin& tin) {
+// Height span of a TIN (0 without vertices): the scale of rounding noise between two TINs.
+double height_span(const Tin& tin) {
   if (tin.vertices.empty()) return 0;
-  double lo = tin.vertices[0].z, hi = lo;
-  for (const Vec3& v : tin.vertices) lo = std::min(lo, v.z), hi = std::max(hi, v.z);
+  const auto [lo, hi] = height_range(tin);
   return hi - lo;
 }
 
@@ -82,7 +82,7 @@ Frame difference_frame(const Tin& a, const DifferenceOptions& o) {
 
 void draw_difference(cairo_t* cr, const Frame& f, const Tin& a, const Tin& b, const DifferenceOptions& o,
                      RenderInfo& info) {
-  const double noise = 1e-9 * std::max(height_range(a), height_range(b));
+  const double noise = 1e-9 * std::max(height_span(a), height_span(b));
   const std::vector<double> d = difference_pixels(a, b, f, noise);
   double dmax = 0;
   for (double v : d)
@@ -136,7 +136,7 @@ Window most_changed_window(const Tin& a, const Tin& b, double fraction, std::siz
   g.x0 = box.xmin;
   g.y0 = box.ymin;
   const std::vector<double> za = sample_grid(a, g), zb = sample_grid(b, g);
-  const double noise = 1e-9 * std::max(height_range(a), height_range(b));
+  const double noise = 1e-9 * std::max(height_span(a), height_span(b));
   // Summed-area table of |z_b - z_a| (0 outside), so every window's sum costs four look-ups.
   const std::size_t nx = g.nx, ny = g.ny;
   std::vector<double> sat((nx + 1) * (ny + 1), 0.0);

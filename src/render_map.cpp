@@ -119,8 +119,7 @@ void draw_surface(cairo_t* cr, const Frame& f, const Tin& tin, const MapOptions&
   const Vec3 light{std::cos(o.altitude_deg * kDeg) * std::sin(o.azimuth_deg * kDeg),
                    std::cos(o.altitude_deg * kDeg) * std::cos(o.azimuth_deg * kDeg), std::sin(o.altitude_deg * kDeg)};
   const PixelSurface ps = dense(tin, f) ? grid_shaded(tin, f, o, light) : flat_shaded(tin, f, o, light);
-  double zmin = tin.vertices[0].z, zmax = zmin;
-  for (const Vec3& v : tin.vertices) zmin = std::min(zmin, v.z), zmax = std::max(zmax, v.z);
+  const auto [zmin, zmax] = height_range(tin);
   const double zrange = zmax > zmin ? zmax - zmin : 1;
   const double flat = light.z;  // shade of level ground
 

@@ -217,8 +217,7 @@ RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   stages.end();
 
   // Height curves of both TINs at the same levels.
-  double zmin = INFINITY, zmax = -INFINITY;
-  for (const Vec3& v : del_out.vertices) zmin = std::min(zmin, v.z), zmax = std::max(zmax, v.z);
+  const auto [zmin, zmax] = height_range(del_out);
   ContourLevels spec = o.levels;
   if (spec.fixed.empty() && spec.interval == 0) spec.interval = auto_contour_interval(zmin, zmax);
   const std::vector<double> levels = contour_levels(zmin, zmax, spec);

@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vec3.h"
@@ -50,6 +52,13 @@ void for_each_interior_edge(const Tin& tin, F&& f, std::size_t lo = 0, std::size
       const Index n = tin.neighbours[t][i];
       if (n != kNone && n > static_cast<Index>(t)) f(static_cast<Index>(t), i, n);
     }
+}
+
+// Lowest and highest vertex z; {inf, -inf} for a TIN without vertices.
+inline std::pair<double, double> height_range(const Tin& tin) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (const Vec3& v : tin.vertices) lo = std::min(lo, v.z), hi = std::max(hi, v.z);
+  return {lo, hi};
 }
 
 // Fills tin.neighbours from tin.triangles by matching opposite half-edges.

@@ -31,8 +31,7 @@ TinDifference tin_difference(const Tin& a, const Tin& b, const Grid& grid, bool 
   TinDifference d;
   d.grid = grid;
   const std::vector<double> za = sample_grid(a, grid), zb = sample_grid(b, grid);
-  double zmin = INFINITY, zmax = -INFINITY;
-  for (const Vec3& v : a.vertices) zmin = std::min(zmin, v.z), zmax = std::max(zmax, v.z);
+  const auto [zmin, zmax] = height_range(a);
   const double changed_tol = 1e-9 * std::max(zmax - zmin, 1e-300);
   if (keep_diff) d.diff.assign(za.size(), std::numeric_limits<float>::quiet_NaN());
   double sum2 = 0, sum_abs = 0;

@@ -59,12 +59,6 @@ Tin random_tin(std::size_t n, std::uint64_t seed, const HeightFn& f) {
   return triangulate(p).tin;
 }
 
-std::pair<double, double> z_range(const Tin& tin) {
-  double lo = INFINITY, hi = -INFINITY;
-  for (const Vec3& v : tin.vertices) lo = std::min(lo, v.z), hi = std::max(hi, v.z);
-  return {lo, hi};
-}
-
 double seg_length(Vec3 a, Vec3 b) { return std::hypot(b.x - a.x, b.y - a.y); }
 
 double line_length(const ContourLine& l) {
@@ -184,6 +178,18 @@ bool properly_cross(Vec3 a, Vec3 b, Vec3 c, Vec3 d) {
   return o1 * o2 < 0 && o3 * o4 < 0;
 }
 
+// Proper crossings between any two segments of the lines: of one line, one level or different levels.
+std::size_t proper_crossings(const std::vector<ContourLine>& lines) {
+  std::vector<std::pair<Vec3, Vec3>> segs;
+  for (const ContourLine& l : lines)
+    for (std::size_t i = 1; i < l.points.size(); ++i) segs.push_back({l.points[i - 1], l.points[i]});
+  std::size_t crossings = 0;
+  for (std::size_t i = 0; i < segs.size(); ++i)
+    for (std::size_t j = i + 1; j < segs.size(); ++j)
+      if (properly_cross(segs[i].first, segs[i].second, segs[j].first, segs[j].second)) ++crossings;
+  return crossings;
+}
+
 bool is_vertex_at(const Tin& tin, Vec3 p, double level) {
   return std::any_of(tin.vertices.begin(), tin.vertices.end(),
                      [&](const Vec3& v) { return v.x == p.x && v.y == p.y && v.z == level; });
@@ -242,14 +248,7 @@ void check_valid(const Tin& tin, const std::vector<double>& levels, const std::v
     EXPECT_NEAR(length, ref.length, 1e-9 * std::max(1.0, ref.length)) << "level " << levels[k];
   }
   // No proper crossing between any two segments, of the same line, the same level or different levels.
-  std::vector<std::pair<Vec3, Vec3>> segs;
-  for (const ContourLine& l : lines)
-    for (std::size_t i = 1; i < l.points.size(); ++i) segs.push_back({l.points[i - 1], l.points[i]});
-  std::size_t crossings = 0;
-  for (std::size_t i = 0; i < segs.size(); ++i)
-    for (std::size_t j = i + 1; j < segs.size(); ++j)
-      if (properly_cross(segs[i].first, segs[i].second, segs[j].first, segs[j].second)) ++crossings;
-  EXPECT_EQ(crossings, 0u);
+  EXPECT_EQ(proper_crossings(lines), 0u);
 }
 
 double hills(double x, double y) { return 4 * std::sin(x / 13) + 3 * std::cos(y / 9) + x / 30 + 0.5 * std::sin((x + y) / 5); }
@@ -288,7 +287,7 @@ TEST(Contour, PlaneGivesStraightOpenLinesAtTheAnalyticPositionHighOnTheRight) {
   const double a = 0.31, b = -0.17, c = 5;
   auto plane = [&](double x, double y) { return a * x + b * y + c; };
   const Tin tin = random_tin(3000, 7, plane);
-  const auto [zmin, zmax] = z_range(tin);
+  const auto [zmin, zmax] = height_range(tin);
   const std::vector<double> levels = contour_levels(zmin, zmax, every(1.7, 0.3));
   ASSERT_GE(levels.size(), 10u);
   const std::vector<ContourLine> lines = contour(tin, levels);
@@ -359,7 +358,7 @@ TEST(Contour, GridPyramidThroughVerticesGivesExactRings) {
 
 TEST(Contour, LengthsMatchAnIndependentPerTriangleSum) {
   const Tin tin = random_tin(4000, 11, hills);
-  const auto [zmin, zmax] = z_range(tin);
+  const auto [zmin, zmax] = height_range(tin);
   const std::vector<double> levels = contour_levels(zmin, zmax, every(0.5));
   const std::vector<ContourLine> lines = contour(tin, levels);
   for (std::size_t k = 0; k < levels.size(); ++k) {
@@ -373,7 +372,7 @@ TEST(Contour, LengthsMatchAnIndependentPerTriangleSum) {
 
 TEST(Contour, RandomTerrainHighSideOnTheRight) {
   const Tin tin = random_tin(2000, 3, hills);
-  const auto [zmin, zmax] = z_range(tin);
+  const auto [zmin, zmax] = height_range(tin);
   const std::vector<double> levels = contour_levels(zmin, zmax, every(1));
   const std::vector<ContourLine> lines = contour(tin, levels);
   // The segment's direction must agree with the independently oriented segment on the same crossings.
@@ -391,7 +390,7 @@ TEST(Contour, RandomTerrainHighSideOnTheRight) {
 
 TEST(Contour, DeterministicAndThreadIndependent) {
   const Tin tin = random_tin(3000, 5, hills);
-  const auto [zmin, zmax] = z_range(tin);
+  const auto [zmin, zmax] = height_range(tin);
   const std::vector<double> levels = contour_levels(zmin, zmax, every(0.25));
   const std::vector<ContourLine> a = contour(tin, levels, {}, 1), b = contour(tin, levels, {}, 2);
   ASSERT_EQ(a.size(), b.size());
@@ -422,7 +421,7 @@ void expect_valid_at_every_unit(const Tin& tin) {
   const auto [flat, edge] = degenerate_triangles(tin);
   EXPECT_GT(flat, 100u);
   EXPECT_GT(edge, 500u);
-  const auto [zmin, zmax] = z_range(tin);
+  const auto [zmin, zmax] = height_range(tin);
   const std::vector<double> levels = contour_levels(zmin, zmax, every(1));
   const std::vector<ContourLine> lines = contour(tin, levels);
   ASSERT_GT(lines.size(), 5u);
@@ -450,7 +449,7 @@ TEST(Contour, IsolatedPeakAndRidgeAtTheLevelGiveNoCurve) {
 
 TEST(Contour, ClockwiseTinGivesTheSameCurves) {
   Tin tin = random_tin(800, 9, hills);
-  const auto [zmin, zmax] = z_range(tin);
+  const auto [zmin, zmax] = height_range(tin);
   const std::vector<double> levels = contour_levels(zmin, zmax, every(1));
   const std::vector<ContourLine> ccw = contour(tin, levels);
   for (std::size_t t = 0; t < tin.triangles.size(); ++t) {
@@ -470,7 +469,7 @@ TEST(Contour, ClockwiseTinGivesTheSameCurves) {
 
 TEST(ContourSimplify, KeepsTopologyEndsAndRings) {
   const Tin tin = random_tin(3000, 13, hills);
-  const auto [zmin, zmax] = z_range(tin);
+  const auto [zmin, zmax] = height_range(tin);
   const std::vector<double> levels = contour_levels(zmin, zmax, every(0.5));
   const std::vector<ContourLine> lines = contour(tin, levels);
   const std::vector<ContourLine> simple = simplify_contours(lines, 1.0);
@@ -493,14 +492,7 @@ TEST(ContourSimplify, KeepsTopologyEndsAndRings) {
     }
   }
   EXPECT_LT(after, before / 2);
-  std::vector<std::pair<Vec3, Vec3>> segs;
-  for (const ContourLine& l : simple)
-    for (std::size_t i = 1; i < l.points.size(); ++i) segs.push_back({l.points[i - 1], l.points[i]});
-  std::size_t crossings = 0;
-  for (std::size_t i = 0; i < segs.size(); ++i)
-    for (std::size_t j = i + 1; j < segs.size(); ++j)
-      if (properly_cross(segs[i].first, segs[i].second, segs[j].first, segs[j].second)) ++crossings;
-  EXPECT_EQ(crossings, 0u);
+  EXPECT_EQ(proper_crossings(simple), 0u);
   EXPECT_EQ(simplify_contours(lines, 0).size(), lines.size());
 }
 
@@ -517,7 +509,7 @@ TEST(ContourCli, WritesGeoPackageAndSummarises) {
   EXPECT_TRUE(std::filesystem::exists(tmp / "road.gpkg"));
   // The same count as the library gives.
   const Tin tin = read_tin(tmp / "road.ply");
-  const auto [zmin, zmax] = z_range(tin);
+  const auto [zmin, zmax] = height_range(tin);
   const std::size_t n = contour(tin, contour_levels(zmin, zmax, every(1))).size();
   EXPECT_NE(r.err.find(" " + std::to_string(n) + " lines"), std::string::npos) << r.err;
   // Quiet: nothing on stderr; existing output refused before any work; --overwrite replaces it.
