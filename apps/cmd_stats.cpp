@@ -61,7 +61,7 @@ int run_stats(const StatsArgs& a) {
     j["file"] = a.input;
     j["crs"] = tin.crs;
     if (m.converted)  // xy_area / surface_area are in the CRS's units; these are square metres
-      j["metres"] = {{"xy_area", m.xy_area}, {"surface_area", m.surface_area}, {"method", m.method}};
+      j["metres"] = to_json(m);
     j["validation"] = to_json(v);
     j["gamma"] = a.gamma;
     j["energies"] = to_json(e);

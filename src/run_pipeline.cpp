@@ -76,7 +76,7 @@ json tin_json(const Tin& tin, const std::string& file, double gamma) {
   j["validation"] = to_json(validate(tin, {.terrain = true, .require_single_boundary = false}));
   j["energies"] = to_json(energy_table(tin, gamma));
   const MetreAreas m = metre_areas(tin);
-  if (m.converted) j["metres"] = {{"xy_area", m.xy_area}, {"surface_area", m.surface_area}, {"method", m.method}};
+  if (m.converted) j["metres"] = to_json(m);
   return j;
 }
 

@@ -28,6 +28,10 @@ nlohmann::json to_json(const Validation& v) {
   };
 }
 
+nlohmann::json to_json(const MetreAreas& m) {
+  return {{"xy_area", m.xy_area}, {"surface_area", m.surface_area}, {"method", m.method}};
+}
+
 nlohmann::json to_json(const EnergyTable& e) {
   return {{"Fc_g1", e.Fc_g1}, {"Fc", e.Fc}, {"Fa_g1", e.Fa_g1}, {"Fa", e.Fa}};
 }

@@ -2,6 +2,7 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
+#include "frame.h"
 #include "optimize.h"
 #include "tin_stats.h"
 #include "validate.h"
@@ -10,6 +11,8 @@ namespace tinopt {
 
 nlohmann::json to_json(const TinStats& stats);
 nlohmann::json to_json(const Validation& validation);
+// Areas in square metres (when the TIN's CRS is not in metres): {xy_area, surface_area, method}.
+nlohmann::json to_json(const MetreAreas& areas);
 nlohmann::json to_json(const EnergyTable& energies);
 nlohmann::json to_json(const DihedralHistogram& histogram);
 // The optimiser's report: the paper's Table 1 (energies before/after) and Table 2 (levels, swaps, time).
