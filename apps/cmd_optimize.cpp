@@ -71,6 +71,7 @@ void run_optimize(const OptimizeCommandArgs& a) {
     std::fprintf(stderr, "tinopt: %s, F^%s (gamma %g) %.6g -> %.6g (%+.1f %%), %d levels, %zu swaps in %.2f s",
                  r.strategy.c_str(), r.energy.c_str(), r.gamma, r.energy_before, r.energy_after, change, r.levels,
                  r.swaps, r.seconds);
+    if (r.chains > 1) std::fprintf(stderr, " (best of %d chains: #%d)", r.chains, r.chain + 1);
     if (r.max_levels_hit) std::fprintf(stderr, " (stopped at --max-levels)");
     std::fprintf(stderr, "; wrote %s\n", a.output.c_str());
   }

@@ -61,6 +61,10 @@ void add_optimize_options(CLI::App* cmd, OptimizeArgs& a, bool allow_general) {
   cmd->add_option("--gamma", a.gamma, "Bias exponent gamma >= 1")->capture_default_str();
   cmd->add_option("--max-dihedral", a.max_dihedral_deg, "No swap may create a dihedral angle above this (degrees)")
       ->capture_default_str();
+  cmd->add_option("--min-thickness", a.min_thickness,
+                  "No swap may create a triangle whose height is below this fraction of its longest edge "
+                  "(0: the paper's rules only)")
+      ->capture_default_str();
   if (allow_general) cmd->add_flag("--general", a.general, "A general 3D mesh: no upward-facing rule");
   cmd->add_option("--seed", a.seed, "Random seed (same seed, same output bytes)")->capture_default_str();
   cmd->add_option("--schedule", a.schedule, "Annealing schedule: adaptive | paper")
@@ -78,6 +82,10 @@ void add_optimize_options(CLI::App* cmd, OptimizeArgs& a, bool allow_general) {
                   "(the output depends on it, not on the machine)")
       ->check(CLI::Range(1, 2))
       ->capture_default_str();
+  cmd->add_option("--chains", a.chains,
+                  "Independent annealing runs; the lowest F is kept (default: 4 up to 100 k triangles, fewer "
+                  "above, 1 from 400 k)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--swaps", a.swaps, "randomize: number of random allowed swaps")->capture_default_str();
 }
 
@@ -91,6 +99,7 @@ OptimizeOptions to_optimize_options(const OptimizeArgs& a) {
   o.energy.gamma = a.gamma;
   o.rules.max_dihedral = a.max_dihedral_deg * std::numbers::pi / 180;
   o.rules.terrain = !a.general;
+  o.rules.min_thickness = a.min_thickness;
   o.seed = a.seed;
   o.schedule = a.schedule == "paper" ? Schedule::Paper : Schedule::Adaptive;
   o.t0_factor = a.t0_factor;
@@ -99,6 +108,7 @@ OptimizeOptions to_optimize_options(const OptimizeArgs& a) {
   o.max_levels = a.max_levels;
   o.random_swaps = a.swaps;
   o.threads = a.threads;
+  o.chains = a.chains;
   return o;
 }
 

@@ -26,8 +26,8 @@ TriangulateOptions to_triangulate_options(const PointArgs& a);
 // The optimiser.
 struct OptimizeArgs {
   std::string strategy = "anneal", energy = "c", schedule = "adaptive";
-  double gamma = 4, max_dihedral_deg = 120, t0_factor = 0, cooling = 0.9;
-  int sweeps_per_level = 0, max_levels = 1000, threads = 2;
+  double gamma = 4, max_dihedral_deg = 120, min_thickness = SwapRules{}.min_thickness, t0_factor = 0, cooling = 0.9;
+  int sweeps_per_level = 0, max_levels = 1000, threads = 2, chains = 0;
   std::size_t swaps = 1000;
   std::uint64_t seed = 1;
   bool general = false;

@@ -15,3 +15,8 @@ target_link_libraries(tinopt_bench PRIVATE GDAL::GDAL)  # bench_point_inputs.cpp
 # Not a Google Benchmark: a table of vertical RMSE against analytic ground truth (docs/optimizer.md).
 add_executable(tinopt_quality quality.cpp)
 target_link_libraries(tinopt_quality PRIVATE tinopt_lib tinopt_terrains)
+
+# Hold-out cross-validation on real lidar: RMSE at withheld ground points, Delaunay vs optimised TINs.
+add_executable(tinopt_holdout holdout.cpp)
+target_link_libraries(tinopt_holdout PRIVATE tinopt_lib tinopt_terrains)
+target_compile_definitions(tinopt_holdout PRIVATE TINOPT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

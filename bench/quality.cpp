@@ -1,10 +1,13 @@
 // Quality benchmark: vertical RMSE of optimised TINs against the analytic ground truth of several
 // terrains, for several strategies and schedules. Prints a Markdown table (docs/optimizer.md quotes it).
 // Annealing is a random search: its rows give the run with the median near-crease RMSE of seeds 1-3.
-//   build/bench/tinopt_quality [filter]      filter: substring of the configuration names to run
+//   build/bench/tinopt_quality [CONFIG [TERRAIN [DIR]]]   substrings of the configuration and terrain names
+//   to run; with DIR, the TIN of each run is also written there as PLY (to look at with `tinopt render`)
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <string>
@@ -13,6 +16,7 @@
 #include "delaunay.h"
 #include "optimize.h"
 #include "terrains.h"
+#include "tin_io.h"
 #include "tin_sample.h"
 #include "validate.h"
 
@@ -31,6 +35,13 @@ struct Case {
 struct Errors {
   double all = 0, near = 0, far = 0;  // mm: everywhere, within 2 m of a crease, farther
 };
+
+// "road sparse anneal paper c g4 1" -> "road-sparse-anneal-paper-c-g4-1"
+std::string file_stem(std::string s) {
+  for (char& ch : s)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '-';
+  return s;
+}
 
 Errors rmse(const Tin& tin, const Case& c) {
   const double step = 0.25;
@@ -100,12 +111,18 @@ struct Config {
   Schedule schedule = Schedule::Adaptive;
   double t0_factor = 0;  // 0: the schedule's default
   int sweeps = 0;
+  int chains = 0;                                   // 0: automatic (4 on these small TINs)
+  double min_thickness = SwapRules{}.min_thickness;  // 0: the paper's rules only
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
   const char* filter = argc > 1 ? argv[1] : "";
+  const char* terrain_filter = argc > 2 ? argv[2] : "";
+  const std::string dump_dir = argc > 3 ? argv[3] : "";
+  const char* seeds_env = std::getenv("TINOPT_QUALITY_SEEDS");  // annealing seeds per row (default 3)
+  const std::uint64_t anneal_seeds = seeds_env ? std::max(1, std::atoi(seeds_env)) : 3;
   std::vector<Case> cases = {
       road_case("road (testdata)", 1.0, 4500),   road_case("road dense", 1.0, 15000),
       road_case("road sparse", 1.0, 1500),       road_case("gentle road dense", 0.1, 15000),
@@ -122,10 +139,14 @@ int main(int argc, char** argv) {
       {"anneal adaptive c g1", Strategy::Anneal, c1},
       {"anneal adaptive c g4 (default)", Strategy::Anneal, c4},
       {"anneal adaptive c g4 t0x2 sw5", Strategy::Anneal, c4, Schedule::Adaptive, 2, 5},
+      {"anneal adaptive c g4, 1 chain", Strategy::Anneal, c4, Schedule::Adaptive, 0, 0, 1},
+      {"anneal adaptive c g4, 1 chain, thin allowed", Strategy::Anneal, c4, Schedule::Adaptive, 0, 0, 1, 0},
+      {"greedy c g4, thin allowed", Strategy::Greedy, c4, Schedule::Adaptive, 0, 0, 0, 0},
   };
-  std::printf("| terrain | configuration | RMSE all (mm) | near creases | elsewhere | F after / before | levels | seconds | valid |\n");
-  std::printf("|---|---|---:|---:|---:|---:|---:|---:|---|\n");
+  std::printf("| terrain | configuration | RMSE all (mm) | near creases | elsewhere | near, best-worst seed | F after / before | levels | seconds | valid |\n");
+  std::printf("|---|---|---:|---:|---:|---|---:|---:|---:|---|\n");
   for (const Case& c : cases) {
+    if (!std::strstr(c.name.c_str(), terrain_filter)) continue;
     const Tin delaunay = triangulate(c.points).tin;
     for (const Config& k : configs) {
       if (k.name != "delaunay" && !std::strstr(k.name.c_str(), filter)) continue;
@@ -135,7 +156,7 @@ int main(int argc, char** argv) {
         bool valid;
       };
       std::vector<Run> runs;
-      for (std::uint64_t seed = 1; seed <= (k.strategy == Strategy::Anneal ? 3u : 1u); ++seed) {
+      for (std::uint64_t seed = 1; seed <= (k.strategy == Strategy::Anneal ? anneal_seeds : 1u); ++seed) {
         Tin tin = delaunay;
         OptimizeOptions o;
         o.strategy = k.strategy;
@@ -143,17 +164,24 @@ int main(int argc, char** argv) {
         o.schedule = k.schedule;
         o.t0_factor = k.t0_factor;
         o.sweeps_per_level = k.sweeps;
+        o.chains = k.chains;
+        o.rules.min_thickness = k.min_thickness;
         o.seed = seed;
         OptimizeReport r = optimize(tin, o);
         runs.push_back({rmse(tin, c), r, validate(tin).ok});
+        if (!dump_dir.empty())
+          write_tin(tin, dump_dir + "/" + file_stem(c.name + " " + k.name + " " + std::to_string(seed)) + ".ply");
       }
       std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.e.near < b.e.near; });
       const Errors& e = runs[runs.size() / 2].e;
       const OptimizeReport& r = runs[runs.size() / 2].r;
       const bool valid = std::all_of(runs.begin(), runs.end(), [](const Run& x) { return x.valid; });
-      std::printf("| %s | %s | %.2f | %s | %s | %.3f | %d | %.2f | %s |\n", c.name.c_str(), k.name.c_str(), e.all,
+      char spread[64] = "-";
+      if (c.crease_distance && runs.size() > 1)
+        std::snprintf(spread, sizeof spread, "%.3g-%.3g", runs.front().e.near, runs.back().e.near);
+      std::printf("| %s | %s | %.2f | %s | %s | %s | %.3f | %d | %.2f | %s |\n", c.name.c_str(), k.name.c_str(), e.all,
                   c.crease_distance ? std::to_string(e.near).substr(0, 5).c_str() : "-",
-                  c.crease_distance ? std::to_string(e.far).substr(0, 5).c_str() : "-",
+                  c.crease_distance ? std::to_string(e.far).substr(0, 5).c_str() : "-", spread,
                   r.energy_before > 0 ? r.energy_after / r.energy_before : 1.0, r.levels, r.seconds,
                   valid ? "yes" : "NO");
       std::fflush(stdout);

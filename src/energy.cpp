@@ -7,6 +7,11 @@
 namespace tinopt {
 
 Vec3 triangle_normal(const Tin& tin, Index a, Index b, Index c) {
+  double thickness;
+  return triangle_normal(tin, a, b, c, thickness);
+}
+
+Vec3 triangle_normal(const Tin& tin, Index a, Index b, Index c, double& thickness) {
   // Rotate (keeping orientation) so the smallest index leads: one bit pattern per oriented triangle.
   if (b < a && b < c) {
     const Index t = a;
@@ -21,6 +26,7 @@ Vec3 triangle_normal(const Tin& tin, Index a, Index b, Index c) {
   const double len = norm(n);
   // |n| = 2 * area. Below kSliver * (longest edge)^2 the direction is rounding noise, not geometry.
   const double longest2 = std::max({dot(u, u), dot(w, w), dot(u - w, u - w)});
+  thickness = longest2 > 0 ? len / longest2 : 0;
   if (!(len > kSliver * longest2) || !std::isfinite(len)) return {0, 0, 0};
   return (1.0 / len) * n;
 }

@@ -59,6 +59,8 @@ inline double edge_energy(EnergyKind kind, double gamma, double length, const Ve
 // first) so that the same triangle always gets the same bits however it is stored. Zero when degenerate
 // (see kSliver).
 Vec3 triangle_normal(const Tin& tin, Index a, Index b, Index c);
+// The same, and the triangle's thickness: 2 area / (longest edge)^2, its height over its longest edge.
+Vec3 triangle_normal(const Tin& tin, Index a, Index b, Index c, double& thickness);
 
 // triangle_normal of every triangle. Large TINs are done in two halves on two threads (each normal
 // depends only on its triangle, so the result is the same either way).

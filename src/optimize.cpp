@@ -4,9 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <thread>
 
 #include "anneal.h"
 #include "error.h"
+#include "regions.h"
 #include "reorder.h"
 #include "rng.h"
 
@@ -41,6 +43,7 @@ const char* to_string(Rejection r) {
     case Rejection::Upward: return "upward";
     case Rejection::ExistingEdge: return "existing_edge";
     case Rejection::Degenerate: return "degenerate";
+    case Rejection::Thin: return "thin";
     case Rejection::Dihedral: return "dihedral";
   }
   return "?";
@@ -92,8 +95,82 @@ double effective_t0_factor(const OptimizeOptions& o) {
 int effective_sweeps_per_level(const OptimizeOptions& o) {
   return o.sweeps_per_level > 0 ? o.sweeps_per_level : o.schedule == Schedule::Paper ? 5 : 2;
 }
+int effective_chains(const OptimizeOptions& o, std::size_t triangles) {
+  if (o.chains > 0) return o.chains;
+  // About four 100 k-triangle runs of work at most: cheap insurance against an unlucky local minimum.
+  return static_cast<int>(std::clamp<std::size_t>(400'000 / std::max<std::size_t>(triangles, 1), 1, 4));
+}
 
 namespace {
+
+// What one annealing chain did.
+struct ChainResult {
+  SwapCounters counters;
+  std::vector<LevelLog> log;
+  AnnealResult anneal;
+  double energy = 0;
+};
+
+// Anneals and then settles (greedy) one chain; chain 0 uses the seed itself, so one chain is the plain run.
+ChainResult run_chain(OptMesh& m, const OptimizeOptions& o, int k, double floor, const LevelFn& on_level) {
+  OptimizeOptions ok = o;
+  if (k > 0) {
+    std::uint64_t x = o.seed + static_cast<std::uint64_t>(k);
+    ok.seed = Rng::splitmix64(x);
+  }
+  ChainResult c;
+  c.anneal = anneal(m, ok, floor, c.counters, c.log, on_level);
+  greedy(m, floor, c.counters, o.threads);  // settle into the local minimum the cooling left us near
+  c.energy = cached_energy(m);
+  return c;
+}
+
+// Runs the chains (two at a time on two threads when each is small enough to run on one) and leaves the
+// one with the lowest F (the first of equals) in `m` and its TIN. Returns the index kept.
+int anneal_chains(OptMesh& m, const OptimizeOptions& o, int chains, double floor, OptimizeReport& rep,
+                  SwapCounters& counters, const LevelFn& on_level) {
+  // Chain 0 works in place; the others on copies made before it starts.
+  std::vector<Tin> tins(static_cast<std::size_t>(chains - 1), *m.tin);
+  std::vector<OptMesh> meshes(tins.size(), m);
+  for (std::size_t k = 0; k < tins.size(); ++k) meshes[k].tin = &tins[k];
+  auto mesh = [&](int k) -> OptMesh& { return k == 0 ? m : meshes[k - 1]; };
+  std::vector<ChainResult> runs(static_cast<std::size_t>(chains));
+  const bool parallel = o.threads >= 2 && chains > 1 && m.edges() < kParallelEdges;
+  std::exception_ptr failure;
+  std::thread other;
+  if (parallel)
+    other = std::thread([&] {
+      try {
+        for (int k = 1; k < chains; k += 2) runs[k] = run_chain(mesh(k), o, k, floor, {});
+      } catch (...) {
+        failure = std::current_exception();
+      }
+    });
+  for (int k = 0; k < chains; k += parallel ? 2 : 1)
+    runs[k] = run_chain(mesh(k), o, k, floor, k == 0 ? on_level : LevelFn{});
+  if (other.joinable()) other.join();
+  if (failure) std::rethrow_exception(failure);
+  int best = 0;
+  for (int k = 0; k < chains; ++k) {
+    counters.add(runs[k].counters);
+    rep.chain_energy.push_back(runs[k].energy);
+    if (runs[k].energy < runs[best].energy) best = k;
+  }
+  if (best > 0) {
+    Tin* tin = m.tin;
+    tin->triangles = std::move(tins[best - 1].triangles);
+    tin->neighbours = std::move(tins[best - 1].neighbours);
+    m = std::move(meshes[best - 1]);
+    m.tin = tin;
+  }
+  const ChainResult& b = runs[best];
+  rep.levels = b.anneal.levels;
+  rep.regions = b.anneal.regions;
+  rep.max_levels_hit = b.anneal.max_levels_hit;
+  rep.t0 = b.anneal.t0;
+  rep.log = b.log;
+  return best;
+}
 
 // The optimised functional, taken from the table when it is one of its four columns.
 double functional(const EnergyTable& e, const Tin& tin, const EnergyParams& p) {
@@ -107,11 +184,14 @@ void check_options(const OptimizeOptions& o) {
     throw Error("gamma must be at least 1, got " + std::to_string(o.energy.gamma));
   if (!(o.rules.max_dihedral > 0) || o.rules.max_dihedral > std::numbers::pi)
     throw Error("the dihedral ceiling must lie in (0, 180] degrees");
+  if (!(o.rules.min_thickness >= 0 && o.rules.min_thickness < 0.5))
+    throw Error("min-thickness must lie in [0, 0.5), got " + std::to_string(o.rules.min_thickness));
   if (!(o.cooling > 0 && o.cooling < 1)) throw Error("cooling must lie strictly between 0 and 1");
   if (o.t0_factor < 0 || !std::isfinite(o.t0_factor)) throw Error("t0-factor must be positive");
   if (o.sweeps_per_level < 0) throw Error("sweeps-per-level must be at least 1");
   if (o.max_levels < 1) throw Error("max-levels must be at least 1");
   if (o.threads < 1) throw Error("threads must be at least 1");
+  if (o.chains < 0) throw Error("chains must be at least 1 (0: automatic)");
 }
 
 }  // namespace
@@ -126,6 +206,7 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
   rep.schedule = o.strategy == Strategy::Anneal ? to_string(o.schedule) : "";
   rep.gamma = o.energy.gamma;
   rep.max_dihedral_deg = o.rules.max_dihedral * 180 / std::numbers::pi;
+  rep.min_thickness = o.rules.min_thickness;
   rep.seed = o.seed;
   rep.before = energy_table(tin, o.energy.gamma);
 
@@ -154,18 +235,13 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
     case Strategy::Randomize:
       randomize(m, o.random_swaps, o.seed, counters);
       break;
-    case Strategy::Anneal: {
-      const AnnealResult a = anneal(m, o, floor, counters, rep.log, on_level);
-      rep.levels = a.levels;
-      rep.regions = a.regions;
-      rep.max_levels_hit = a.max_levels_hit;
-      rep.t0 = a.t0;
+    case Strategy::Anneal:
+      rep.chains = effective_chains(o, tin.triangles.size());
+      rep.chain = anneal_chains(m, o, rep.chains, floor, rep, counters, on_level);
       rep.t0_factor = effective_t0_factor(o);
       rep.sweeps_per_level = effective_sweeps_per_level(o);
       rep.cooling = o.cooling;
-      greedy(m, floor, counters, o.threads);  // settle into the local minimum the cooling left us near
       break;
-    }
   }
   const auto t2 = std::chrono::steady_clock::now();
   restore_order(tin, order);

@@ -33,6 +33,9 @@ struct OptimizeOptions {
   // Annealing of large TINs (50 k edges and more) in two halves on two threads. The result depends on
   // this setting, never on the machine or the timing: 1 anneals the whole TIN as one region.
   int threads = 2;
+  // Annealing: independent runs ("chains") from the input with different random streams; the one with
+  // the lowest F is kept. 0 = automatic: 4 up to 100 k triangles, fewer above, 1 from 400 k.
+  int chains = 0;
   std::vector<std::array<Index, 2>> locked_edges;  // vertex pairs never swapped (breaklines)
 };
 
@@ -47,10 +50,12 @@ struct LevelLog {
 struct OptimizeReport {
   std::size_t faces = 0;
   std::string strategy, energy, schedule;
-  double gamma = 0, max_dihedral_deg = 0;
+  double gamma = 0, max_dihedral_deg = 0, min_thickness = 0;
   std::uint64_t seed = 0;
   int levels = 0;
   int regions = 1;
+  int chains = 1, chain = 0;        // annealing chains run, and the one kept (lowest F)
+  std::vector<double> chain_energy;  // F at the end of each chain
   bool max_levels_hit = false;
   bool restored_best = false;  // annealing ended above the best state seen and went back to it
   std::size_t attempts = 0, swaps = 0;
@@ -70,6 +75,7 @@ using LevelFn = std::function<void(const LevelLog&)>;
 // The schedule parameters actually used (the zero "defaults" of OptimizeOptions resolved).
 double effective_t0_factor(const OptimizeOptions& o);
 int effective_sweeps_per_level(const OptimizeOptions& o);
+int effective_chains(const OptimizeOptions& o, std::size_t triangles);
 
 // Optimises tin in place. The vertex set, the boundary and (for terrain) upward orientation are kept.
 OptimizeReport optimize(Tin& tin, const OptimizeOptions& options, const LevelFn& on_level = {});

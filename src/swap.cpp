@@ -61,9 +61,10 @@ OptMesh make_opt_mesh(Tin& tin, const EnergyParams& energy, const SwapRules& rul
   m.locked.assign(m.edges(), 0);
   m.gap2_max = 2.0 * (1.0 - std::cos(rules.max_dihedral));
   m.edge_len.resize(m.edges());
-  for (std::size_t e = 0; e < m.edges(); ++e) {
-    const Quad q = quad_of(m, static_cast<Index>(e));
-    m.edge_len[e] = edge_length(tin, q.p, q.q);
+  for (std::size_t e = 0; e < m.edges(); ++e) {  // from the half-edge directly: this runs once per edge
+    const Index h = m.edge_half[e];
+    const Triangle& a = tin.triangles[h / 3];
+    m.edge_len[e] = edge_length(tin, a[next3(h % 3)], a[prev3(h % 3)]);
   }
   if (energy.kind == EnergyKind::Curvature) {
     m.vertex_h.assign(tin.vertices.size(), 0.0);
@@ -118,9 +119,11 @@ SwapEval evaluate_swap(const OptMesh& m, Index e) {
   } else if (joined(tin, q.t, q.r, q.s)) {
     return ev.rejection = Rejection::ExistingEdge, ev;
   }
-  ev.nt = triangle_normal(tin, q.r, q.p, q.s);
-  ev.nn = triangle_normal(tin, q.s, q.q, q.r);
+  double thick_t = 0, thick_n = 0;
+  ev.nt = triangle_normal(tin, q.r, q.p, q.s, thick_t);
+  ev.nn = triangle_normal(tin, q.s, q.q, q.r, thick_n);
   if (is_zero(ev.nt) || is_zero(ev.nn)) return ev.rejection = Rejection::Degenerate, ev;
+  if (std::min(thick_t, thick_n) < m.rules.min_thickness) return ev.rejection = Rejection::Thin, ev;
 
   // Outer edges in a fixed order: r-p, q-r (now on n), s-q, p-s (now on t).
   const Index outer_tri[4] = {q.t_rp, q.t_qr, q.t_sq, q.t_ps};

@@ -16,10 +16,13 @@ namespace tinopt {
 struct SwapRules {
   double max_dihedral = 2.0943951023931953;  // tau in radians (120 degrees)
   bool terrain = true;                       // new triangles must face up (strictly convex quad in XY)
+  // No new triangle thinner than this: height over its longest edge (3D), i.e. 2 area / longest^2.
+  // 0.02 is a smallest angle of 1.1-2.3 degrees; see "Thin triangles" in docs/optimizer.md.
+  double min_thickness = 0.02;
 };
 
-enum class Rejection : std::uint8_t { None, Locked, Valence, Upward, ExistingEdge, Degenerate, Dihedral };
-inline constexpr int kRejectionKinds = 7;
+enum class Rejection : std::uint8_t { None, Locked, Valence, Upward, ExistingEdge, Degenerate, Thin, Dihedral };
+inline constexpr int kRejectionKinds = 8;
 
 struct OptMesh {
   Tin* tin = nullptr;

@@ -277,6 +277,7 @@ TEST(OptimizeAnneal, TwoRegionsAreDeterministicAndKeepTheInvariants) {
   const Tin tin = test::random_terrain(30000, 83);
   OptimizeOptions o = options(Strategy::Anneal);
   o.max_levels = 4;  // a few levels exercise the split and its moving border; keep it quick
+  o.chains = 1;
   OptimizeReport r1, r2, r3;
   const Tin a = run_checked(tin, o, &r1);  // run_checked asserts validity, vertices, boundary, tau
   const Tin b = run_checked(tin, o, &r2);
@@ -288,6 +289,40 @@ TEST(OptimizeAnneal, TwoRegionsAreDeterministicAndKeepTheInvariants) {
   o.threads = 1;
   run_checked(tin, o, &r3);
   EXPECT_EQ(r3.regions, 1);
+}
+
+TEST(OptimizeAnneal, ChainsKeepTheLowestEnergyWhateverTheThreads) {
+  const Tin tin = test::random_terrain(600, 85);
+  OptimizeOptions o = options(Strategy::Anneal);
+  o.chains = 4;
+  OptimizeReport r4, r4_one_thread, r1;
+  const Tin a = run_checked(tin, o, &r4);
+  o.threads = 1;  // the chains then run one after the other instead of two at a time
+  const Tin b = run_checked(tin, o, &r4_one_thread);
+  o.threads = 2;
+  o.chains = 1;
+  const Tin c = run_checked(tin, o, &r1);
+
+  ASSERT_EQ(r4.chains, 4);
+  ASSERT_EQ(r4.chain_energy.size(), 4u);
+  const auto best = std::min_element(r4.chain_energy.begin(), r4.chain_energy.end());
+  EXPECT_EQ(r4.chain, best - r4.chain_energy.begin());
+  EXPECT_NEAR(r4.energy_after, *best, 1e-12 * *best);  // summed in another order
+  EXPECT_GT(*std::max_element(r4.chain_energy.begin(), r4.chain_energy.end()), *best);  // the chains differ
+  EXPECT_TRUE(same_connectivity(a, b));
+  EXPECT_EQ(r4.chain_energy, r4_one_thread.chain_energy);
+  // Chain 0 is the one-chain run, to the bit.
+  EXPECT_EQ(r1.chains, 1);
+  EXPECT_EQ(r1.chain_energy, std::vector<double>{r4.chain_energy[0]});
+  EXPECT_LE(r4.energy_after, r1.energy_after);
+  if (r4.chain == 0) {
+    EXPECT_TRUE(same_connectivity(a, c));
+  }
+  // Automatic: 4 chains for small TINs, one from 400 k triangles.
+  OptimizeOptions automatic;
+  EXPECT_EQ(effective_chains(automatic, 1000), 4);
+  EXPECT_EQ(effective_chains(automatic, 200'000), 2);
+  EXPECT_EQ(effective_chains(automatic, 1'000'000), 1);
 }
 
 TEST(OptimizeAnneal, NeverEndsAboveTheInput) {
@@ -426,6 +461,9 @@ TEST(OptimizeOptionsCheck, InvalidOptionsThrow) {
   throws([](OptimizeOptions& o) { o.rules.max_dihedral = 0; });
   throws([](OptimizeOptions& o) { o.rules.max_dihedral = 4.0; });  // above pi
   throws([](OptimizeOptions& o) { o.energy.gamma = std::nan(""); });
+  throws([](OptimizeOptions& o) { o.chains = -1; });
+  throws([](OptimizeOptions& o) { o.rules.min_thickness = 0.5; });
+  throws([](OptimizeOptions& o) { o.rules.min_thickness = -0.01; });
   // The edges of the valid range are accepted.
   OptimizeOptions o = options(Strategy::Greedy);
   o.energy.gamma = 1.0;

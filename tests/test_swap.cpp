@@ -365,6 +365,27 @@ TEST(SwapRule, DegenerateNewTriangleIsRejected) {
   EXPECT_EQ(rejection_of(msg, 0), Rejection::Degenerate);
 }
 
+TEST(SwapRule, ThinNewTriangleIsRejected) {
+  // New triangle (r, p, s) = (-1, 0), (0, 0), (1, h): height over its longest edge about h / 4.
+  auto thin_quad = [](double h) { return quad({-1, 0, 0}, {0, 0, 0}, {0, 1, 0}, {1, h, 0}); };
+  Tin thin = thin_quad(0.05);  // thickness 0.0125: a real triangle, but under the default 0.02
+  OptMesh m = mesh_with_valence(thin, {});
+  EXPECT_EQ(rejection_of(m, 0), Rejection::Thin);
+  OptMesh mg = mesh_with_valence(thin, general_rules());
+  EXPECT_EQ(rejection_of(mg, 0), Rejection::Thin);
+  SwapRules paper;
+  paper.min_thickness = 0;  // the paper's rules only
+  OptMesh mp = mesh_with_valence(thin, paper);
+  EXPECT_EQ(rejection_of(mp, 0), Rejection::None);
+  Tin thick = thin_quad(0.1);  // thickness 0.0249
+  OptMesh mt = mesh_with_valence(thick, {});
+  EXPECT_EQ(rejection_of(mt, 0), Rejection::None);
+  // Only creating a thin triangle is refused: the swap back, which removes it, is allowed.
+  Tin back = test::make_tin(thin.vertices, {{0, 1, 3}, {3, 2, 0}});
+  OptMesh mb = mesh_with_valence(back, {});
+  EXPECT_EQ(rejection_of(mb, 0), Rejection::None);
+}
+
 TEST(SwapRule, LockedEdgeIsRejected) {
   Tin tin = square(0, 0.5, 0.5, 0);
   OptMesh m = mesh_with_valence(tin, {});

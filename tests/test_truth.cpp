@@ -48,10 +48,12 @@ Rmse road_rmse(const Tin& tin, const terrains::RoadParams& p) {
       [&](double x, double y) { return terrains::distance_to_crease(p, x, y); });
 }
 
-Tin optimised(const Tin& delaunay, Strategy strategy, double gamma, std::uint64_t seed = 1) {
+Tin optimised(const Tin& delaunay, Strategy strategy, double gamma, std::uint64_t seed = 1,
+              double min_thickness = SwapRules{}.min_thickness) {
   Tin tin = delaunay;
   OptimizeOptions o;
   o.strategy = strategy;
+  o.rules.min_thickness = min_thickness;
   o.energy.gamma = gamma;
   o.seed = seed;
   optimize(tin, o);
@@ -89,6 +91,31 @@ TEST(TruthRoad, OnAFinerRoadAnnealingBeatsGreedy) {
   EXPECT_LT(a.all, g.all);
 }
 
+// Median near-crease result of default annealing over seeds 1-3.
+template <class Measure>
+Rmse median_of_three_seeds(const Tin& delaunay, Measure measure, double min_thickness = SwapRules{}.min_thickness) {
+  std::vector<Rmse> runs;
+  for (std::uint64_t seed : {1, 2, 3})
+    runs.push_back(measure(optimised(delaunay, Strategy::Anneal, 4, seed, min_thickness)));
+  std::sort(runs.begin(), runs.end(), [](const Rmse& x, const Rmse& y) { return x.near < y.near; });
+  return runs[1];
+}
+
+TEST(TruthRoad, OnASparseRoadThinTrianglesMustNotBeCreated) {
+  const terrains::RoadParams p;
+  terrains::SampleParams s = terrains::kRoadSampling;
+  s.n_random = 1500;  // random points 5 m apart, crease points 3 m apart
+  const Tin delaunay = triangulate(terrains::sample_road(p, s)).tin;
+  auto measure = [&](const Tin& tin) { return road_rmse(tin, p); };
+  const Rmse d = measure(delaunay);
+  const Rmse a = median_of_three_seeds(delaunay, measure);
+  const Rmse paper = median_of_three_seeds(delaunay, measure, 0);  // thin triangles allowed
+  // Measured (bench/quality.cpp): Delaunay 18.2 mm near creases, the default 4.7, and 9.6 when thin
+  // triangles may be created: long edges then skip crease points, which the 1/gamma root rewards.
+  EXPECT_LT(a.near, 0.3 * d.near);
+  EXPECT_GT(paper.near, 1.5 * a.near);
+}
+
 TEST(TruthRoad, OnTheGentleRoadGammaFourIsNeeded) {
   terrains::RoadParams p;
   p.z_scale = 0.1;  // all dihedral angles small: the case the paper's gamma exists for
@@ -117,6 +144,22 @@ TEST(TruthRoof, PiecewisePlanarRoofIsRecoveredExactly) {
   for (Strategy s : {Strategy::Anneal, Strategy::Greedy}) {
     const Rmse r = roof(optimised(delaunay, s, 4));
     EXPECT_LT(r.all, 1e-6) << to_string(s);  // every triangle inside one facet: exact to rounding
+  }
+}
+
+TEST(TruthRoof, DenseRoofIsRecoveredExactlyWhateverTheSeed) {
+  const terrains::RoofParams p;
+  terrains::SampleParams s = terrains::kRoofSampling;
+  s.n_random = 4000;
+  const Tin delaunay = triangulate(terrains::sample_roof(p, s)).tin;
+  // A single chain ends, for some seeds, one crease short of the exact roof at almost its energy (F ratio
+  // 0.351 against 0.350); keeping the best of the default four chains finds it (seeds 1-5, measured).
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const Tin tin = optimised(delaunay, Strategy::Anneal, 4, seed);
+    const Rmse r = rmse(
+        tin, terrains::extent(p), [&](double x, double y) { return terrains::roof_height(p, x, y); },
+        [&](double x, double y) { return terrains::distance_to_crease(p, x, y); });
+    EXPECT_LT(r.all, 1e-6) << "seed " << seed;
   }
 }
 
