@@ -1,8 +1,9 @@
 #include "energy.h"
 
 #include <algorithm>
-#include <thread>
 #include <vector>
+
+#include "two_threads.h"
 
 namespace tinopt {
 
@@ -40,15 +41,6 @@ double signed_dihedral(const Tin& tin, const Vec3& np, const Vec3& nq, Index p, 
 }
 
 namespace {
-
-// Runs work(0) and work(1) on two threads, or work(0) alone when `split` is false.
-template <class W>
-void in_halves(bool split, W&& work) {
-  if (!split) return work(0);
-  std::thread other(work, 1);
-  work(0);
-  other.join();
-}
 
 // Large TINs: the linear passes over all triangles are cut in two at the middle.
 bool worth_splitting(const Tin& tin) { return tin.triangles.size() >= 100'000; }

@@ -1,10 +1,12 @@
 // Section 3.1: always perform the swap with the greatest energy decrease, until none decreases F.
+#include <algorithm>
 #include <exception>
 #include <queue>
 #include <thread>
 
 #include "optimize.h"
 #include "regions.h"
+#include "two_threads.h"
 
 namespace tinopt {
 
@@ -84,29 +86,31 @@ void greedy(OptMesh& m, double floor, SwapCounters& counters, int threads) {
     best_first(m, floor, counters, nullptr, nullptr, 0, 0, books, nullptr);
     return;
   }
-  Split split;
-  split_in_two(m, 0, split);
+  // Best-first jumps all over the mesh and every jump misses the caches, so each thread descends tile
+  // by tile (16 k triangles or more, in Hilbert order; measured best of 4 k-64 k): tiles share nothing,
+  // so neither the order they are done in nor the timing changes the result.
+  Tiles tiles;
+  split_in_tiles(m, m.tin->triangles.size() / 4096, tiles);
   SwapCounters part[2];
   std::vector<Index> skipped[2];
-  std::exception_ptr failure;
-  std::thread other([&] {
-    try {
-      best_first(m, floor, part[1], &split.edges[1], split.owner.data(), 1, 1u << 31, books, &skipped[1]);
-    } catch (...) {
-      failure = std::current_exception();
-    }
+  in_halves(true, [&](int k) {
+    for (std::size_t tile = k; tile < tiles.edges.size(); tile += 2)
+      best_first(m, floor, part[k], &tiles.edges[tile], tiles.owner.data(), static_cast<std::uint8_t>(tile), 0,
+                 books, &skipped[k]);
   });
-  best_first(m, floor, part[0], &split.edges[0], split.owner.data(), 0, 0, books, &skipped[0]);
-  other.join();
-  if (failure) std::rethrow_exception(failure);
   counters.add(part[0]);
   counters.add(part[1]);
-  // What the halves could not settle: edges with an end on the border, and swaps refused because their
-  // new diagonal would have touched it. Everything else already sits at a local minimum.
+  // What the tiles could not settle: edges with an end on a border, and swaps refused because their new
+  // diagonal would have touched one. Everything else already sits at a local minimum.
   std::vector<Index> rest = std::move(skipped[0]);
   rest.insert(rest.end(), skipped[1].begin(), skipped[1].end());
-  for (Index e = 0; e < static_cast<Index>(m.edges()); ++e)
-    if (!owned_by(m, split.owner.data(), 0, e) && !owned_by(m, split.owner.data(), 1, e)) rest.push_back(e);
+  for (Index e = 0; e < static_cast<Index>(m.edges()); ++e) {
+    const Index h = m.edge_half[e];
+    const Triangle& t = m.tin->triangles[h / 3];
+    const std::uint8_t a = tiles.owner[t[next3(h % 3)]];
+    if (a == kTileBorder || a != tiles.owner[t[prev3(h % 3)]]) rest.push_back(e);
+  }
+  std::sort(rest.begin(), rest.end());
   std::fill(books.seen.begin(), books.seen.end(), 0);
   best_first(m, floor, counters, &rest, nullptr, 0, 0, books, nullptr);
 }

@@ -1,5 +1,7 @@
 #include "regions.h"
 
+#include <algorithm>
+
 namespace tinopt {
 
 void split_in_two(const OptMesh& m, std::size_t offset, Split& s) {
@@ -15,6 +17,25 @@ void split_in_two(const OptMesh& m, std::size_t offset, Split& s) {
   for (Index e = 0; e < static_cast<Index>(m.edges()); ++e)
     for (std::uint8_t half : {0, 1})
       if (owned_by(m, s.owner.data(), half, e)) s.edges[half].push_back(e);
+}
+
+void split_in_tiles(const OptMesh& m, std::size_t tiles, Tiles& out) {
+  const Tin& tin = *m.tin;
+  const std::size_t nt = tin.triangles.size();
+  tiles = std::clamp<std::size_t>(tiles, 1, kTileBorder - 1);
+  constexpr std::uint8_t unset = kTileBorder - 1;  // never a tile id: ids stay below tiles <= 253
+  out.owner.assign(tin.vertices.size(), unset);
+  for (std::size_t t = 0; t < nt; ++t) {
+    const auto tile = static_cast<std::uint8_t>(t * tiles / nt);
+    for (Index v : tin.triangles[t]) out.owner[v] = out.owner[v] == unset || out.owner[v] == tile ? tile : kTileBorder;
+  }
+  out.edges.assign(tiles, {});
+  for (Index e = 0; e < static_cast<Index>(m.edges()); ++e) {
+    const Index h = m.edge_half[e];
+    const Triangle& t = tin.triangles[h / 3];
+    const std::uint8_t a = out.owner[t[next3(h % 3)]], b = out.owner[t[prev3(h % 3)]];
+    if (a == b && a < tiles) out.edges[a].push_back(e);
+  }
 }
 
 }  // namespace tinopt

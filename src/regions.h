@@ -24,6 +24,16 @@ struct Split {
 
 void split_in_two(const OptMesh& m, std::size_t offset, Split& split);
 
+// The same idea with many parts: the Hilbert-ordered triangles cut into `tiles` (at most 254) runs of
+// equal length, each a compact area small enough for the caches. A vertex belongs to a tile when all
+// its triangles do, else to the border (kTileBorder); edges as above.
+inline constexpr std::uint8_t kTileBorder = 255;
+struct Tiles {
+  std::vector<std::uint8_t> owner;       // per vertex: tile id or kTileBorder
+  std::vector<std::vector<Index>> edges;  // the interior edges of each tile, ascending
+};
+void split_in_tiles(const OptMesh& m, std::size_t tiles, Tiles& out);
+
 // Whether both current ends of edge e belong to `half` (reads only rows that the other half never writes).
 inline bool owned_by(const OptMesh& m, const std::uint8_t* owner, std::uint8_t half, Index e) {
   const Index h = m.edge_half[e];

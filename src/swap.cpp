@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "predicates.h"
+#include "two_threads.h"
 
 namespace tinopt {
 namespace {
@@ -46,6 +47,7 @@ OptMesh make_opt_mesh(Tin& tin, const EnergyParams& energy, const SwapRules& rul
   m.normals = triangle_normals(tin);
   m.edge_of.assign(3 * nt, kNone);
   m.valence.assign(tin.vertices.size(), 0);
+  m.edge_half.reserve(3 * nt / 2 + 1);
   for (std::size_t t = 0; t < nt; ++t)
     for (Index i = 0; i < 3; ++i) {
       const Index n = tin.neighbours[t][i];
@@ -60,25 +62,28 @@ OptMesh make_opt_mesh(Tin& tin, const EnergyParams& energy, const SwapRules& rul
     }
   m.locked.assign(m.edges(), 0);
   m.gap2_max = 2.0 * (1.0 - std::cos(rules.max_dihedral));
-  m.edge_len.resize(m.edges());
-  for (std::size_t e = 0; e < m.edges(); ++e) {  // from the half-edge directly: this runs once per edge
-    const Index h = m.edge_half[e];
-    const Triangle& a = tin.triangles[h / 3];
-    m.edge_len[e] = edge_length(tin, a[next3(h % 3)], a[prev3(h % 3)]);
-  }
-  if (energy.kind == EnergyKind::Curvature) {
+  // Lengths and (c, alpha) energies: every entry on its own, so large TINs fill two halves at once.
+  const std::size_t ne = m.edges();
+  const bool curvature = energy.kind == EnergyKind::Curvature, split = ne >= 150'000;
+  m.edge_len.resize(ne);
+  if (!curvature) m.edge_energy.resize(ne);
+  in_halves(split, [&](int k) {
+    const std::size_t lo = split ? k * ne / 2 : 0, hi = split ? (k + 1) * ne / 2 : ne;
+    for (std::size_t e = lo; e < hi; ++e) {
+      const Index h = m.edge_half[e], t = h / 3, n = tin.neighbours[t][h % 3];
+      const Triangle& a = tin.triangles[t];
+      m.edge_len[e] = edge_length(tin, a[next3(h % 3)], a[prev3(h % 3)]);
+      if (!curvature)
+        m.edge_energy[e] = edge_energy(energy.kind, energy.gamma, m.edge_len[e], m.normals[t], m.normals[n]);
+    }
+  });
+  if (curvature) {
     m.vertex_h.assign(tin.vertices.size(), 0.0);
     for (std::size_t e = 0; e < m.edges(); ++e) {
       const Quad q = quad_of(m, static_cast<Index>(e));
       const double lb = quarter_lb(tin, m.edge_len[e], m.normals[q.t], m.normals[q.n], q.p, q.s);
       m.vertex_h[q.p] += lb;
       m.vertex_h[q.q] += lb;
-    }
-  } else {
-    m.edge_energy.resize(m.edges());
-    for (std::size_t e = 0; e < m.edges(); ++e) {
-      const Index h = m.edge_half[e], t = h / 3, n = tin.neighbours[t][h % 3];
-      m.edge_energy[e] = edge_energy(energy.kind, energy.gamma, m.edge_len[e], m.normals[t], m.normals[n]);
     }
   }
   return m;

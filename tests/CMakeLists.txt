@@ -18,6 +18,7 @@ add_executable(tinopt_tests
   test_raster_points.cpp
   test_rasterize.cpp
   test_render.cpp
+  test_reorder.cpp
   test_swap.cpp
   test_terrains.cpp
   test_text_reader.cpp

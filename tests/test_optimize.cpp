@@ -10,6 +10,7 @@
 #include "mesh_fixtures.h"
 #include "optimize.h"
 #include "predicates.h"
+#include "regions.h"
 #include "validate.h"
 
 namespace tinopt {
@@ -218,8 +219,47 @@ TEST(OptimizeGreedy, TraceIsDownhillAndEndsInALocalMinimum) {
   }
 }
 
-TEST(OptimizeGreedy, TwoHalvesStillEndInALocalMinimum) {
-  // ~60 k triangles: greedy descends in two halves on two threads, then settles the border.
+TEST(Regions, TilesOwnExactlyTheVerticesWhoseTrianglesAllLieInThem) {
+  Tin tin = test::random_terrain(3000, 75);
+  const OptMesh m = make_opt_mesh(tin, {}, {});
+  const std::size_t nt = tin.triangles.size();
+  Tiles tiles;
+  split_in_tiles(m, 7, tiles);
+  ASSERT_EQ(tiles.edges.size(), 7u);
+  // The tile of triangle t is t * 7 / nt; a vertex's owner must be the tile all its triangles share.
+  std::vector<std::set<std::size_t>> tiles_of(tin.vertices.size());
+  for (std::size_t t = 0; t < nt; ++t)
+    for (Index v : tin.triangles[t]) tiles_of[v].insert(t * 7 / nt);
+  std::size_t border = 0;
+  for (std::size_t v = 0; v < tin.vertices.size(); ++v) {
+    if (tiles_of[v].size() == 1) {
+      EXPECT_EQ(tiles.owner[v], *tiles_of[v].begin());
+    } else {
+      EXPECT_EQ(tiles.owner[v], kTileBorder);
+      ++border;
+    }
+  }
+  EXPECT_GT(border, 0u);
+  std::size_t listed = 0;
+  for (std::size_t k = 0; k < 7; ++k) {
+    EXPECT_TRUE(std::is_sorted(tiles.edges[k].begin(), tiles.edges[k].end()));
+    for (Index e : tiles.edges[k]) {
+      const Quad q = quad_of(m, e);
+      EXPECT_EQ(tiles.owner[q.p], k);
+      EXPECT_EQ(tiles.owner[q.q], k);
+    }
+    listed += tiles.edges[k].size();
+  }
+  std::size_t owned = 0;  // every edge with both ends in one tile is listed
+  for (Index e = 0; e < static_cast<Index>(m.edges()); ++e) {
+    const Quad q = quad_of(m, e);
+    owned += tiles.owner[q.p] == tiles.owner[q.q] && tiles.owner[q.p] != kTileBorder;
+  }
+  EXPECT_EQ(listed, owned);
+}
+
+TEST(OptimizeGreedy, TilesOnTwoThreadsStillEndInALocalMinimum) {
+  // ~60 k triangles: greedy descends tile by tile (3 tiles) on two threads, then settles the borders.
   Tin tin = test::random_terrain(30000, 73);
   OptMesh m = make_opt_mesh(tin, {}, {});
   const double floor = tie_floor(m);
