@@ -87,8 +87,8 @@ void greedy(OptMesh& m, double floor, SwapCounters& counters, int threads) {
     return;
   }
   // Best-first jumps all over the mesh and every jump misses the caches, so each thread descends tile
-  // by tile (16 k triangles or more, in Hilbert order; measured best of 4 k-64 k): tiles share nothing,
-  // so neither the order they are done in nor the timing changes the result.
+  // by tile (about 4 k triangles, more above 1 M, in Hilbert order): tiles share nothing, so neither the
+  // order they are done in nor the timing changes the result.
   Tiles tiles;
   split_in_tiles(m, m.tin->triangles.size() / 4096, tiles);
   SwapCounters part[2];

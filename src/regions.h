@@ -24,7 +24,7 @@ struct Split {
 
 void split_in_two(const OptMesh& m, std::size_t offset, Split& split);
 
-// The same idea with many parts: the Hilbert-ordered triangles cut into `tiles` (at most 254) runs of
+// The same idea with many parts: the Hilbert-ordered triangles cut into `tiles` (at most 253) runs of
 // equal length, each a compact area small enough for the caches. A vertex belongs to a tile when all
 // its triangles do, else to the border (kTileBorder); edges as above.
 inline constexpr std::uint8_t kTileBorder = 255;
