@@ -122,26 +122,10 @@ bool las_case(const std::filesystem::path& path, Case& c) {
   return false;
 }
 
-// The smooth hillside of the quality benchmark (quality.cpp, hill_case): boundary ring + 4500 random
-// points, or a DEM-like 4 m grid.
+// The smooth hillside of the quality benchmark: boundary ring + 4500 random points, or a 4 m grid.
 Case hill_case(bool grid) {
-  terrains::RoadParams p;
-  const terrains::Extent e = terrains::extent(p);
-  Case c{grid ? "synthetic hill, 4 m grid" : "synthetic hill, 4500 random", "m", "", {}};
-  if (grid) {
-    for (double y = e.y0; y <= e.y1; y += 4)
-      for (double x = e.x0; x <= e.x1; x += 4) c.points.push_back({x, y, 0});
-  } else {
-    terrains::Rng rng(7);
-    for (double t : {0.0, 1.0})
-      for (double u = 0; u <= 1; u += 0.025) {
-        c.points.push_back({e.x0 + u * (e.x1 - e.x0), e.y0 + t * (e.y1 - e.y0), 0});
-        c.points.push_back({e.x0 + t * (e.x1 - e.x0), e.y0 + u * (e.y1 - e.y0), 0});
-      }
-    for (int k = 0; k < 4500; ++k) c.points.push_back({rng.uniform(e.x0, e.x1), rng.uniform(e.y0, e.y1), 0});
-  }
-  for (Vec3& v : c.points) v.z = terrains::hill_height(p, v.x, v.y);
-  return c;
+  return {grid ? "synthetic hill, 4 m grid" : "synthetic hill, 4500 random", "m", "",
+          terrains::sample_hill(terrains::RoadParams{}, grid)};
 }
 
 // folds = 1: hold out fold 0 only (10 %); folds = 10: full 10-fold cross-validation, errors pooled.

@@ -85,23 +85,9 @@ Case roof_case(const std::string& name, std::size_t n_random) {
 
 // The hillside without the road: a smooth surface, sampled at random or on a DEM-like grid.
 Case hill_case(const std::string& name, bool grid) {
-  terrains::RoadParams p;
-  const terrains::Extent e = terrains::extent(p);
-  std::vector<Vec3> pts;
-  if (grid) {
-    for (double y = e.y0; y <= e.y1; y += 4)
-      for (double x = e.x0; x <= e.x1; x += 4) pts.push_back({x, y, terrains::hill_height(p, x, y)});
-  } else {
-    terrains::Rng rng(7);
-    for (double t : {0.0, 1.0})
-      for (double u = 0; u <= 1; u += 0.025) {
-        pts.push_back({e.x0 + u * (e.x1 - e.x0), e.y0 + t * (e.y1 - e.y0), 0});
-        pts.push_back({e.x0 + t * (e.x1 - e.x0), e.y0 + u * (e.y1 - e.y0), 0});
-      }
-    for (int k = 0; k < 4500; ++k) pts.push_back({rng.uniform(e.x0, e.x1), rng.uniform(e.y0, e.y1), 0});
-    for (Vec3& v : pts) v.z = terrains::hill_height(p, v.x, v.y);
-  }
-  return {name, pts, [p](double x, double y) { return terrains::hill_height(p, x, y); }, {}, e};
+  const terrains::RoadParams p;
+  return {name, terrains::sample_hill(p, grid), [p](double x, double y) { return terrains::hill_height(p, x, y); },
+          {}, terrains::extent(p)};
 }
 
 struct Config {

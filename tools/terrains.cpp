@@ -447,6 +447,25 @@ double distance_to_crease(const RoofParams& p, double x, double y) {
   return best;
 }
 
+std::vector<Vec3> sample_hill(const RoadParams& p, bool grid) {
+  const Extent e = extent(p);
+  std::vector<Vec3> pts;
+  if (grid) {
+    for (double y = e.y0; y <= e.y1; y += 4)
+      for (double x = e.x0; x <= e.x1; x += 4) pts.push_back({x, y, 0});
+  } else {
+    Rng rng(7);
+    for (double t : {0.0, 1.0})
+      for (double u = 0; u <= 1; u += 0.025) {
+        pts.push_back({e.x0 + u * (e.x1 - e.x0), e.y0 + t * (e.y1 - e.y0), 0});
+        pts.push_back({e.x0 + t * (e.x1 - e.x0), e.y0 + u * (e.y1 - e.y0), 0});
+      }
+    for (int k = 0; k < 4500; ++k) pts.push_back({rng.uniform(e.x0, e.x1), rng.uniform(e.y0, e.y1), 0});
+  }
+  for (Vec3& v : pts) v.z = hill_height(p, v.x, v.y);
+  return pts;
+}
+
 std::vector<Vec3> sample_roof(const RoofParams& p, const SampleParams& s) {
   check_roof(p);
   check_sampling(s);

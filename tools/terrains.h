@@ -104,6 +104,10 @@ double distance_to_crease(const RoadParams& p, double x, double y);
 // crease; all z = road_height at the stored x, y.
 std::vector<Vec3> sample_road(const RoadParams& p, const SampleParams& s = kRoadSampling);
 
+// The hillside alone (no road: a smooth surface), as the benchmarks sample it: a ring of 41 points per
+// side on the extent boundary plus 4500 random points (fixed seed), or a DEM-like 4 m grid.
+std::vector<Vec3> sample_hill(const RoadParams& p, bool grid);
+
 // ---------------------------------------------------------------------------------------------------
 // Roof terrain.
 //
