@@ -104,12 +104,8 @@ void greedy(OptMesh& m, double floor, SwapCounters& counters, int threads) {
   // diagonal would have touched one. Everything else already sits at a local minimum.
   std::vector<Index> rest = std::move(skipped[0]);
   rest.insert(rest.end(), skipped[1].begin(), skipped[1].end());
-  for (Index e = 0; e < static_cast<Index>(m.edges()); ++e) {
-    const Index h = m.edge_half[e];
-    const Triangle& t = m.tin->triangles[h / 3];
-    const std::uint8_t a = tiles.owner[t[next3(h % 3)]];
-    if (a == kTileBorder || a != tiles.owner[t[prev3(h % 3)]]) rest.push_back(e);
-  }
+  for (Index e = 0; e < static_cast<Index>(m.edges()); ++e)
+    if (edge_tile(m, tiles.owner.data(), e) == kTileBorder) rest.push_back(e);
   std::sort(rest.begin(), rest.end());
   std::fill(books.seen.begin(), books.seen.end(), 0);
   best_first(m, floor, counters, &rest, nullptr, 0, 0, books, nullptr);

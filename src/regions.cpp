@@ -30,12 +30,8 @@ void split_in_tiles(const OptMesh& m, std::size_t tiles, Tiles& out) {
     for (Index v : tin.triangles[t]) out.owner[v] = out.owner[v] == unset || out.owner[v] == tile ? tile : kTileBorder;
   }
   out.edges.assign(tiles, {});
-  for (Index e = 0; e < static_cast<Index>(m.edges()); ++e) {
-    const Index h = m.edge_half[e];
-    const Triangle& t = tin.triangles[h / 3];
-    const std::uint8_t a = out.owner[t[next3(h % 3)]], b = out.owner[t[prev3(h % 3)]];
-    if (a == b && a < tiles) out.edges[a].push_back(e);
-  }
+  for (Index e = 0; e < static_cast<Index>(m.edges()); ++e)
+    if (const std::uint8_t a = edge_tile(m, out.owner.data(), e); a < tiles) out.edges[a].push_back(e);
 }
 
 }  // namespace tinopt

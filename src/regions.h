@@ -34,6 +34,14 @@ struct Tiles {
 };
 void split_in_tiles(const OptMesh& m, std::size_t tiles, Tiles& out);
 
+// The tile both current ends of edge e belong to, or kTileBorder.
+inline std::uint8_t edge_tile(const OptMesh& m, const std::uint8_t* owner, Index e) {
+  const Index h = m.edge_half[e];
+  const Triangle& t = m.tin->triangles[h / 3];
+  const std::uint8_t a = owner[t[next3(h % 3)]];
+  return a == owner[t[prev3(h % 3)]] ? a : kTileBorder;
+}
+
 // Whether both current ends of edge e belong to `half` (reads only rows that the other half never writes).
 inline bool owned_by(const OptMesh& m, const std::uint8_t* owner, std::uint8_t half, Index e) {
   const Index h = m.edge_half[e];
