@@ -4,13 +4,13 @@
 #include <cstdio>
 
 #include "commands.h"
-#include "contour.h"
-#include "contour_frame.h"
+#include "contour/contour.h"
+#include "pipeline/contour_frame.h"
 #include "options.h"
-#include "crs.h"
-#include "error.h"
-#include "tin_io.h"
-#include "vector_writer.h"
+#include "crs/crs.h"
+#include "core/error.h"
+#include "io/tin_io.h"
+#include "io/vector_writer.h"
 
 namespace tinopt::cli {
 namespace {

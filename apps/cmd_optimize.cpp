@@ -3,16 +3,16 @@
 #include <cstdio>
 #include <fstream>
 
-#include "atomic_file.h"
+#include "io/atomic_file.h"
 #include "commands.h"
-#include "crs.h"
-#include "error.h"
-#include "frame.h"
-#include "optimize.h"
+#include "crs/crs.h"
+#include "core/error.h"
+#include "crs/frame.h"
+#include "optimize/optimize.h"
 #include "options.h"
-#include "stats_json.h"
-#include "tin_io.h"
-#include "validate.h"
+#include "report/stats_json.h"
+#include "io/tin_io.h"
+#include "core/validate.h"
 
 namespace tinopt::cli {
 namespace {

@@ -6,14 +6,14 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "atomic_file.h"
+#include "io/atomic_file.h"
 #include "commands.h"
-#include "error.h"
-#include "path_util.h"
-#include "geotiff_writer.h"
-#include "rasterize.h"
-#include "tin_formats.h"
-#include "tin_io.h"
+#include "core/error.h"
+#include "io/path_util.h"
+#include "io/geotiff_writer.h"
+#include "core/rasterize.h"
+#include "core/number_list.h"
+#include "io/tin_io.h"
 
 namespace tinopt::cli {
 namespace {
@@ -30,18 +30,8 @@ struct RasterizeArgs {
 
 // "xmin,ymin,xmax,ymax" as four numbers.
 std::array<double, 4> parse_bounds(const std::string& text) {
-  std::array<double, 4> b{};
-  std::string_view rest = text;
-  for (std::size_t k = 0; k < 4; ++k) {
-    const std::size_t comma = rest.find(',');
-    std::string_view field = rest.substr(0, comma);
-    while (!field.empty() && std::isspace(static_cast<unsigned char>(field.front()))) field.remove_prefix(1);
-    while (!field.empty() && std::isspace(static_cast<unsigned char>(field.back()))) field.remove_suffix(1);
-    if (!parse_double(field, b[k]) || (k < 3) == (comma == std::string_view::npos))
-      throw Error("--bounds " + text + ": expected four numbers xmin,ymin,xmax,ymax");
-    rest = comma == std::string_view::npos ? std::string_view() : rest.substr(comma + 1);
-  }
-  return b;
+  const std::vector<double> v = parse_number_list(text, "--bounds", 4, "xmin,ymin,xmax,ymax");
+  return {v[0], v[1], v[2], v[3]};
 }
 
 void run_rasterize(const RasterizeArgs& a) {

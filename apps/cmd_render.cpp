@@ -1,14 +1,14 @@
 // tinopt render TIN -o IMAGE.{png,svg,pdf} [--hillshade] [--tint] [--wireframe] [--contours [-i H]] ...
 #include <cstdio>
 
-#include "atomic_file.h"
+#include "io/atomic_file.h"
 #include "commands.h"
-#include "contour.h"
-#include "contour_interval.h"
-#include "error.h"
-#include "render.h"
-#include "tin_io.h"
-#include "tin_stats.h"
+#include "contour/contour.h"
+#include "contour/contour_interval.h"
+#include "core/error.h"
+#include "render/render.h"
+#include "io/tin_io.h"
+#include "core/tin_stats.h"
 
 namespace tinopt::cli {
 namespace {

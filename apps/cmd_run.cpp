@@ -4,7 +4,7 @@
 
 #include "commands.h"
 #include "options.h"
-#include "run_pipeline.h"
+#include "pipeline/run_pipeline.h"
 
 namespace tinopt::cli {
 namespace {

@@ -3,11 +3,11 @@
 #include <iostream>
 
 #include "commands.h"
-#include "energy.h"
-#include "error.h"
-#include "frame.h"
-#include "stats_json.h"
-#include "tin_io.h"
+#include "core/energy.h"
+#include "core/error.h"
+#include "crs/frame.h"
+#include "report/stats_json.h"
+#include "io/tin_io.h"
 
 namespace tinopt::cli {
 namespace {

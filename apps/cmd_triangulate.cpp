@@ -2,14 +2,14 @@
 #include <chrono>
 #include <cstdio>
 
-#include "atomic_file.h"
+#include "io/atomic_file.h"
 #include "commands.h"
-#include "crs.h"
-#include "delaunay.h"
-#include "frame.h"
+#include "crs/crs.h"
+#include "triangulate/delaunay.h"
+#include "crs/frame.h"
 #include "options.h"
-#include "point_reader.h"
-#include "tin_io.h"
+#include "io/point_reader.h"
+#include "io/tin_io.h"
 
 namespace tinopt::cli {
 namespace {

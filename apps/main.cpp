@@ -5,7 +5,7 @@
 #include <new>
 
 #include "commands.h"
-#include "error.h"
+#include "core/error.h"
 
 int main(int argc, char** argv) {
   // Keep freed memory for reuse: the stages allocate and free arrays of hundreds of MB, and on a VM

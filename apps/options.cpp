@@ -6,9 +6,10 @@
 #include <numbers>
 #include <sstream>
 
-#include "crs.h"
-#include "error.h"
-#include "las_reader.h"
+#include "crs/crs.h"
+#include "core/error.h"
+#include "core/number_list.h"
+#include "io/las_reader.h"
 
 namespace tinopt::cli {
 
@@ -123,24 +124,7 @@ LevelFn level_display(bool quiet) {
 namespace {
 
 std::vector<double> parse_levels(const std::string& text) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    std::size_t used = 0;
-    double z = 0;
-    try {
-      z = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    while (used < item.size() && std::isspace(static_cast<unsigned char>(item[used]))) ++used;
-    if (used == 0 || used != item.size() || !std::isfinite(z))
-      throw Error("--levels: '" + item + "' is not a number");
-    out.push_back(z);
-  }
-  if (out.empty()) throw Error("--levels: no levels given");
-  return out;
+  return parse_number_list(text, "--levels", 0, "z1,z2,...");
 }
 
 }  // namespace

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <string>
 
-#include "contour.h"
-#include "delaunay.h"
-#include "optimize.h"
-#include "point_reader.h"
-#include "vector_writer.h"
+#include "contour/contour.h"
+#include "triangulate/delaunay.h"
+#include "optimize/optimize.h"
+#include "io/point_reader.h"
+#include "io/vector_writer.h"
 
 namespace tinopt::cli {
 

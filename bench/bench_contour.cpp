@@ -7,11 +7,11 @@
 #include <filesystem>
 #include <string>
 
-#include "contour.h"
-#include "contour_simplify.h"
-#include "delaunay.h"
-#include "rng.h"
-#include "vector_writer.h"
+#include "contour/contour.h"
+#include "contour/contour_simplify.h"
+#include "triangulate/delaunay.h"
+#include "core/rng.h"
+#include "io/vector_writer.h"
 
 namespace {
 

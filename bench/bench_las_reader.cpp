@@ -12,7 +12,7 @@
 
 #include <unistd.h>
 
-#include "las_reader.h"
+#include "io/las_reader.h"
 
 namespace {
 

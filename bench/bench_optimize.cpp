@@ -8,8 +8,8 @@
 #include <fstream>
 #include <string>
 
-#include "delaunay.h"
-#include "optimize.h"
+#include "triangulate/delaunay.h"
+#include "optimize/optimize.h"
 #include "terrains.h"
 
 namespace {

@@ -10,8 +10,8 @@
 #include <ogr_spatialref.h>
 #include <unistd.h>
 
-#include "metric_frame.h"
-#include "raster_points.h"
+#include "crs/metric_frame.h"
+#include "io/raster_reader.h"
 
 namespace {
 

@@ -12,12 +12,12 @@
 #include <string>
 #include <vector>
 
-#include "delaunay.h"
-#include "geotiff_writer.h"
-#include "rasterize.h"
-#include "rng.h"
-#include "tin_io.h"
-#include "tin_sample.h"
+#include "triangulate/delaunay.h"
+#include "io/geotiff_writer.h"
+#include "core/rasterize.h"
+#include "core/rng.h"
+#include "io/tin_io.h"
+#include "core/tin_sample.h"
 
 namespace {
 

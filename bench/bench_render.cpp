@@ -7,11 +7,11 @@
 #include <cstdint>
 #include <vector>
 
-#include "contour.h"
-#include "contour_interval.h"
-#include "delaunay.h"
-#include "render.h"
-#include "tin_stats.h"
+#include "contour/contour.h"
+#include "contour/contour_interval.h"
+#include "triangulate/delaunay.h"
+#include "render/render.h"
+#include "core/tin_stats.h"
 
 namespace {
 

@@ -9,7 +9,7 @@
 
 #include <unistd.h>
 
-#include "text_reader.h"
+#include "io/text_reader.h"
 
 namespace {
 

@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "delaunay.h"
+#include "triangulate/delaunay.h"
 
 namespace {
 

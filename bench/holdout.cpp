@@ -12,13 +12,13 @@
 #include <string>
 #include <vector>
 
-#include "delaunay.h"
-#include "error.h"
-#include "las_reader.h"
-#include "optimize.h"
-#include "rng.h"
+#include "triangulate/delaunay.h"
+#include "core/error.h"
+#include "io/las_reader.h"
+#include "optimize/optimize.h"
+#include "core/rng.h"
 #include "terrains.h"
-#include "validate.h"
+#include "core/validate.h"
 
 namespace {
 

@@ -13,12 +13,12 @@
 #include <string>
 #include <vector>
 
-#include "delaunay.h"
-#include "optimize.h"
+#include "triangulate/delaunay.h"
+#include "optimize/optimize.h"
 #include "terrains.h"
-#include "tin_io.h"
-#include "tin_sample.h"
-#include "validate.h"
+#include "io/tin_io.h"
+#include "core/tin_sample.h"
+#include "core/validate.h"
 
 namespace {
 

@@ -1,63 +1,39 @@
-# The tinopt library. CGAL is confined to delaunay.cpp and predicates.cpp (its headers are slow to compile);
-# GDAL/OGR only in the readers and writers at the edges.
-add_library(tinopt_lib
-  atomic_file.cpp
-  contour.cpp
-  contour_simplify.cpp
-  base64.cpp
-  contour_frame.cpp
-  contour_interval.cpp
-  output_dir.cpp
-  report_html.cpp
-  run_pipeline.cpp
-  tin_diff.cpp
-  delaunay.cpp
-  anneal.cpp
-  crs.cpp
-  duplicates.cpp
-  energy.cpp
-  frame.cpp
-  gdal_util.cpp
-  geodesic.cpp
-  geotiff_writer.cpp
-  greedy.cpp
-  landxml.cpp
-  las_crs.cpp
-  las_reader.cpp
-  metric_frame.cpp
-  obj.cpp
-  ogr_points.cpp
-  optimize.cpp
-  off.cpp
-  ply.cpp
-  predicates.cpp
-  point_reader.cpp
-  progress.cpp
-  rasterize.cpp
-  raster_points.cpp
-  regions.cpp
-  render.cpp
-  render_cairo.cpp
-  render_chart.cpp
-  render_difference.cpp
-  render_map.cpp
-  reorder.cpp
-  text_reader.cpp
-  tin.cpp
-  tin_io.cpp
-  tin_sample.cpp
-  stats_json.cpp
-  swap.cpp
-  tin_stats.cpp
-  vector_writer.cpp
-  ogr_dataset.cpp
-  validate.cpp
-)
-set_target_properties(tinopt_lib PROPERTIES OUTPUT_NAME tinopt)
-target_include_directories(tinopt_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tinopt_lib
-  PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL GDAL::GDAL ${GeographicLib_LIBRARIES} Threads::Threads)
-target_include_directories(tinopt_lib PRIVATE ${GeographicLib_INCLUDE_DIRS})
-target_link_libraries(tinopt_lib PRIVATE PkgConfig::CAIRO)  # the renderer (render_*.cpp)
-target_compile_definitions(tinopt_lib PRIVATE TINOPT_VERSION="${PROJECT_VERSION}")
+# The tinopt library, one static library per layer (docs/architecture.md). Each links only what its layer
+# may use; tinopt_check_layers() below fails the build when a file includes a header its layer may not.
+set(TINOPT_SRC ${CMAKE_CURRENT_SOURCE_DIR})
+
+# tinopt_layer(NAME FILES... [LINKS libs...]): the library tinopt_NAME, includes relative to src/.
+function(tinopt_layer name)
+  cmake_parse_arguments(L "" "" "FILES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(tinopt_${name} STATIC ${L_FILES})
+  target_include_directories(tinopt_${name} PUBLIC ${TINOPT_SRC})
+  target_link_libraries(tinopt_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE})
+  target_compile_definitions(tinopt_${name} PRIVATE TINOPT_VERSION="${PROJECT_VERSION}")
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(optimize)
+add_subdirectory(triangulate)
+add_subdirectory(contour)
+add_subdirectory(crs)
+add_subdirectory(io)
+add_subdirectory(render)
+add_subdirectory(report)
+add_subdirectory(pipeline)
+
+# Everything, for the command, the tests and the benchmarks.
+add_library(tinopt_lib INTERFACE)
+target_link_libraries(tinopt_lib INTERFACE tinopt_pipeline)
+
+# The layer rules (cmake/layers.cmake) checked on every build: a forbidden include is a build error.
+file(GLOB_RECURSE TINOPT_LAYER_SOURCES CONFIGURE_DEPENDS ${TINOPT_SRC}/*.h ${TINOPT_SRC}/*.cpp)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/layers.stamp
+  COMMAND ${CMAKE_COMMAND} -DROOT=${TINOPT_SRC} -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake
+  COMMAND ${CMAKE_COMMAND} -E touch ${CMAKE_CURRENT_BINARY_DIR}/layers.stamp
+  DEPENDS ${TINOPT_LAYER_SOURCES} ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake
+  COMMENT "Checking the layer rules of src/")
+add_custom_target(tinopt_layers ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/layers.stamp)
+foreach(layer core optimize triangulate contour crs io render report pipeline)
+  add_dependencies(tinopt_${layer} tinopt_layers)
+endforeach()

@@ -1,36 +1,38 @@
 include(GoogleTest)
 
 # One executable for the whole suite keeps link time low; ctest still lists every test case.
+# Its folders mirror src/ (and apps/, tools/).
 add_executable(tinopt_tests
-  test_cli.cpp
-  test_contour.cpp
-  test_crs.cpp
-  test_delaunay.cpp
-  test_duplicates.cpp
-  test_energy.cpp
-  test_landxml.cpp
-  test_las_reader.cpp
-  test_ogr_points.cpp
-  test_optimize.cpp
-  test_output_dir.cpp
-  test_report_pieces.cpp
-  test_run.cpp
-  test_raster_points.cpp
-  test_rasterize.cpp
-  test_render.cpp
-  test_reorder.cpp
-  test_swap.cpp
-  test_terrains.cpp
-  test_text_reader.cpp
-  test_truth.cpp
-  test_tin.cpp
-  test_tin_io.cpp
-  test_validate.cpp
-  test_vector_writer.cpp
+  apps/test_cli.cpp
+  contour/test_contour.cpp
+  core/test_duplicates.cpp
+  core/test_energy.cpp
+  core/test_rasterize.cpp
+  core/test_reorder.cpp
+  core/test_tin.cpp
+  core/test_validate.cpp
+  crs/test_crs.cpp
+  io/test_landxml.cpp
+  io/test_las_reader.cpp
+  io/test_ogr_reader.cpp
+  io/test_output_dir.cpp
+  io/test_raster_reader.cpp
+  io/test_text_reader.cpp
+  io/test_tin_io.cpp
+  io/test_vector_writer.cpp
+  optimize/test_optimize.cpp
+  optimize/test_swap.cpp
+  optimize/test_truth.cpp
+  pipeline/test_run.cpp
+  render/test_render.cpp
+  report/test_report_pieces.cpp
+  tools/test_terrains.cpp
+  triangulate/test_delaunay.cpp
 )
 target_link_libraries(tinopt_tests PRIVATE tinopt_lib tinopt_terrains GTest::gtest_main)
+target_include_directories(tinopt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tinopt_tests PRIVATE PkgConfig::CAIRO)  # test_render.cpp reads PNGs back
-# test_raster_points / test_ogr_points write their inputs with GDAL; test_crs checks against GeographicLib.
+# test_raster_reader / test_ogr_reader write their inputs with GDAL; test_crs checks against GeographicLib.
 target_link_libraries(tinopt_tests PRIVATE GDAL::GDAL ${GeographicLib_LIBRARIES})
 target_include_directories(tinopt_tests PRIVATE ${GeographicLib_INCLUDE_DIRS})
 target_compile_definitions(tinopt_tests PRIVATE
@@ -39,3 +41,11 @@ target_compile_definitions(tinopt_tests PRIVATE
   TINOPT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 add_dependencies(tinopt_tests tinopt)
 gtest_discover_tests(tinopt_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The layer rules: they hold for src/, and they fail, naming each file, on a tree with planted violations.
+add_test(NAME Layers.SourceTreeKeepsTheRules
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}/src -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+add_test(NAME Layers.PlantedViolationsFailTheCheck
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layers/bad -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
+set_tests_properties(Layers.PlantedViolationsFailTheCheck PROPERTIES
+  PASS_REGULAR_EXPRESSION "layer rules broken \\(7\\).*core/uses_cairo.cpp: #include <cairo.h>.*core/uses_cairo.cpp: #include \"io/tin_io.h\".*core/uses_cgal.h.*core/uses_gdal.cpp.*io/uses_srs.cpp.*optimize/unqualified.cpp: #include \"swap.h\".*optimize/unqualified.cpp: #include <ogrsf_frmts.h>")

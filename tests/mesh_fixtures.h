@@ -10,11 +10,11 @@
 #include <utility>
 #include <vector>
 
-#include "delaunay.h"
-#include "energy.h"
+#include "triangulate/delaunay.h"
+#include "core/energy.h"
 #include "test_util.h"
-#include "text_reader.h"
-#include "tin.h"
+#include "io/text_reader.h"
+#include "core/tin.h"
 
 namespace tinopt::test {
 

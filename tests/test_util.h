@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "rng.h"
-#include "vec3.h"
+#include "core/rng.h"
+#include "core/vec3.h"
 
 namespace tinopt::test {
 

@@ -14,8 +14,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "rng.h"
-#include "vec3.h"
+#include "core/rng.h"
+#include "core/vec3.h"
 
 namespace tinopt::terrains {
 

@@ -1,0 +1,563 @@
+// LandXML 1.2 TIN surfaces (.xml).
+//
+// Write: one <Surface> with <Definition surfType="TIN">: points as "northing easting elevation" (y x z, the
+// LandXML order) with ids from 1, faces as the TIN's counter-clockwise corners; the CRS as ogcWktCode (and
+// epsgCode when it has one); Metric or Imperial units from the CRS's linear unit.
+// Read: a streaming scanner, not a validating XML parser. It takes the first <Surface> whose <Definition>
+// holds <Pnts>, ignores namespace prefixes, skips comments, processing instructions and DOCTYPE, and drops
+// faces marked invisible (i="1") and the points no visible face uses.
+
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <unordered_map>
+
+#include "crs/crs.h"
+#include "core/error.h"
+#include "crs/gdal_util.h"
+#include "io/landxml.h"
+#include "io/tin_formats.h"
+
+#ifndef TINOPT_VERSION
+#define TINOPT_VERSION "dev"
+#endif
+
+namespace tinopt {
+
+namespace {
+
+// ---- CRS helpers ----
+
+struct CrsFacts {
+  double metres_per_unit = 1;  // of the horizontal axes
+  std::string epsg;            // empty when the CRS has no EPSG code of its own
+};
+
+// A CRS GDAL cannot parse is still written (as the WKT it is), with metric units and no code.
+CrsFacts crs_facts(const std::string& wkt) {
+  CrsFacts facts;
+  if (wkt.empty()) return facts;
+  try {
+    facts.metres_per_unit = crs_linear_unit_metres(wkt);
+  } catch (const Error&) {
+  }
+  facts.epsg = crs_epsg_code(wkt);
+  return facts;
+}
+
+std::string wkt_from_epsg(const std::string& code) {
+  if (code.empty() || code.find_first_not_of("0123456789") != std::string::npos) return "EPSG:" + code;
+  try {
+    return crs_from_user_input("EPSG:" + code);
+  } catch (const Error&) {
+    return "EPSG:" + code;  // unknown to this PROJ database: keep the code, it still says what was meant
+  }
+}
+
+// ---- writing ----
+
+void put_escaped(OutputBuffer& out, std::string_view s) {
+  for (char c : s) switch (c) {
+      case '&': out.put("&amp;"); break;
+      case '<': out.put("&lt;"); break;
+      case '>': out.put("&gt;"); break;
+      case '"': out.put("&quot;"); break;
+      case '\n': out.put("&#10;"); break;  // a parser turns raw line ends in attributes into spaces
+      case '\r': out.put("&#13;"); break;
+      case '\t': out.put("&#9;"); break;
+      default: out.put(c);
+    }
+}
+
+// LandXML's required date and time attributes; SOURCE_DATE_EPOCH makes builds of the same TIN byte-identical.
+std::string timestamp(const char* format) {
+  std::time_t now = std::time(nullptr);
+  if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH")) now = static_cast<std::time_t>(std::strtoll(epoch, nullptr, 10));
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, format, &tm);
+  return text;
+}
+
+// ---- reading ----
+
+// The input as one stream of characters, line ends read as blanks (XML treats them as white space in
+// everything this reader keeps), with the line number for messages.
+class Chars {
+ public:
+  explicit Chars(InputBuffer& in) : in_(in) {}
+
+  bool get(char& c) {
+    if (pos_ < line_.size()) {
+      c = line_[pos_++];
+      return true;
+    }
+    if (!in_.next_line(line_)) return false;
+    pos_ = 0;
+    c = ' ';
+    return true;
+  }
+
+  // Consumes the characters before the next '<' and the '<' itself, appending them to *text when given;
+  // false at the end of the input.
+  bool to_markup(std::string* text) {
+    for (;;) {
+      const char* begin = line_.data() + pos_;
+      const std::size_t n = line_.size() - pos_;
+      if (const void* lt = n ? std::memchr(begin, '<', n) : nullptr) {
+        const std::size_t k = static_cast<std::size_t>(static_cast<const char*>(lt) - begin);
+        if (text) text->append(begin, k);
+        pos_ += k + 1;
+        return true;
+      }
+      if (text) text->append(begin, n).push_back(' ');
+      if (!in_.next_line(line_)) return false;
+      pos_ = 0;
+    }
+  }
+
+  // Consumes everything up to and including `end` (which holds no line end), appending the characters
+  // before it to *text when given; false at the end of the input.
+  bool past(std::string_view end, std::string* text = nullptr) {
+    for (;;) {
+      const std::string_view rest = line_.substr(pos_);
+      if (const std::size_t at = rest.find(end); at != std::string_view::npos) {
+        if (text) text->append(rest.substr(0, at));
+        pos_ += at + end.size();
+        return true;
+      }
+      if (text) text->append(rest).push_back(' ');
+      if (!in_.next_line(line_)) return false;
+      pos_ = 0;
+    }
+  }
+
+  std::uint64_t line() const { return in_.line(); }
+
+ private:
+  InputBuffer& in_;
+  std::string_view line_;
+  std::size_t pos_ = 0;
+};
+
+enum class Markup { Start, End, Empty, Other };  // Empty: a self-closing <tag/>
+
+bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
+
+// The name without its namespace prefix.
+std::string_view local_name(std::string_view name) {
+  const std::size_t colon = name.rfind(':');
+  return colon == std::string_view::npos ? name : name.substr(colon + 1);
+}
+
+bool iequals(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(a[i])) != std::tolower(static_cast<unsigned char>(b[i]))) return false;
+  return true;
+}
+
+// XML character and entity references in an attribute value.
+std::string unescape(std::string_view s, const InputBuffer& in, std::uint64_t line) {
+  std::string out;
+  out.reserve(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] != '&') {
+      out += s[i];
+      continue;
+    }
+    const std::size_t semi = s.find(';', i);
+    if (semi == std::string_view::npos) in.fail_line(line, "bad XML entity in " + quote(s.substr(i)));
+    const std::string_view ref = s.substr(i + 1, semi - i - 1);
+    if (ref == "amp") out += '&';
+    else if (ref == "lt") out += '<';
+    else if (ref == "gt") out += '>';
+    else if (ref == "quot") out += '"';
+    else if (ref == "apos") out += '\'';
+    else if (ref.size() > 1 && ref[0] == '#') {
+      const bool hex = ref[1] == 'x' || ref[1] == 'X';
+      const std::string digits(ref.substr(hex ? 2 : 1));
+      char* end = nullptr;
+      const unsigned long code = std::strtoul(digits.c_str(), &end, hex ? 16 : 10);
+      if (digits.empty() || *end != '\0' || code == 0 || code > 0x10FFFF)
+        in.fail_line(line, "bad XML character reference " + quote(s.substr(i, semi - i + 1)));
+      if (code < 0x80) {  // UTF-8
+        out += static_cast<char>(code);
+      } else if (code < 0x800) {
+        out += static_cast<char>(0xC0 | (code >> 6));
+        out += static_cast<char>(0x80 | (code & 0x3F));
+      } else if (code < 0x10000) {
+        out += static_cast<char>(0xE0 | (code >> 12));
+        out += static_cast<char>(0x80 | ((code >> 6) & 0x3F));
+        out += static_cast<char>(0x80 | (code & 0x3F));
+      } else {
+        out += static_cast<char>(0xF0 | (code >> 18));
+        out += static_cast<char>(0x80 | ((code >> 12) & 0x3F));
+        out += static_cast<char>(0x80 | ((code >> 6) & 0x3F));
+        out += static_cast<char>(0x80 | (code & 0x3F));
+      }
+    } else {
+      in.fail_line(line, "unknown XML entity " + quote(s.substr(i, semi - i + 1)));
+    }
+    i = semi;
+  }
+  return out;
+}
+
+// One start or empty tag's text after '<', as read: "name a=\"1\" b='x'" (without the closing '/').
+struct Tag {
+  std::string text;
+  std::string_view name() const {
+    std::size_t n = 0;
+    while (n < text.size() && !is_space(text[n])) ++n;
+    return local_name(std::string_view(text).substr(0, n));
+  }
+  // The value of attribute `key` (local name), unescaped; false when absent.
+  bool attr(std::string_view key, std::string& value, const InputBuffer& in, std::uint64_t line) const {
+    const std::string_view s = text;
+    std::size_t i = 0;
+    while (i < s.size() && !is_space(s[i])) ++i;  // the element name
+    for (;;) {
+      while (i < s.size() && is_space(s[i])) ++i;
+      if (i >= s.size()) return false;
+      const std::size_t name_begin = i;
+      while (i < s.size() && s[i] != '=' && !is_space(s[i])) ++i;
+      const std::string_view name = local_name(s.substr(name_begin, i - name_begin));
+      while (i < s.size() && is_space(s[i])) ++i;
+      if (i >= s.size() || s[i] != '=') in.fail_line(line, "bad XML attribute in <" + quote(s) + ">");
+      ++i;
+      while (i < s.size() && is_space(s[i])) ++i;
+      if (i >= s.size() || (s[i] != '"' && s[i] != '\''))
+        in.fail_line(line, "XML attribute value without quotes in <" + quote(s) + ">");
+      const char q = s[i++];
+      const std::size_t end = s.find(q, i);
+      if (end == std::string_view::npos) in.fail_line(line, "unterminated XML attribute in <" + quote(s) + ">");
+      if (name == key) {
+        value = unescape(s.substr(i, end - i), in, line);
+        return true;
+      }
+      i = end + 1;
+    }
+  }
+};
+
+// Reads the markup after a '<': the kind, and for tags the text (start/empty) or the name (end).
+Markup read_markup(Chars& chars, const InputBuffer& in, Tag& tag, std::string& text) {
+  const std::uint64_t line = chars.line();
+  auto eof = [&](const char* what) { in.fail_line(line, std::string("unexpected end of file in ") + what); };
+  char c;
+  if (!chars.get(c)) eof("markup");
+  tag.text.clear();
+  if (c == '?') {
+    if (!chars.past("?>")) eof("a processing instruction");
+    return Markup::Other;
+  }
+  if (c == '!') {
+    std::string head;
+    for (int k = 0; k < 2 && chars.get(c); ++k) head += c;
+    if (head == "--") {
+      if (!chars.past("-->")) eof("a comment");
+      return Markup::Other;
+    }
+    if (head == "[C") {  // <![CDATA[ ... ]]>: character data
+      if (!chars.past("DATA[")) eof("CDATA");
+      if (!chars.past("]]>", &text)) eof("CDATA");
+      return Markup::Other;
+    }
+    int depth = 0;  // <!DOCTYPE ... [ internal subset ] >
+    for (char d : head) depth += d == '[' ? 1 : d == ']' ? -1 : 0;
+    while (chars.get(c) && !(c == '>' && depth <= 0)) depth += c == '[' ? 1 : c == ']' ? -1 : 0;
+    return Markup::Other;
+  }
+  const bool end_tag = c == '/';
+  if (!end_tag) tag.text += c;
+  char quote_char = 0;
+  for (;;) {
+    if (!chars.get(c)) eof("a tag");
+    if (quote_char) {
+      if (c == quote_char) quote_char = 0;
+    } else if (c == '"' || c == '\'') {
+      quote_char = c;
+    } else if (c == '>') {
+      break;
+    }
+    tag.text += c;
+  }
+  if (end_tag) {
+    while (!tag.text.empty() && is_space(tag.text.back())) tag.text.pop_back();
+    return Markup::End;
+  }
+  if (!tag.text.empty() && tag.text.back() == '/') {
+    tag.text.pop_back();
+    return Markup::Empty;
+  }
+  return Markup::Start;
+}
+
+// Point ids in order of appearance: arithmetic while they run 1, 2, 3... (or from any start), a hash
+// map as soon as they do not.
+class IdMap {
+ public:
+  bool add(std::int64_t id) {  // false when the id is taken
+    if (contiguous_) {
+      if (n_ == 0) first_ = id;
+      if (static_cast<std::uint64_t>(id) == static_cast<std::uint64_t>(first_) + n_) {
+        ++n_;
+        return true;
+      }
+      contiguous_ = false;
+      map_.reserve(2 * n_ + 16);
+      for (std::uint64_t k = 0; k < n_; ++k) map_.emplace(static_cast<std::int64_t>(static_cast<std::uint64_t>(first_) + k), static_cast<Index>(k));
+    }
+    const bool fresh = map_.emplace(id, static_cast<Index>(n_)).second;
+    if (fresh) ++n_;
+    return fresh;
+  }
+  Index find(std::int64_t id) const {
+    if (contiguous_) {
+      const std::uint64_t k = static_cast<std::uint64_t>(id) - static_cast<std::uint64_t>(first_);
+      return k < n_ ? static_cast<Index>(k) : kNone;
+    }
+    const auto it = map_.find(id);
+    return it == map_.end() ? kNone : it->second;
+  }
+
+ private:
+  std::int64_t first_ = 0;
+  std::uint64_t n_ = 0;
+  bool contiguous_ = true;
+  std::unordered_map<std::int64_t, Index> map_;
+};
+
+// Drops the points no face uses (LandXML keeps the corners of invisible faces); returns how many.
+std::size_t drop_unused_points(Tin& tin) {
+  std::vector<Index> remap(tin.vertices.size(), kNone);
+  for (const Triangle& t : tin.triangles)
+    for (Index v : t) remap[v] = 0;
+  Index next = 0;
+  for (std::size_t v = 0; v < remap.size(); ++v)
+    if (remap[v] == 0) {
+      tin.vertices[next] = tin.vertices[v];
+      remap[v] = next++;
+    }
+  const std::size_t dropped = tin.vertices.size() - static_cast<std::size_t>(next);
+  if (dropped == 0) return 0;
+  tin.vertices.resize(static_cast<std::size_t>(next));
+  for (Triangle& t : tin.triangles)
+    for (Index& v : t) v = remap[v];
+  return dropped;
+}
+
+}  // namespace
+
+void write_landxml(const Tin& tin, OutputBuffer& out, std::string_view surface_name) {
+  const CrsFacts crs = crs_facts(tin.crs);
+  out.put("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+  out.put("<LandXML xmlns=\"http://www.landxml.org/schema/LandXML-1.2\" "
+          "xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
+          "xsi:schemaLocation=\"http://www.landxml.org/schema/LandXML-1.2 "
+          "http://www.landxml.org/schema/LandXML-1.2/LandXML-1.2.xsd\" version=\"1.2\" date=\"");
+  out.put(timestamp("%Y-%m-%d"));
+  out.put("\" time=\"");
+  out.put(timestamp("%H:%M:%S"));
+  out.put("\">\n  <Units>\n");
+  // The coordinates are in the CRS's unit; LandXML names the two kinds of foot apart.
+  if (std::abs(crs.metres_per_unit - 1200.0 / 3937.0) < 1e-9)
+    out.put("    <Imperial areaUnit=\"squareFoot\" linearUnit=\"USSurveyFoot\" volumeUnit=\"cubicFeet\" "
+            "temperatureUnit=\"fahrenheit\" pressureUnit=\"inchHG\"/>\n");
+  else if (std::abs(crs.metres_per_unit - 0.3048) < 1e-9)
+    out.put("    <Imperial areaUnit=\"squareFoot\" linearUnit=\"foot\" volumeUnit=\"cubicFeet\" "
+            "temperatureUnit=\"fahrenheit\" pressureUnit=\"inchHG\"/>\n");
+  else
+    out.put("    <Metric areaUnit=\"squareMeter\" linearUnit=\"meter\" volumeUnit=\"cubicMeter\" "
+            "temperatureUnit=\"celsius\" pressureUnit=\"milliBars\"/>\n");
+  out.put("  </Units>\n");
+  if (!tin.crs.empty()) {
+    out.put("  <CoordinateSystem");
+    if (!crs.epsg.empty()) {
+      out.put(" epsgCode=\"");
+      put_escaped(out, crs.epsg);
+      out.put("\"");
+    }
+    out.put(" ogcWktCode=\"");
+    put_escaped(out, tin.crs);
+    out.put("\"/>\n");
+  }
+  out.put("  <Application name=\"tinopt\" version=\"" TINOPT_VERSION "\"/>\n");
+  out.put("  <Surfaces>\n    <Surface name=\"");
+  put_escaped(out, surface_name);
+  out.put("\">\n      <Definition surfType=\"TIN\">\n        <Pnts>\n");
+  std::int64_t id = 1;
+  for (const Vec3& v : tin.vertices) {
+    out.put("<P id=\"");
+    out.put_int(id++);
+    out.put("\">");
+    out.put_double(v.y);
+    out.put(' ');
+    out.put_double(v.x);
+    out.put(' ');
+    out.put_double(v.z);
+    out.put("</P>\n");
+  }
+  out.put("        </Pnts>\n        <Faces>\n");
+  for (const Triangle& t : tin.triangles) {
+    out.put("<F>");
+    out.put_int(t[0] + 1);
+    out.put(' ');
+    out.put_int(t[1] + 1);
+    out.put(' ');
+    out.put_int(t[2] + 1);
+    out.put("</F>\n");
+  }
+  out.put("        </Faces>\n      </Definition>\n    </Surface>\n  </Surfaces>\n</LandXML>\n");
+}
+
+void read_landxml(InputBuffer& in, Tin& tin, LandXmlInfo* info) {
+  LandXmlInfo local;
+  LandXmlInfo& inf = info ? *info : local;
+  inf = {};
+  Chars chars(in);
+  Tag tag;
+  std::string text, value, wkt, epsg;
+  bool have_crs = false;
+  enum class State { Searching, Surface, SkipSurface, Definition, Pnts, P, Faces, F, Done };
+  State state = State::Searching;
+  IdMap ids;
+  std::int64_t point_id = 0;
+  bool face_invisible = false;
+  std::uint64_t element_line = 0;
+
+  while (state != State::Done) {
+    const bool keep = state == State::P || state == State::F;
+    if (!chars.to_markup(keep ? &text : nullptr)) break;
+    const std::uint64_t line = chars.line();
+    const Markup kind = read_markup(chars, in, tag, text);
+    if (kind == Markup::Other) continue;
+    const std::string_view name = kind == Markup::End ? local_name(tag.text) : tag.name();
+    const bool opens = kind != Markup::End;
+
+    if (opens && name == "CoordinateSystem" && !have_crs) {
+      have_crs = true;
+      tag.attr("ogcWktCode", wkt, in, line);
+      tag.attr("epsgCode", epsg, in, line);
+      continue;
+    }
+    if (opens && (name == "Metric" || name == "Imperial") && inf.linear_unit.empty()) {
+      if (!tag.attr("linearUnit", inf.linear_unit, in, line)) inf.linear_unit = name == "Metric" ? "meter" : "foot";
+      continue;
+    }
+    switch (state) {
+      case State::Searching:
+        if (opens && name == "Surface") {
+          ++inf.surfaces;
+          inf.surface_name.clear();
+          tag.attr("name", inf.surface_name, in, line);
+          state = kind == Markup::Empty ? State::Searching : State::Surface;
+        }
+        break;
+      case State::SkipSurface:
+        if (kind == Markup::End && name == "Surface") state = State::Searching;
+        break;
+      case State::Surface:
+        if (opens && name == "Definition") {
+          if (tag.attr("surfType", value, in, line) && !iequals(value, "TIN")) {
+            state = State::SkipSurface;  // a grid surface: look for a TIN further on
+            ++inf.skipped_surfaces;
+          } else if (kind == Markup::Start) {
+            state = State::Definition;
+          }
+        } else if (kind == Markup::End && name == "Surface") {
+          state = tin.vertices.empty() ? State::Searching : State::Done;
+        }
+        break;
+      case State::Definition:
+        if (opens && name == "Pnts" && kind == Markup::Start) {
+          state = State::Pnts;
+        } else if (opens && name == "Faces" && kind == Markup::Start) {
+          state = State::Faces;
+        } else if (kind == Markup::End && name == "Definition") {
+          state = State::Surface;
+        }
+        break;
+      case State::Pnts:
+        if (opens && name == "P") {
+          if (!tag.attr("id", value, in, line)) in.fail_line(line, "point <P> without an id");
+          if (!parse_int(value, point_id)) in.fail_line(line, "bad point id " + quote(value) + " (expected an integer)");
+          if (kind == Markup::Empty) in.fail_line(line, "point " + value + " has no coordinates");
+          text.clear();
+          element_line = line;
+          state = State::P;
+        } else if (kind == Markup::End && name == "Pnts") {
+          state = State::Definition;
+        }
+        break;
+      case State::P: {
+        if (kind != Markup::End || name != "P") in.fail_line(line, "unexpected <" + std::string(name) + "> inside a point <P>");
+        std::string_view rest = text;
+        Vec3 v;
+        // LandXML lists northing, easting, elevation: y before x.
+        const std::string_view problem = parse_xyz(rest, v);
+        if (!problem.empty())
+          in.fail_line(element_line, "bad point " + std::to_string(point_id) + ": " + std::string(problem) +
+                                         " (northing easting elevation), found " + quote(text));
+        if (!next_token(rest).empty())
+          in.fail_line(element_line, "point " + std::to_string(point_id) + " has more than three coordinates");
+        if (tin.vertices.size() >= kMaxVertices) in.fail_line(element_line, "too many points for 32-bit indices");
+        if (!ids.add(point_id)) in.fail_line(element_line, "duplicate point id " + std::to_string(point_id));
+        tin.vertices.push_back({v.y, v.x, v.z});
+        state = State::Pnts;
+        break;
+      }
+      case State::Faces:
+        if (opens && name == "F") {
+          face_invisible = tag.attr("i", value, in, line) && value == "1";
+          if (kind == Markup::Empty) in.fail_line(line, "face <F/> without corners");
+          text.clear();
+          element_line = line;
+          state = State::F;
+        } else if (kind == Markup::End && name == "Faces") {
+          state = State::Definition;
+        }
+        break;
+      case State::F: {
+        if (kind != Markup::End || name != "F") in.fail_line(line, "unexpected <" + std::string(name) + "> inside a face <F>");
+        state = State::Faces;
+        if (face_invisible) {
+          ++inf.invisible_faces;
+          break;
+        }
+        std::string_view rest = text;
+        Triangle t{};
+        for (Index& corner : t) {
+          const std::string_view token = next_token(rest);
+          std::int64_t id;
+          if (!parse_int(token, id))
+            in.fail_line(element_line, token.empty() ? "face has fewer than three corners" : "bad face corner " + quote(token) + " (expected a point id)");
+          corner = ids.find(id);
+          if (corner == kNone)
+            in.fail_line(element_line, "face refers to point id " + std::to_string(id) + ", which no <P> before it defines");
+        }
+        if (!next_token(rest).empty()) in.fail_line(element_line, "face has more than three corners; only triangles are supported");
+        if (tin.triangles.size() >= kMaxTriangles) in.fail_line(element_line, "too many faces");
+        tin.triangles.push_back(t);
+        break;
+      }
+      case State::Done: break;
+    }
+  }
+  if (state != State::Done && state != State::Searching)
+    in.fail_line("unexpected end of file inside <Surface>" + (inf.surface_name.empty() ? "" : " " + quote(inf.surface_name)));
+  if (tin.vertices.empty())
+    in.fail(inf.surfaces == 0 ? "no LandXML <Surface> found (not a LandXML surface file?)"
+                              : "no TIN <Surface> with points found (" + std::to_string(inf.surfaces) + " surfaces read)");
+  if (!wkt.empty()) tin.crs = wkt;
+  else if (!epsg.empty()) tin.crs = wkt_from_epsg(epsg);
+  inf.unused_points = drop_unused_points(tin);
+  // Tools differ in winding; the TIN convention is counter-clockwise.
+  inf.reversed = make_counter_clockwise(tin);
+}
+
+}  // namespace tinopt

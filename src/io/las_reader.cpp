@@ -1,0 +1,425 @@
+// LAS reader: header and (E)VLR directory checked field by field, then the point records streamed in blocks.
+#include "io/las_reader.h"
+
+#include <algorithm>
+#include <bit>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+
+#include <sys/mman.h>
+#include <sys/stat.h>
+
+#include "core/error.h"
+#include "core/number_list.h"
+#include "io/path_util.h"
+#include "crs/las_crs.h"
+
+namespace tinopt {
+namespace {
+
+static_assert(std::endian::native == std::endian::little, "the LAS decoder assumes a little-endian host");
+
+constexpr std::size_t kBlockBytes = std::size_t{4} << 20;  // big reads amortise syscalls, small enough to stay in cache
+constexpr std::uint64_t kMaxCrsRecord = std::uint64_t{16} << 20;  // a larger "CRS" EVLR is not a CRS
+constexpr std::size_t kVlrHeader = 54, kEvlrHeader = 60;
+constexpr std::size_t kHeaderBase = 227;  // LAS 1.0–1.2 header; 1.3 adds 8 bytes, 1.4 another 140
+constexpr int kMinRecordLength[11] = {20, 28, 26, 34, 57, 63, 30, 36, 38, 59, 67};
+constexpr int kLowNoise = 7, kHighNoise = 18;
+
+template <class T>
+T get(const unsigned char* p) {
+  T v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+std::string fixed_string(const unsigned char* p, std::size_t n) {
+  const auto* c = reinterpret_cast<const char*>(p);
+  return std::string(c, std::find(c, c + n, '\0'));
+}
+
+[[noreturn]] void refuse_laz(const std::string& path) {
+  throw Error(path + ": LAZ (compressed LAS) is not supported; decompress it first, e.g. with `laszip -i " + path +
+              " -o out.las` or `pdal translate " + path + " out.las`");
+}
+
+std::string num(std::uint64_t v) { return std::to_string(v); }
+
+// Faulting in a large output array 4 KiB at a time costs more than decoding the file (measured: 2 s
+// against 0.4 s for 10 M points on the project's VM); transparent huge pages make it 2 MiB at a time.
+void advise_huge_pages(void* data, std::size_t bytes) {
+#ifdef MADV_HUGEPAGE
+  constexpr std::uintptr_t kHuge = std::uintptr_t{1} << 21;
+  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // a hint: failure is fine
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
+struct FileCloser {
+  void operator()(std::FILE* f) const { std::fclose(f); }
+};
+
+// A LAS file opened for reading, with its size and positioned reads that report truncation precisely.
+class LasFile {
+ public:
+  explicit LasFile(const std::string& path) : path_(path), file_(std::fopen(path.c_str(), "rb")) {
+    if (!file_) throw Error(path + ": cannot open: " + std::strerror(errno));
+    struct stat st {};
+    if (::fstat(::fileno(file_.get()), &st) != 0) throw Error(path + ": cannot stat: " + std::strerror(errno));
+    if (!S_ISREG(st.st_mode)) throw Error(path + ": not a regular file");
+    size_ = static_cast<std::uint64_t>(st.st_size);
+  }
+  std::uint64_t size() const { return size_; }
+  const std::string& path() const { return path_; }
+
+  void seek(std::uint64_t offset) {
+    if (::fseeko(file_.get(), static_cast<off_t>(offset), SEEK_SET) != 0)
+      throw Error(path_ + ": cannot seek to byte " + num(offset) + ": " + std::strerror(errno));
+  }
+  // Reads exactly n bytes at the current position; `what` names the data for the truncation message.
+  void read(void* buf, std::size_t n, std::uint64_t offset, const std::string& what) {
+    const std::size_t got = std::fread(buf, 1, n, file_.get());
+    if (got == n) return;
+    if (std::ferror(file_.get())) throw Error(path_ + ": cannot read at byte " + num(offset) + ": " + std::strerror(errno));
+    throw Error(path_ + ": truncated file: it ends at byte " + num(offset + got) + " inside " + what);
+  }
+  void read_at(std::uint64_t offset, void* buf, std::size_t n, const std::string& what) {
+    seek(offset);
+    read(buf, n, offset, what);
+  }
+
+ private:
+  std::string path_;
+  std::unique_ptr<std::FILE, FileCloser> file_;
+  std::uint64_t size_ = 0;
+};
+
+LasHeader parse_header(LasFile& file) {
+  const std::string& path = file.path();
+  const std::uint64_t size = file.size();
+  LasHeader h;
+  h.file_size = size;
+  unsigned char b[375] = {};
+  const std::size_t have = static_cast<std::size_t>(std::min<std::uint64_t>(size, sizeof b));
+  file.read_at(0, b, have, "the header");
+  if (have < 4 || std::memcmp(b, "LASF", 4) != 0)
+    throw Error(path + ": not a LAS file: bad signature at byte 0 ('" +
+                printable(std::string(reinterpret_cast<const char*>(b), std::min<std::size_t>(have, 4))) +
+                "', expected 'LASF')");
+  if (size < kHeaderBase)
+    throw Error(path + ": truncated file: it has " + num(size) + " bytes, less than the " + num(kHeaderBase) +
+                "-byte LAS header");
+  h.file_source_id = get<std::uint16_t>(b + 4);
+  h.global_encoding = get<std::uint16_t>(b + 6);
+  h.version_major = b[24];
+  h.version_minor = b[25];
+  const std::string version = num(b[24]) + "." + num(b[25]);
+  if (h.version_major != 1 || h.version_minor > 4)
+    throw Error(path + ": unsupported LAS version " + version + " (bytes 24-25); supported are 1.0 to 1.4");
+  h.system_id = fixed_string(b + 26, 32);
+  h.software = fixed_string(b + 58, 32);
+  h.header_size = get<std::uint16_t>(b + 94);
+  const std::size_t min_header = h.version_minor >= 4 ? 375 : h.version_minor == 3 ? 235 : kHeaderBase;
+  if (h.header_size < min_header)
+    throw Error(path + ": header size " + num(h.header_size) + " (field at byte 94) is too small for LAS " +
+                version + ", which needs at least " + num(min_header) + " bytes");
+  if (h.header_size > size)
+    throw Error(path + ": header size " + num(h.header_size) + " (field at byte 94) is larger than the file (" +
+                num(size) + " bytes)");
+  h.point_data_offset = get<std::uint32_t>(b + 96);
+  if (h.point_data_offset < h.header_size)
+    throw Error(path + ": offset to point data " + num(h.point_data_offset) +
+                " (field at byte 96) is before the end of the " + num(h.header_size) + "-byte header");
+  if (h.point_data_offset > size)
+    throw Error(path + ": offset to point data " + num(h.point_data_offset) +
+                " (field at byte 96) is beyond the end of the file (" + num(size) + " bytes)");
+  const std::uint32_t vlr_count = get<std::uint32_t>(b + 100);
+  const int format_byte = b[104];
+  h.compressed = (format_byte & 0xC0) != 0;  // LASzip sets bit 7 (and some writers bit 6)
+  h.point_format = format_byte & 0x3F;
+  if (h.point_format > 10)
+    throw Error(path + ": unknown point data format " + num(static_cast<std::uint64_t>(h.point_format)) +
+                " (field at byte 104); LAS 1.4 defines formats 0 to 10");
+  h.record_length = get<std::uint16_t>(b + 105);
+  const int min_length = kMinRecordLength[h.point_format];
+  if (h.record_length < min_length)
+    throw Error(path + ": point record length " + num(h.record_length) + " (field at byte 105) is too short for point format " +
+                num(static_cast<std::uint64_t>(h.point_format)) + ", which needs at least " +
+                num(static_cast<std::uint64_t>(min_length)) + " bytes");
+  h.legacy_point_count = get<std::uint32_t>(b + 107);
+  for (int i = 0; i < 5; ++i) h.points_by_return[i] = get<std::uint32_t>(b + 111 + 4 * i);
+  h.scale = {get<double>(b + 131), get<double>(b + 139), get<double>(b + 147)};
+  h.offset = {get<double>(b + 155), get<double>(b + 163), get<double>(b + 171)};
+  h.max = {get<double>(b + 179), get<double>(b + 195), get<double>(b + 211)};
+  h.min = {get<double>(b + 187), get<double>(b + 203), get<double>(b + 219)};
+  h.point_count = h.legacy_point_count;
+  const char* count_field = "field at byte 107";
+  if (h.version_minor >= 4) {
+    h.evlr_start = get<std::uint64_t>(b + 235);
+    h.evlr_count = get<std::uint32_t>(b + 243);
+    const std::uint64_t count64 = get<std::uint64_t>(b + 247);
+    // The 64-bit count is authoritative in 1.4; a zero there beside a legacy count is a writer that forgot it.
+    if (count64 != 0 || h.legacy_point_count == 0) {
+      h.point_count = count64;
+      count_field = "field at byte 247";
+    }
+    for (int i = 0; i < 15; ++i) h.points_by_return[i] = get<std::uint64_t>(b + 255 + 8 * i);
+  }
+  if (!(h.scale.x != 0 && h.scale.y != 0 && h.scale.z != 0))
+    throw Error(path + ": scale factor of zero or NaN (fields at bytes 131-154)");
+
+  // VLRs: packed from the end of the header up to (at most) the start of the point data.
+  std::uint64_t pos = h.header_size;
+  for (std::uint32_t i = 0; i < vlr_count; ++i) {
+    const std::string name = "VLR " + num(i + 1) + " of " + num(vlr_count);
+    if (pos + kVlrHeader > h.point_data_offset)
+      throw Error(path + ": " + name + " at byte " + num(pos) + " runs past the start of the point data at byte " +
+                  num(h.point_data_offset) + " (its 54-byte header does not fit; is the VLR count at byte 100 wrong?)");
+    unsigned char v[kVlrHeader];
+    file.read_at(pos, v, kVlrHeader, name);
+    LasVlrInfo info;
+    info.user_id = fixed_string(v + 2, 16);
+    info.record_id = get<std::uint16_t>(v + 18);
+    info.data_length = get<std::uint16_t>(v + 20);
+    info.description = fixed_string(v + 22, 32);
+    info.data_offset = pos + kVlrHeader;
+    if (info.data_offset + info.data_length > h.point_data_offset)
+      throw Error(path + ": " + name + " ('" + printable(info.user_id) + "'/" + num(info.record_id) + ") at byte " +
+                  num(pos) + " runs past the start of the point data at byte " + num(h.point_data_offset) +
+                  " (it ends at byte " + num(info.data_offset + info.data_length) + ")");
+    pos = info.data_offset + info.data_length;
+    if (info.user_id == "laszip encoded" && info.record_id == 22204) h.compressed = true;
+    h.vlrs.push_back(std::move(info));
+  }
+
+  // Point records run up to the first EVLR (1.4) or the end of the file.
+  std::uint64_t points_end = size;
+  if (h.version_minor >= 4 && h.evlr_count > 0) {
+    if (h.evlr_start < h.point_data_offset)
+      throw Error(path + ": start of first EVLR " + num(h.evlr_start) + " (field at byte 235) is before the point data at byte " +
+                  num(h.point_data_offset));
+    if (h.evlr_start > size)
+      throw Error(path + ": truncated file: start of first EVLR " + num(h.evlr_start) +
+                  " (field at byte 235) is beyond the end of the file (" + num(size) + " bytes)");
+    points_end = h.evlr_start;
+    pos = h.evlr_start;
+    for (std::uint32_t i = 0; i < h.evlr_count; ++i) {
+      const std::string name = "EVLR " + num(i + 1) + " of " + num(h.evlr_count);
+      unsigned char v[kEvlrHeader];
+      if (pos + kEvlrHeader > size)
+        throw Error(path + ": truncated file: " + name + " at byte " + num(pos) + " does not fit before the end of the file (" +
+                    num(size) + " bytes)");
+      file.read_at(pos, v, kEvlrHeader, name);
+      LasVlrInfo info;
+      info.extended = true;
+      info.user_id = fixed_string(v + 2, 16);
+      info.record_id = get<std::uint16_t>(v + 18);
+      info.data_length = get<std::uint64_t>(v + 20);
+      info.description = fixed_string(v + 28, 32);
+      info.data_offset = pos + kEvlrHeader;
+      if (info.data_length > size - info.data_offset)
+        throw Error(path + ": truncated file: " + name + " ('" + printable(info.user_id) + "'/" + num(info.record_id) +
+                    ") at byte " + num(pos) + " claims " + num(info.data_length) + " bytes, past the end of the file (" +
+                    num(size) + " bytes)");
+      pos = info.data_offset + info.data_length;
+      h.vlrs.push_back(std::move(info));
+    }
+  }
+  // A compressed file's records are smaller than the header says, so the count cannot be checked.
+  if (!h.compressed) {
+    const std::uint64_t room = points_end - h.point_data_offset;
+    const std::uint64_t fit = room / h.record_length;
+    if (h.point_count > fit)
+      throw Error(path + ": header says " + num(h.point_count) + " point records (" + count_field + "), but the " +
+                  num(room) + " bytes from the point data at byte " + num(h.point_data_offset) + " to " +
+                  (points_end == size ? std::string("the end of the file") : "the first EVLR") + " hold only " + num(fit) +
+                  " records of " + num(h.record_length) + " bytes");
+  }
+  return h;
+}
+
+LasCrsRecords crs_records(LasFile& file, const LasHeader& h, std::vector<std::string>& warnings) {
+  LasCrsRecords r;
+  bool have_keys = false, have_doubles = false, have_ascii = false;
+  for (const LasVlrInfo& v : h.vlrs) {
+    if (v.user_id != "LASF_Projection") continue;
+    const bool wanted = (v.record_id == 2112 && !r.has_wkt) || (v.record_id == 34735 && !have_keys) ||
+                        (v.record_id == 34736 && !have_doubles) || (v.record_id == 34737 && !have_ascii);
+    if (!wanted) continue;
+    if (v.data_length > kMaxCrsRecord) {
+      warnings.push_back("LASF_Projection/" + num(v.record_id) + " record of " + num(v.data_length) + " bytes ignored");
+      continue;
+    }
+    std::string data(static_cast<std::size_t>(v.data_length), '\0');
+    file.read_at(v.data_offset, data.data(), data.size(), "LASF_Projection/" + num(v.record_id));
+    switch (v.record_id) {
+      case 2112:
+        r.has_wkt = true;
+        r.wkt = data.substr(0, data.find('\0'));
+        break;
+      case 34735:
+        have_keys = true;
+        r.geo_keys.resize(data.size() / 2);
+        std::memcpy(r.geo_keys.data(), data.data(), r.geo_keys.size() * 2);
+        break;
+      case 34736:
+        have_doubles = true;
+        r.geo_doubles.resize(data.size() / 8);
+        std::memcpy(r.geo_doubles.data(), data.data(), r.geo_doubles.size() * 8);
+        break;
+      default:
+        have_ascii = true;
+        r.geo_ascii = data;
+        break;
+    }
+  }
+  return r;
+}
+
+// What to do with a point of a given class: keep, or drop and count it as noise or as "class".
+enum Action : unsigned char { kKeep, kDropNoise, kDropClass };
+
+struct Filter {
+  std::array<Action, 256> by_class{};
+  bool keep_withheld = false;
+  LasReturns returns = LasReturns::all;
+};
+
+Filter make_filter(const LasReadOptions& o) {
+  Filter f;
+  f.keep_withheld = o.keep_withheld;
+  f.returns = o.returns;
+  std::array<bool, 256> listed{};
+  for (int c : o.classes)
+    if (c >= 0 && c < 256) listed[c] = true;
+  for (int c = 0; c < 256; ++c) {
+    const bool noise = c == kLowNoise || c == kHighNoise;
+    if (noise && !o.keep_noise && !listed[c])
+      f.by_class[c] = kDropNoise;
+    else if (!o.classes.empty() && !listed[c])
+      f.by_class[c] = kDropClass;
+  }
+  return f;
+}
+
+struct Counts {
+  std::uint64_t withheld = 0, noise = 0, cls = 0, returns = 0;
+};
+
+// Formats 0–5 pack 3-bit return fields and a 5-bit class with the withheld flag in bit 7; formats 6–10
+// have 4-bit return fields, the withheld flag in bit 2 of the flags byte and a full class byte.
+template <bool Extended>
+void decode(const unsigned char* p, std::size_t n, std::size_t length, const LasHeader& h, const Filter& f,
+            std::vector<Vec3>& out, Counts& counts) {
+  const double sx = h.scale.x, sy = h.scale.y, sz = h.scale.z;
+  const double ox = h.offset.x, oy = h.offset.y, oz = h.offset.z;
+  for (std::size_t i = 0; i < n; ++i, p += length) {
+    const unsigned returns = p[14];
+    unsigned cls, ret, of;
+    bool withheld;
+    if constexpr (Extended) {
+      ret = returns & 15u;
+      of = returns >> 4;
+      withheld = (p[15] & 4u) != 0;
+      cls = p[16];
+    } else {
+      ret = returns & 7u;
+      of = (returns >> 3) & 7u;
+      withheld = (p[15] & 128u) != 0;
+      cls = p[15] & 31u;
+    }
+    if (withheld && !f.keep_withheld) {
+      ++counts.withheld;
+      continue;
+    }
+    const Action action = f.by_class[cls];
+    if (action != kKeep) {
+      ++(action == kDropNoise ? counts.noise : counts.cls);
+      continue;
+    }
+    // A return number or count of 0 (unset by some writers) is taken as a single return.
+    if ((f.returns == LasReturns::first && ret > 1) || (f.returns == LasReturns::last && ret < of)) {
+      ++counts.returns;
+      continue;
+    }
+    out.push_back({static_cast<double>(get<std::int32_t>(p)) * sx + ox,
+                   static_cast<double>(get<std::int32_t>(p + 4)) * sy + oy,
+                   static_cast<double>(get<std::int32_t>(p + 8)) * sz + oz});
+  }
+}
+
+}  // namespace
+
+int las_min_record_length(int point_format) {
+  return point_format >= 0 && point_format <= 10 ? kMinRecordLength[point_format] : 0;
+}
+
+LasHeader read_las_header(const std::string& path) {
+  LasFile file(path);
+  return parse_header(file);
+}
+
+PointCloud read_las_points(const std::string& path, const LasReadOptions& options, LasReadStats* stats,
+                           const ProgressFn& progress) {
+  if (lower_extension(path) == ".laz") refuse_laz(path);
+  LasFile file(path);
+  const LasHeader h = parse_header(file);
+  if (h.compressed) refuse_laz(path);
+
+  std::vector<std::string> warnings;
+  const LasCrs crs = las_crs(crs_records(file, h, warnings), (h.global_encoding & 16u) != 0);
+  for (const std::string& w : crs.warnings) warnings.push_back(w);
+
+  PointCloud cloud;
+  cloud.crs = crs.wkt;
+  cloud.points.reserve(static_cast<std::size_t>(h.point_count));
+  advise_huge_pages(cloud.points.data(), cloud.points.capacity() * sizeof(Vec3));
+  const Filter filter = make_filter(options);
+  Counts counts;
+  const std::size_t length = h.record_length;
+  const std::size_t block_records = std::max<std::size_t>(1, kBlockBytes / length);
+  std::vector<unsigned char> buffer(block_records * length);
+  file.seek(h.point_data_offset);
+  const bool extended = h.point_format >= 6;
+  for (std::uint64_t done = 0; done < h.point_count;) {
+    const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(block_records, h.point_count - done));
+    const std::uint64_t at = h.point_data_offset + done * length;
+    file.read(buffer.data(), n * length, at, "point record " + num(done + 1) + " of " + num(h.point_count));
+    if (extended)
+      decode<true>(buffer.data(), n, length, h, filter, cloud.points, counts);
+    else
+      decode<false>(buffer.data(), n, length, h, filter, cloud.points, counts);
+    done += n;
+    if (progress) progress(static_cast<double>(done) / static_cast<double>(h.point_count));
+  }
+  if (progress) progress(1.0);
+
+  if (stats) {
+    stats->header = h;
+    stats->records = h.point_count;
+    stats->points = cloud.points.size();
+    stats->dropped_withheld = counts.withheld;
+    stats->dropped_noise = counts.noise;
+    stats->dropped_class = counts.cls;
+    stats->dropped_returns = counts.returns;
+    stats->crs = cloud.crs;
+    stats->warnings = std::move(warnings);
+  }
+  return cloud;
+}
+
+std::vector<int> parse_class_list(const std::string& spec) {
+  const std::vector<long long> list = parse_integer_list(spec, "--classes", 0, 255, 0, "2,9");
+  return std::vector<int>(list.begin(), list.end());
+}
+
+}  // namespace tinopt

@@ -1,0 +1,99 @@
+#include "io/point_reader.h"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "crs/crs.h"
+#include "core/error.h"
+#include "io/path_util.h"
+
+namespace tinopt {
+namespace {
+
+bool is_text(const std::string& ext) { return ext == ".xyz" || ext == ".txt" || ext == ".csv" || ext == ".pts"; }
+bool is_las(const std::string& ext) { return ext == ".las" || ext == ".laz"; }
+bool is_raster(const std::string& ext) {
+  for (const char* e : {".tif", ".tiff", ".asc", ".img", ".vrt", ".dem", ".bil", ".flt", ".nc"})
+    if (ext == e) return true;
+  return false;
+}
+bool is_vector(const std::string& ext) {
+  for (const char* e : {".shp", ".gpkg", ".geojson", ".json", ".fgb", ".gml", ".kml", ".sqlite"})
+    if (ext == e) return true;
+  return false;
+}
+
+PointCloud read_raster(const std::string& path, const RasterReadOptions& options, InputFileReport& file,
+                       const ProgressFn& progress) {
+  RasterReadStats st;
+  PointCloud cloud = read_raster_points(path, options, &st, progress);
+  file.format = "raster";
+  file.records = st.pixels;
+  file.dropped["nodata"] = st.nodata;
+  if (st.masked) file.dropped["mask"] = st.masked;
+  return cloud;
+}
+
+}  // namespace
+
+PointCloud read_points(const std::vector<std::string>& paths, const PointReadOptions& options,
+                       PointReadReport* report, const ProgressFn& progress) {
+  if (paths.empty()) throw Error("no input files given");
+  PointCloud all;
+  // --crs replaces whatever the files say.
+  const std::string crs_override = options.crs.empty() ? std::string() : crs_from_user_input(options.crs);
+  for (std::size_t k = 0; k < paths.size(); ++k) {
+    const std::string& path = paths[k];
+    const std::string ext = lower_extension(path);
+    // Each file gets an equal share of the progress bar.
+    ProgressFn part;
+    if (progress)
+      part = [&, k](double f) { progress((static_cast<double>(k) + f) / static_cast<double>(paths.size())); };
+    PointCloud cloud;
+    InputFileReport file;
+    file.path = path;
+    if (is_text(ext)) {
+      cloud = read_text_points(path, options.text, nullptr, part);
+      file.format = "text";
+    } else if (is_las(ext)) {
+      LasReadStats las;
+      cloud = read_las_points(path, options.las, &las, part);
+      file.format = "las";
+      file.records = static_cast<std::size_t>(las.records);
+      for (const auto& [why, n] : {std::pair{"withheld", las.dropped_withheld}, std::pair{"noise", las.dropped_noise},
+                                   std::pair{"class", las.dropped_class}, std::pair{"returns", las.dropped_returns}})
+        file.dropped[why] = static_cast<std::size_t>(n);
+      file.warnings = std::move(las.warnings);
+    } else if (is_raster(ext) || (!is_vector(ext) && is_gdal_raster(path))) {
+      cloud = read_raster(path, options.raster, file, part);
+    } else if (is_vector(ext)) {
+      VectorReadStats st;
+      cloud = read_vector_points(path, options.vector, &st, part);
+      file.format = "vector";
+      file.records = st.features;
+      if (!options.vector.z_field.empty()) file.dropped["null z"] = st.null_z;
+      if (st.no_geometry) file.dropped["no geometry"] = st.no_geometry;
+    } else {
+      throw Error(path + ": unknown point file type '" + ext +
+                  "' (supported: .xyz .txt .csv .pts .las, GDAL rasters such as .tif .asc, OGR point layers such as"
+                  " .shp .gpkg .geojson)");
+    }
+    if (!crs_override.empty()) cloud.crs = crs_override;
+    if (k > 0 && !cloud.crs.empty() && !all.crs.empty() && cloud.crs != all.crs)
+      throw Error(path + ": its CRS differs from that of " + paths.front());
+    if (all.crs.empty()) all.crs = cloud.crs;
+    all.lonlat_named = all.lonlat_named || cloud.lonlat_named;
+    file.points = cloud.points.size();
+    if (file.records == 0) file.records = file.points;
+    file.crs = cloud.crs;
+    if (all.points.empty())
+      all.points = std::move(cloud.points);
+    else
+      all.points.insert(all.points.end(), cloud.points.begin(), cloud.points.end());
+    if (report) report->files.push_back(std::move(file));
+  }
+  if (report) report->points = all.points.size();
+  return all;
+}
+
+}  // namespace tinopt

@@ -1,0 +1,36 @@
+// GDAL raster DEM -> points: one point per valid pixel centre.
+//
+// x, y come from the geotransform (rotated ones included) at the pixel centre (col + 0.5, row + 0.5);
+// z = value * scale + offset of the band. Pixels equal to the band's nodata value, NaN, or masked out
+// by a mask band (per-dataset masks, .msk, alpha) are skipped. The raster is read by chunks of rows,
+// never whole. The CRS is the dataset's.
+#pragma once
+#include <cstddef>
+#include <string>
+
+#include "core/point_cloud.h"
+#include "core/progress.h"
+
+namespace tinopt {
+
+struct RasterReadOptions {
+  int band = 1;    // 1-based band number (--band)
+  int stride = 1;  // keep every stride-th pixel in both directions, starting with the first (--stride)
+};
+
+struct RasterReadStats {
+  int width = 0, height = 0;      // raster size in pixels
+  std::size_t pixels = 0;         // pixels visited (after the stride)
+  std::size_t nodata = 0;         // nodata or NaN
+  std::size_t masked = 0;         // excluded by the mask band
+};
+
+// Throws Error naming the file when GDAL cannot open it as a raster, the band does not exist, the stride
+// is below 1, or the geotransform is missing (an image without georeferencing).
+PointCloud read_raster_points(const std::string& path, const RasterReadOptions& options,
+                              RasterReadStats* stats = nullptr, const ProgressFn& progress = {});
+
+// True when GDAL can open the file as a raster (for files whose extension says nothing).
+bool is_gdal_raster(const std::string& path);
+
+}  // namespace tinopt

@@ -1,0 +1,114 @@
+// Section 3.1: always perform the swap with the greatest energy decrease, until none decreases F.
+#include <algorithm>
+#include <exception>
+#include <queue>
+#include <thread>
+
+#include "optimize/optimize.h"
+#include "optimize/regions.h"
+#include "core/fork_join.h"
+
+namespace tinopt {
+
+double tie_floor(const OptMesh& m) {
+  const double f = cached_energy(m);
+  const double edges = static_cast<double>(std::max<std::size_t>(m.edges(), 1));
+  return 1e-12 * f / edges;
+}
+
+namespace {
+
+struct Record {
+  double delta;
+  Index edge;
+  std::uint32_t stamp;
+  bool operator<(const Record& o) const {  // std::priority_queue is a max-heap: invert for the most negative
+    return delta != o.delta ? delta > o.delta : edge > o.edge;
+  }
+};
+
+// Per-edge bookkeeping shared by the passes (each pass touches only the edges it owns).
+struct Books {
+  std::vector<std::uint32_t> stamp;  // bumped whenever an edge's evaluation may have changed
+  std::vector<std::uint32_t> seen;   // id of the last swap that refreshed the edge: once per swap
+  explicit Books(std::size_t edges) : stamp(edges, 0), seen(edges, 0) {}
+};
+
+// Best-first descent over `seeds` (every edge when null). With `owner`, only edges of `half` are
+// considered and a swap whose new diagonal would touch the border is left in `skipped`.
+void best_first(OptMesh& m, double floor, SwapCounters& counters, const std::vector<Index>* seeds,
+                const std::uint8_t* owner, std::uint8_t half, std::uint32_t swap_id_base, Books& books,
+                std::vector<Index>* skipped) {
+  auto consider = [&](Index e) {
+    const SwapEval ev = evaluate_swap(m, e);
+    counters.count(ev);
+    return ev.allowed() && ev.delta < 0 && !is_tie(ev, floor) ? ev.delta : 0.0;
+  };
+  std::vector<Record> initial;
+  auto seed = [&](Index e) {
+    if (const double d = consider(e); d < 0) initial.push_back({d, e, books.stamp[e]});
+  };
+  if (seeds)
+    for (Index e : *seeds) seed(e);
+  else
+    for (Index e = 0; e < static_cast<Index>(m.edges()); ++e) seed(e);
+  std::priority_queue<Record> heap(std::less<Record>{}, std::move(initial));
+
+  std::uint32_t swap_id = swap_id_base;
+  while (!heap.empty()) {
+    const Record top = heap.top();
+    heap.pop();
+    if (top.stamp != books.stamp[top.edge]) continue;  // superseded by a newer record
+    const SwapEval ev = evaluate_swap(m, top.edge);    // same neighbourhood, so the same delta
+    if (!ev.allowed() || !(ev.delta < 0) || is_tie(ev, floor)) continue;
+    if (owner && (owner[ev.quad.r] != half || owner[ev.quad.s] != half)) {
+      skipped->push_back(top.edge);
+      continue;
+    }
+    apply_swap(m, top.edge, ev);
+    ++counters.swaps;
+    ++swap_id;
+    if (counters.trace) counters.trace->push_back(ev.delta);
+    for_each_affected_edge(m, ev.quad.t, ev.quad.n, [&](Index e) {
+      if (books.seen[e] == swap_id || (owner && !owned_by(m, owner, half, e))) return;
+      books.seen[e] = swap_id;
+      ++books.stamp[e];
+      if (const double d = consider(e); d < 0) heap.push({d, e, books.stamp[e]});
+    });
+  }
+}
+
+}  // namespace
+
+void greedy(OptMesh& m, double floor, SwapCounters& counters, int threads) {
+  Books books(m.edges());
+  if (threads < 2 || m.edges() < kParallelEdges || counters.trace) {
+    best_first(m, floor, counters, nullptr, nullptr, 0, 0, books, nullptr);
+    return;
+  }
+  // Best-first jumps all over the mesh and every jump misses the caches, so each thread descends tile
+  // by tile (about 4 k triangles, more above 1 M, in Hilbert order): tiles share nothing, so neither the
+  // order they are done in nor the timing changes the result.
+  Tiles tiles;
+  split_in_tiles(m, m.tin->triangles.size() / 4096, tiles);
+  SwapCounters part[2];
+  std::vector<Index> skipped[2];
+  in_halves(true, [&](int k) {
+    for (std::size_t tile = k; tile < tiles.edges.size(); tile += 2)
+      best_first(m, floor, part[k], &tiles.edges[tile], tiles.owner.data(), static_cast<std::uint8_t>(tile), 0,
+                 books, &skipped[k]);
+  });
+  counters.add(part[0]);
+  counters.add(part[1]);
+  // What the tiles could not settle: edges with an end on a border, and swaps refused because their new
+  // diagonal would have touched one. Everything else already sits at a local minimum.
+  std::vector<Index> rest = std::move(skipped[0]);
+  rest.insert(rest.end(), skipped[1].begin(), skipped[1].end());
+  for (Index e = 0; e < static_cast<Index>(m.edges()); ++e)
+    if (edge_tile(m, tiles.owner.data(), e) == kTileBorder) rest.push_back(e);
+  std::sort(rest.begin(), rest.end());
+  std::fill(books.seen.begin(), books.seen.end(), 0);
+  best_first(m, floor, counters, &rest, nullptr, 0, 0, books, nullptr);
+}
+
+}  // namespace tinopt

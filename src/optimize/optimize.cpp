@@ -1,0 +1,270 @@
+#include "optimize/optimize.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <thread>
+
+#include "optimize/anneal.h"
+#include "core/error.h"
+#include "optimize/regions.h"
+#include "core/reorder.h"
+#include "core/rng.h"
+
+namespace tinopt {
+
+const char* to_string(Strategy s) {
+  switch (s) {
+    case Strategy::Anneal: return "anneal";
+    case Strategy::Greedy: return "greedy";
+    case Strategy::None: return "none";
+    case Strategy::Randomize: return "randomize";
+  }
+  return "?";
+}
+
+const char* to_string(Schedule s) { return s == Schedule::Paper ? "paper" : "adaptive"; }
+
+const char* to_string(EnergyKind k) {
+  switch (k) {
+    case EnergyKind::Cosine: return "c";
+    case EnergyKind::Angle: return "alpha";
+    case EnergyKind::Curvature: return "curvature";
+  }
+  return "?";
+}
+
+const char* to_string(Rejection r) {
+  switch (r) {
+    case Rejection::None: return "none";
+    case Rejection::Locked: return "locked";
+    case Rejection::Valence: return "valence";
+    case Rejection::Upward: return "upward";
+    case Rejection::ExistingEdge: return "existing_edge";
+    case Rejection::Degenerate: return "degenerate";
+    case Rejection::Thin: return "thin";
+    case Rejection::Dihedral: return "dihedral";
+  }
+  return "?";
+}
+
+namespace {
+
+// Random allowed swaps regardless of energy: how tests corrupt a mesh before recovering it.
+void randomize(OptMesh& m, std::size_t swaps, std::uint64_t seed, SwapCounters& counters) {
+  if (m.edges() == 0) return;
+  Rng rng(seed);
+  // Bounded: a mesh where nearly nothing may be swapped must not spin forever.
+  for (std::size_t tries = 0; counters.swaps < swaps && tries < 100 * swaps + 1000; ++tries) {
+    const Index e = static_cast<Index>(rng.below(static_cast<std::uint32_t>(m.edges())));
+    const SwapEval ev = evaluate_swap(m, e);
+    counters.count(ev);
+    if (!ev.allowed()) continue;
+    apply_swap(m, e, ev);
+    ++counters.swaps;
+  }
+}
+
+// Marks the interior edges joining the given vertex pairs (original numbering) as never swapped.
+void lock_edges(OptMesh& m, const std::vector<Index>& old_of_new, const std::vector<std::array<Index, 2>>& pairs) {
+  if (pairs.empty()) return;
+  std::vector<Index> new_of_old(old_of_new.size());
+  for (std::size_t i = 0; i < old_of_new.size(); ++i) new_of_old[old_of_new[i]] = static_cast<Index>(i);
+  auto key = [](Index a, Index b) {
+    return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b));
+  };
+  std::vector<std::uint64_t> wanted;
+  for (const auto& [a, b] : pairs) {
+    if (a < 0 || b < 0 || static_cast<std::size_t>(std::max(a, b)) >= new_of_old.size())
+      throw Error("locked edge (" + std::to_string(a) + ", " + std::to_string(b) + ") names a missing vertex");
+    wanted.push_back(key(new_of_old[a], new_of_old[b]));
+  }
+  std::sort(wanted.begin(), wanted.end());
+  for (Index e = 0; e < static_cast<Index>(m.edges()); ++e) {
+    const Quad q = quad_of(m, e);
+    m.locked[e] = std::binary_search(wanted.begin(), wanted.end(), key(q.p, q.q));
+  }
+}
+
+}  // namespace
+
+double effective_t0_factor(const OptimizeOptions& o) {
+  return o.t0_factor > 0 ? o.t0_factor : o.schedule == Schedule::Paper ? 2.0 : 1.0;
+}
+int effective_sweeps_per_level(const OptimizeOptions& o) {
+  return o.sweeps_per_level > 0 ? o.sweeps_per_level : o.schedule == Schedule::Paper ? 5 : 2;
+}
+int effective_chains(const OptimizeOptions& o, std::size_t triangles) {
+  if (o.chains > 0) return o.chains;
+  // About four 100 k-triangle runs of work at most: cheap insurance against an unlucky local minimum.
+  return static_cast<int>(std::clamp<std::size_t>(400'000 / std::max<std::size_t>(triangles, 1), 1, 4));
+}
+
+namespace {
+
+// What one annealing chain did.
+struct ChainResult {
+  SwapCounters counters;
+  std::vector<LevelLog> log;
+  AnnealResult anneal;
+  double energy = 0;
+};
+
+// Anneals and then settles (greedy) one chain; chain 0 uses the seed itself, so one chain is the plain run.
+ChainResult run_chain(OptMesh& m, const OptimizeOptions& o, int k, double floor, const LevelFn& on_level) {
+  OptimizeOptions ok = o;
+  if (k > 0) {
+    std::uint64_t x = o.seed + static_cast<std::uint64_t>(k);
+    ok.seed = Rng::splitmix64(x);
+  }
+  ChainResult c;
+  c.anneal = anneal(m, ok, floor, c.counters, c.log, on_level);
+  greedy(m, floor, c.counters, o.threads);  // settle into the local minimum the cooling left us near
+  c.energy = cached_energy(m);
+  return c;
+}
+
+// Runs the chains (two at a time on two threads when each is small enough to run on one) and leaves the
+// one with the lowest F (the first of equals) in `m` and its TIN. Returns the index kept.
+int anneal_chains(OptMesh& m, const OptimizeOptions& o, int chains, double floor, OptimizeReport& rep,
+                  SwapCounters& counters, const LevelFn& on_level) {
+  // Chain 0 works in place; the others on copies made before it starts.
+  std::vector<Tin> tins(static_cast<std::size_t>(chains - 1), *m.tin);
+  std::vector<OptMesh> meshes(tins.size(), m);
+  for (std::size_t k = 0; k < tins.size(); ++k) meshes[k].tin = &tins[k];
+  auto mesh = [&](int k) -> OptMesh& { return k == 0 ? m : meshes[k - 1]; };
+  std::vector<ChainResult> runs(static_cast<std::size_t>(chains));
+  const bool parallel = o.threads >= 2 && chains > 1 && m.edges() < kParallelEdges;
+  std::exception_ptr failure;
+  std::thread other;
+  if (parallel)
+    other = std::thread([&] {
+      try {
+        for (int k = 1; k < chains; k += 2) runs[k] = run_chain(mesh(k), o, k, floor, {});
+      } catch (...) {
+        failure = std::current_exception();
+      }
+    });
+  for (int k = 0; k < chains; k += parallel ? 2 : 1)
+    runs[k] = run_chain(mesh(k), o, k, floor, k == 0 ? on_level : LevelFn{});
+  if (other.joinable()) other.join();
+  if (failure) std::rethrow_exception(failure);
+  int best = 0;
+  for (int k = 0; k < chains; ++k) {
+    counters.add(runs[k].counters);
+    rep.chain_energy.push_back(runs[k].energy);
+    if (runs[k].energy < runs[best].energy) best = k;
+  }
+  if (best > 0) {
+    Tin* tin = m.tin;
+    tin->triangles = std::move(tins[best - 1].triangles);
+    tin->neighbours = std::move(tins[best - 1].neighbours);
+    m = std::move(meshes[best - 1]);
+    m.tin = tin;
+  }
+  const ChainResult& b = runs[best];
+  rep.levels = b.anneal.levels;
+  rep.regions = b.anneal.regions;
+  rep.max_levels_hit = b.anneal.max_levels_hit;
+  rep.t0 = b.anneal.t0;
+  rep.log = b.log;
+  return best;
+}
+
+// The optimised functional, taken from the table when it is one of its four columns.
+double functional(const EnergyTable& e, const Tin& tin, const EnergyParams& p) {
+  if (p.kind == EnergyKind::Cosine) return e.Fc;
+  if (p.kind == EnergyKind::Angle) return e.Fa;
+  return total_energy(tin, p);
+}
+
+void check_options(const OptimizeOptions& o) {
+  if (!(o.energy.gamma >= 1.0) || !std::isfinite(o.energy.gamma))
+    throw Error("gamma must be at least 1, got " + std::to_string(o.energy.gamma));
+  if (!(o.rules.max_dihedral > 0) || o.rules.max_dihedral > std::numbers::pi)
+    throw Error("the dihedral ceiling must lie in (0, 180] degrees");
+  if (!(o.rules.min_thickness >= 0 && o.rules.min_thickness < 0.5))
+    throw Error("min-thickness must lie in [0, 0.5), got " + std::to_string(o.rules.min_thickness));
+  if (!(o.cooling > 0 && o.cooling < 1)) throw Error("cooling must lie strictly between 0 and 1");
+  if (o.t0_factor < 0 || !std::isfinite(o.t0_factor)) throw Error("t0-factor must be positive");
+  if (o.sweeps_per_level < 0) throw Error("sweeps-per-level must be at least 1");
+  if (o.max_levels < 1) throw Error("max-levels must be at least 1");
+  if (o.threads < 1) throw Error("threads must be at least 1");
+  if (o.chains < 0) throw Error("chains must be at least 1 (0: automatic)");
+}
+
+}  // namespace
+
+OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_level) {
+  check_options(o);
+  const auto t0 = std::chrono::steady_clock::now();
+  OptimizeReport rep;
+  rep.faces = tin.triangles.size();
+  rep.strategy = to_string(o.strategy);
+  rep.energy = to_string(o.energy.kind);
+  rep.schedule = o.strategy == Strategy::Anneal ? to_string(o.schedule) : "";
+  rep.gamma = o.energy.gamma;
+  rep.max_dihedral_deg = o.rules.max_dihedral * 180 / std::numbers::pi;
+  rep.min_thickness = o.rules.min_thickness;
+  rep.seed = o.seed;
+  rep.before = energy_table(tin, o.energy.gamma);
+
+  rep.energy_before = functional(rep.before, tin, o.energy);
+  if (o.strategy == Strategy::None) {
+    rep.energy_after = rep.energy_before;
+    rep.after = rep.before;
+    rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return rep;
+  }
+  // F after must never exceed F before: the way back, in the caller's numbering (12 bytes a triangle).
+  const std::vector<Triangle> input = o.strategy == Strategy::Anneal ? tin.triangles : std::vector<Triangle>{};
+  // Work in Hilbert order (cache-friendly sweeps); the caller gets its vertex order back at the end.
+  const Reordering order = reorder_for_locality(tin);
+  OptMesh m = make_opt_mesh(tin, o.energy, o.rules);
+  lock_edges(m, order.old_vertex, o.locked_edges);
+  const double floor = tie_floor(m);
+  SwapCounters counters;
+  const auto t1 = std::chrono::steady_clock::now();
+  switch (o.strategy) {
+    case Strategy::None:  // handled above
+      break;
+    case Strategy::Greedy:
+      greedy(m, floor, counters, o.threads);
+      break;
+    case Strategy::Randomize:
+      randomize(m, o.random_swaps, o.seed, counters);
+      break;
+    case Strategy::Anneal:
+      rep.chains = effective_chains(o, tin.triangles.size());
+      rep.chain = anneal_chains(m, o, rep.chains, floor, rep, counters, on_level);
+      rep.t0_factor = effective_t0_factor(o);
+      rep.sweeps_per_level = effective_sweeps_per_level(o);
+      rep.cooling = o.cooling;
+      break;
+  }
+  const auto t2 = std::chrono::steady_clock::now();
+  restore_order(tin, order);
+  rep.after = energy_table(tin, o.energy.gamma);
+  rep.energy_after = functional(rep.after, tin, o.energy);
+  // Compared in the caller's numbering and order (an unchanged TIN gives the same bits); a changed one
+  // whose F ended above the input's, by rounding or by the annealing itself, is given back as it was.
+  if (o.strategy == Strategy::Anneal && rep.energy_after > rep.energy_before) {
+    tin.triangles = input;
+    build_neighbours(tin);
+    rep.restored_best = true;
+    rep.after = rep.before;
+    rep.energy_after = rep.energy_before;
+  }
+  rep.attempts = counters.attempts;
+  rep.swaps = counters.swaps;
+  rep.rejected = counters.rejected;
+  const auto t3 = std::chrono::steady_clock::now();
+  rep.seconds = std::chrono::duration<double>(t3 - t0).count();
+  rep.seconds_setup = std::chrono::duration<double>(t1 - t0).count();
+  rep.seconds_search = std::chrono::duration<double>(t2 - t1).count();
+  rep.seconds_finish = std::chrono::duration<double>(t3 - t2).count();
+  return rep;
+}
+
+}  // namespace tinopt

@@ -1,0 +1,113 @@
+// tinopt's optimiser: change only the connectivity of a TIN so that its edges follow the sharp
+// features, by greedy descent (section 3.1) or simulated annealing (section 3.2) over edge swaps.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/energy.h"
+#include "optimize/swap.h"
+#include "core/tin.h"
+
+namespace tinopt {
+
+enum class Strategy { Anneal, Greedy, None, Randomize };
+enum class Schedule { Paper, Adaptive };
+
+struct OptimizeOptions {
+  Strategy strategy = Strategy::Anneal;
+  EnergyParams energy;  // default F^c, gamma = 4
+  SwapRules rules;      // default tau = 120 degrees, terrain rules on
+  std::uint64_t seed = 1;
+  Schedule schedule = Schedule::Adaptive;
+  // 0 = the schedule's own default: paper 2 and 5 (the paper's values), adaptive 1 and 2 (docs/optimizer.md).
+  double t0_factor = 0;       // paper: T0 = -t0_factor * min dF; adaptive: a multiple of the calibrated T0
+  int sweeps_per_level = 0;   // visits of every edge per temperature level
+  double cooling = 0.9;       // paper: T <- 0.9 T
+  int max_levels = 1000;      // safety cap; the report says when it was hit
+  double rel_tol = 1e-4;      // adaptive: stop when F moved less than this (relative) over `calm_levels`
+  int calm_levels = 3;
+  std::size_t random_swaps = 0;      // Strategy::Randomize: how many random allowed swaps
+  // Annealing of large TINs (50 k edges and more) in two halves on two threads. The result depends on
+  // this setting, never on the machine or the timing: 1 anneals the whole TIN as one region.
+  int threads = 2;
+  // Annealing: independent runs ("chains") from the input with different random streams; the one with
+  // the lowest F is kept. 0 = automatic: 4 up to 100 k triangles, fewer above, 1 from 400 k.
+  int chains = 0;
+  std::vector<std::array<Index, 2>> locked_edges;  // vertex pairs never swapped (breaklines)
+};
+
+// One line of the annealing log (and of the progress display).
+struct LevelLog {
+  int level = 0;
+  double temperature = 0;
+  std::size_t attempts = 0, swaps = 0;
+  double energy = 0;
+};
+
+struct OptimizeReport {
+  std::size_t faces = 0;
+  std::string strategy, energy, schedule;
+  double gamma = 0, max_dihedral_deg = 0, min_thickness = 0;
+  std::uint64_t seed = 0;
+  int levels = 0;
+  int regions = 1;
+  int chains = 1, chain = 0;        // annealing chains run, and the one kept (lowest F)
+  std::vector<double> chain_energy;  // F at the end of each chain
+  bool max_levels_hit = false;
+  bool restored_best = false;  // annealing ended above the best state seen and went back to it
+  std::size_t attempts = 0, swaps = 0;
+  std::array<std::size_t, kRejectionKinds> rejected{};  // indexed by Rejection
+  double seconds = 0;
+  double seconds_setup = 0, seconds_search = 0, seconds_finish = 0;  // energies + reordering | swaps | back
+  double t0 = 0;
+  double t0_factor = 0, cooling = 0;
+  int sweeps_per_level = 0;
+  double energy_before = 0, energy_after = 0;  // the optimised functional
+  EnergyTable before, after;                   // Table 1
+  std::vector<LevelLog> log;
+};
+
+using LevelFn = std::function<void(const LevelLog&)>;
+
+// The schedule parameters actually used (the zero "defaults" of OptimizeOptions resolved).
+double effective_t0_factor(const OptimizeOptions& o);
+int effective_sweeps_per_level(const OptimizeOptions& o);
+int effective_chains(const OptimizeOptions& o, std::size_t triangles);
+
+// Optimises tin in place. The vertex set, the boundary and (for terrain) upward orientation are kept.
+OptimizeReport optimize(Tin& tin, const OptimizeOptions& options, const LevelFn& on_level = {});
+
+const char* to_string(Strategy s);
+const char* to_string(Schedule s);
+const char* to_string(EnergyKind k);
+const char* to_string(Rejection r);
+
+// ---- building blocks, shared by the strategies (and tested one by one) ----
+
+struct SwapCounters {
+  std::size_t attempts = 0, swaps = 0;
+  std::array<std::size_t, kRejectionKinds> rejected{};
+  std::vector<double>* trace = nullptr;  // when set, the delta of every swap made, in order (tests)
+  void count(const SwapEval& ev) {
+    ++attempts;
+    ++rejected[static_cast<int>(ev.rejection)];
+  }
+  void add(const SwapCounters& o) {
+    attempts += o.attempts;
+    swaps += o.swaps;
+    for (int k = 0; k < kRejectionKinds; ++k) rejected[k] += o.rejected[k];
+  }
+};
+
+// Greedy descent to a local minimum: always the best improving swap first (priority queue). With
+// threads = 2 and a large TIN, the two halves of split_in_two (regions.h) descend in parallel, each
+// best-first, and a last pass settles what they left: the result is still a local minimum.
+void greedy(OptMesh& m, double tie_floor, SwapCounters& counters, int threads = 1);
+
+// A floor under which energy changes are ties: a tiny fraction of the mean edge energy.
+double tie_floor(const OptMesh& m);
+
+}  // namespace tinopt

@@ -1,0 +1,58 @@
+// `tinopt run`: points -> Delaunay TIN -> optimised TIN -> height curves of both -> report, as one
+// library call chaining the stages the single-purpose commands expose one at a time.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "contour/contour.h"
+#include "triangulate/delaunay.h"
+#include "optimize/optimize.h"
+#include "io/point_reader.h"
+#include "core/progress.h"
+#include "io/vector_writer.h"
+
+namespace tinopt {
+
+struct RunOptions {
+  std::vector<std::string> inputs;
+  std::string outdir;
+  bool overwrite = false;                 // an existing, non-empty outdir needs it
+  PointReadOptions read;
+  TriangulateOptions triangulate;
+  OptimizeOptions optimize;
+  std::string t_srs;                      // output CRS (any SetFromUserInput text); empty: the input's
+  ContourLevels levels;                   // interval 0 and no fixed levels: automatic (20-40 levels)
+  double simplify = 0;                    // contour simplification tolerance (0: none)
+  ContourWriteOptions contour_write;      // field name, 3D, index contours; its driver/CRS are set here
+  std::string tin_format = "ply";         // ply | gpkg | xml | obj | off
+  std::string contour_format = "shp";     // shp | gpkg | geojson | fgb | dxf
+  bool html = true;                       // report.html with its pictures
+  int image_px = 900;                     // longest side of each map in the page
+  std::string command_line;               // recorded in the report
+};
+
+struct RunHooks {
+  std::function<void(const std::string&)> message;               // one line for the user
+  std::function<ProgressFn(const std::string& stage)> progress;  // a progress bar for a stage
+  std::function<void()> stage_done;                              // closes the bar of the last stage
+  LevelFn on_level;                                              // the optimiser's temperature levels
+};
+
+struct RunResult {
+  nlohmann::json report;            // what report.json holds (docs/report.md)
+  std::vector<std::string> files;   // final paths, sorted
+  std::string report_html;          // its path, empty without html
+};
+
+// The file extension for a --tin-format / --contour-format name; throws Error for an unknown one.
+std::string tin_format_extension(const std::string& name);
+std::string contour_format_extension(const std::string& name);
+
+// Runs the whole job. Every output is staged and moved into outdir only when all succeeded, so an error
+// midway leaves no file under a final name. Throws Error for bad options, bad input or failed output.
+RunResult run_pipeline(const RunOptions& options, const RunHooks& hooks = {});
+
+}  // namespace tinopt

@@ -1,0 +1,403 @@
+// Tests of the CRS utilities, the metric frame for lon/lat data, geodesic measures, and lon/lat through the CLI.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <GeographicLib/UTMUPS.hpp>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "crs/crs.h"
+#include "triangulate/delaunay.h"
+#include "core/error.h"
+#include "crs/frame.h"
+#include "crs/geodesic.h"
+#include "crs/metric_frame.h"
+#include "mesh_fixtures.h"
+#include "test_util.h"
+#include "io/tin_io.h"
+
+namespace {
+
+using ::testing::HasSubstr;
+using tinopt::MetricFrame;
+using tinopt::Vec3;
+using tinopt::test::TempDir;
+
+constexpr double kUsFoot = 1200.0 / 3937.0;
+constexpr double kDegToM = 111320;  // metres per degree of latitude, near enough for tolerances
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const tinopt::Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+// ---- crs.h
+
+TEST(Crs, GeographicAndProjected) {
+  const std::string wgs84 = tinopt::crs_from_user_input("EPSG:4326");
+  const std::string utm = tinopt::crs_from_user_input("EPSG:25832");
+  EXPECT_TRUE(tinopt::crs_is_geographic(wgs84));
+  EXPECT_FALSE(tinopt::crs_is_geographic(utm));
+  EXPECT_EQ(tinopt::crs_name(utm), "ETRS89 / UTM zone 32N");
+  EXPECT_EQ(tinopt::crs_linear_unit_metres(utm), 1.0);
+  EXPECT_EQ(tinopt::crs_vertical_unit_metres(utm), 1.0);  // no vertical CRS
+  EXPECT_EQ(tinopt::crs_normalize(utm), utm);
+  EXPECT_EQ(tinopt::crs_ellipsoid(utm).a, 6378137.0);
+  EXPECT_NEAR(1 / tinopt::crs_ellipsoid(utm).f, 298.257222101, 1e-9);  // GRS 80
+  EXPECT_EQ(tinopt::crs_name(""), "unknown CRS");
+}
+
+TEST(Crs, UsSurveyFeet) {
+  // NAD83 / UTM zone 15N + NAVD88 height (ftUS): metres across, US survey feet up.
+  const std::string compound = tinopt::crs_from_user_input("EPSG:26915+6360");
+  EXPECT_FALSE(tinopt::crs_is_geographic(compound));
+  EXPECT_EQ(tinopt::crs_linear_unit_metres(compound), 1.0);
+  EXPECT_NEAR(tinopt::crs_vertical_unit_metres(compound), 0.3048006096, 1e-10);
+  EXPECT_NEAR(tinopt::crs_vertical_unit_metres(compound), kUsFoot, 1e-15);
+  // NAD83 / New York Long Island (ftUS).
+  EXPECT_NEAR(tinopt::crs_linear_unit_metres(tinopt::crs_from_user_input("EPSG:2263")), kUsFoot, 1e-15);
+}
+
+// Without a vertical CRS, z is taken in the horizontal unit of a projected CRS (lidar in feet has z in
+// feet) and in metres for lon/lat; the frame then leaves z alone.
+TEST(Crs, ZUnitWithoutAVerticalCrs) {
+  const std::string feet = tinopt::crs_from_user_input("EPSG:2263");
+  EXPECT_NEAR(tinopt::crs_z_unit_metres(feet), kUsFoot, 1e-15);
+  EXPECT_EQ(tinopt::crs_vertical_unit_metres(feet), 1.0);
+  EXPECT_EQ(tinopt::crs_z_unit_metres(tinopt::crs_from_user_input("EPSG:4326")), 1.0);
+  EXPECT_NEAR(tinopt::crs_z_unit_metres(tinopt::crs_from_user_input("EPSG:26915+6360")), kUsFoot, 1e-15);
+  EXPECT_EQ(tinopt::crs_z_unit_metres(""), 1.0);
+  std::vector<tinopt::Vec3> pts{{1000, 2000, 30}};
+  const tinopt::GeometryFrame f = tinopt::prepare_for_geometry(pts, feet);
+  EXPECT_EQ(f.z_scale, 1.0);
+  EXPECT_TRUE(f.units_note.empty()) << f.units_note;
+  EXPECT_EQ(pts[0].z, 30.0);
+}
+
+TEST(Crs, BadTextNamed) {
+  EXPECT_THAT(error_of([] { tinopt::crs_from_user_input("EPSG:99999999"); }), HasSubstr("'EPSG:99999999'"));
+  EXPECT_THAT(error_of([] { tinopt::crs_from_user_input("no such crs"); }),
+              HasSubstr("'no such crs' is not a CRS GDAL understands"));
+}
+
+TEST(Crs, TransformKnownPointAndRoundTrip) {
+  const std::string wgs84 = tinopt::crs_from_user_input("EPSG:4326");
+  const std::string utm = tinopt::crs_from_user_input("EPSG:32632");
+  // The origin of a UTM zone's false easting on the equator is its central meridian (9°E for zone 32).
+  std::vector<Vec3> p = {{500000, 0, 5}};
+  tinopt::transform_points(p, utm, wgs84);
+  EXPECT_NEAR(p[0].x, 9, 1e-12);  // x = longitude: traditional GIS order
+  EXPECT_NEAR(p[0].y, 0, 1e-12);
+  EXPECT_EQ(p[0].z, 5);
+  std::vector<Vec3> grid;
+  for (int i = 0; i < 20; ++i)
+    for (int j = 0; j < 20; ++j) grid.push_back({400000 + 10000.0 * i, 5200000 + 15000.0 * j, 100.0 + i});
+  std::vector<Vec3> back = grid;
+  tinopt::transform_points(back, utm, wgs84);
+  tinopt::transform_points(back, wgs84, utm);
+  for (std::size_t k = 0; k < grid.size(); ++k) {
+    EXPECT_NEAR(back[k].x, grid[k].x, 1e-6);
+    EXPECT_NEAR(back[k].y, grid[k].y, 1e-6);
+    EXPECT_EQ(back[k].z, grid[k].z);
+  }
+}
+
+TEST(Crs, TransformFailureNamesThePoint) {
+  const std::string wgs84 = tinopt::crs_from_user_input("EPSG:4326");
+  const std::string utm = tinopt::crs_from_user_input("EPSG:32632");
+  std::vector<Vec3> p = {{9, 45, 0}, {9, 95, 0}};  // latitude 95: no such place
+  EXPECT_THAT(error_of([&] { tinopt::transform_points(p, wgs84, utm); }), HasSubstr("point 1 (9, 95, 0)"));
+}
+
+// ---- metric_frame.h
+
+std::vector<Vec3> lonlat_grid(double lon0, double lon1, double lat0, double lat1, int n = 30) {
+  std::vector<Vec3> g;
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; j <= n; ++j) {
+      double lon = lon0 + (lon1 - lon0) * i / n;
+      if (lon >= 180) lon -= 360;
+      g.push_back({lon, lat0 + (lat1 - lat0) * j / n, 10.0 * j});
+    }
+  return g;
+}
+
+// Max round-trip error, in metres, of to_metric then from_metric.
+double round_trip_error(const MetricFrame& f, const std::vector<Vec3>& lonlat) {
+  std::vector<Vec3> p = lonlat;
+  tinopt::to_metric(f, p);
+  tinopt::from_metric(f, p);
+  double worst = 0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const double dlon = std::remainder(p[k].x - lonlat[k].x, 360.0) * std::cos(lonlat[k].y * M_PI / 180);
+    worst = std::max({worst, std::abs(dlon) * kDegToM, std::abs(p[k].y - lonlat[k].y) * kDegToM,
+                      std::abs(p[k].z - lonlat[k].z)});
+  }
+  return worst;
+}
+
+TEST(MetricFrame, UtmZone32MatchesGeographicLib) {
+  const auto g = lonlat_grid(6.2, 11.8, 47, 55);
+  const MetricFrame f = tinopt::metric_frame_for(g);
+  EXPECT_EQ(f.kind, MetricFrame::Kind::Utm);
+  EXPECT_EQ(tinopt::describe(f), "UTM zone 32N");
+  EXPECT_LT(round_trip_error(f, g), 1e-6);
+  std::vector<Vec3> p = g;
+  tinopt::to_metric(f, p);
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    int zone = 0;
+    bool northp = false;
+    double x = 0, y = 0;
+    GeographicLib::UTMUPS::Forward(g[k].y, g[k].x, zone, northp, x, y, 32);
+    EXPECT_NEAR(p[k].x, x, 1e-9);
+    EXPECT_NEAR(p[k].y, y, 1e-9);
+    EXPECT_EQ(p[k].z, g[k].z);
+  }
+}
+
+TEST(MetricFrame, FixedZoneAcrossTheEquatorAndZoneBorder) {
+  // Centre at 9.5°E, 0.5°S: zone 32 south for every point, no jump at the equator or at 12°E.
+  const auto g = lonlat_grid(7, 12.5, -3, 2);
+  const MetricFrame f = tinopt::metric_frame_for(g);
+  EXPECT_EQ(tinopt::describe(f), "UTM zone 32S");
+  std::vector<Vec3> p = g;
+  tinopt::to_metric(f, p);
+  auto [lo, hi] = std::minmax_element(p.begin(), p.end(), [](Vec3 a, Vec3 b) { return a.y < b.y; });
+  EXPECT_NEAR(hi->y - lo->y, 5 * kDegToM, 0.01 * 5 * kDegToM);  // continuous: about 5° of latitude
+  EXPECT_LT(round_trip_error(f, g), 1e-6);
+}
+
+TEST(MetricFrame, AntimeridianIsOneNarrowBand) {
+  const auto g = lonlat_grid(179.2, 180.8, -18, -16);  // 179.2°E .. 179.2°W (Fiji)
+  const MetricFrame f = tinopt::metric_frame_for(g);
+  EXPECT_EQ(f.kind, MetricFrame::Kind::Utm);
+  EXPECT_TRUE(f.zone == 60 || f.zone == 1) << tinopt::describe(f);
+  EXPECT_FALSE(f.northp);
+  std::vector<Vec3> p = g;
+  tinopt::to_metric(f, p);
+  auto [lo, hi] = std::minmax_element(p.begin(), p.end(), [](Vec3 a, Vec3 b) { return a.x < b.x; });
+  EXPECT_LT(hi->x - lo->x, 1.7 * kDegToM);  // 1.6° wide, not 358°
+  EXPECT_LT(round_trip_error(f, g), 1e-6);
+}
+
+TEST(MetricFrame, WideDataGetsALocalTransverseMercator) {
+  const auto g = lonlat_grid(0, 20, 40, 50);
+  const MetricFrame f = tinopt::metric_frame_for(g);
+  EXPECT_EQ(f.kind, MetricFrame::Kind::TransverseMercator);
+  EXPECT_NEAR(f.lon0, 10, 1e-12);
+  EXPECT_EQ(tinopt::describe(f), "transverse Mercator at lon0 10");
+  EXPECT_LT(round_trip_error(f, g), 1e-6);
+}
+
+TEST(MetricFrame, PolarCapGetsUps) {
+  const auto north = lonlat_grid(-180, 179, 84.5, 89.9);
+  const MetricFrame f = tinopt::metric_frame_for(north);
+  EXPECT_EQ(tinopt::describe(f), "UPS north");
+  EXPECT_LT(round_trip_error(f, north), 1e-6);
+  std::vector<Vec3> p = north;
+  tinopt::to_metric(f, p);
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    int zone = -1;
+    bool northp = false;
+    double x = 0, y = 0;
+    GeographicLib::UTMUPS::Forward(north[k].y, north[k].x, zone, northp, x, y, GeographicLib::UTMUPS::UPS);
+    EXPECT_NEAR(p[k].x, x, 1e-9);
+    EXPECT_NEAR(p[k].y, y, 1e-9);
+  }
+  // Antarctica, centre below 80°S.
+  const auto south = lonlat_grid(0, 90, -88, -81);
+  EXPECT_EQ(tinopt::describe(tinopt::metric_frame_for(south)), "UPS south");
+  EXPECT_LT(round_trip_error(tinopt::metric_frame_for(south), south), 1e-6);
+  // Wide in one hemisphere (Canada, 80° of longitude): polar stereographic too.
+  EXPECT_EQ(tinopt::describe(tinopt::metric_frame_for(lonlat_grid(-140, -60, 45, 70))), "UPS north");
+}
+
+TEST(MetricFrame, ZScaleAndRefusals) {
+  auto g = lonlat_grid(9, 9.1, 48, 48.1, 3);
+  MetricFrame f = tinopt::metric_frame_for(g);
+  f.z_scale = kUsFoot;
+  std::vector<Vec3> p = g;
+  tinopt::to_metric(f, p);
+  EXPECT_DOUBLE_EQ(p[5].z, g[5].z * kUsFoot);
+  tinopt::from_metric(f, p);
+  EXPECT_NEAR(p[5].z, g[5].z, 1e-12);
+  EXPECT_THAT(error_of([] { tinopt::metric_frame_for({{0, 91, 0}}); }), HasSubstr("point 0 (0, 91)"));
+  EXPECT_THAT(error_of([] { tinopt::metric_frame_for(lonlat_grid(-50, 50, -10, 10)); }),
+              HasSubstr("both hemispheres"));
+}
+
+// ---- geodesic.h
+
+TEST(Geodesic, OneDegreeCellAtTheEquator) {
+  // Four corners: the top edge is a geodesic, which bulges poleward of the parallel.
+  const double cell = tinopt::geodesic_polygon_area({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}});
+  EXPECT_NEAR(cell, 12308778361.0, 1.0);  // GeographicLib's published figure for this cell
+  // With the parallel densified, the area of the lat/lon cell from the ellipsoid's authalic formula.
+  const double a = 6378137.0, f = 1 / 298.257223563, b = a * (1 - f), e2 = f * (2 - f), e = std::sqrt(e2);
+  auto q = [&](double phi) {
+    const double s = std::sin(phi);
+    return s / (1 - e2 * s * s) - std::log((1 - e * s) / (1 + e * s)) / (2 * e);
+  };
+  const double formula = b * b / 2 * (q(M_PI / 180) - q(0)) * (M_PI / 180);
+  std::vector<Vec3> ring = {{0, 0, 0}, {1, 0, 0}};
+  for (int i = 0; i <= 1000; ++i) ring.push_back({1 - i / 1000.0, 1, 0});
+  EXPECT_NEAR(tinopt::geodesic_polygon_area(ring), formula, 2.0);
+  // Orientation does not matter.
+  std::reverse(ring.begin(), ring.end());
+  EXPECT_NEAR(tinopt::geodesic_polygon_area(ring), formula, 2.0);
+}
+
+TEST(Geodesic, Lengths) {
+  // One degree along the equator (a geodesic): a·π/180.
+  EXPECT_NEAR(tinopt::geodesic_length({{0, 0, 0}, {0.5, 0, 0}, {1, 0, 0}}), 6378137.0 * M_PI / 180, 1e-6);
+  // Equator to pole along a meridian: the WGS 84 quarter meridian, 10 001 965.729 m.
+  EXPECT_NEAR(tinopt::geodesic_length({{30, 0, 0}, {30, 90, 0}}), 10001965.729, 1e-3);
+}
+
+// A right-angled tilted triangle: A, B east of A, C north of A; z rises by `slope` per metre eastwards.
+tinopt::Tin tilted_triangle(double lon, double lat, double slope) {
+  const double d = 0.001;
+  const double ab = tinopt::geodesic_length({{lon, lat, 0}, {lon + d, lat, 0}});
+  return tinopt::test::make_tin({{lon, lat, 0}, {lon + d, lat, slope * ab}, {lon, lat + d, 0}}, {{0, 1, 2}});
+}
+
+TEST(Geodesic, TinAreasAndSlopeFactor) {
+  for (const double lat : {48.0, 85.0, -70.0}) {  // UTM, UPS (point scale 0.995), UTM south
+    const tinopt::Tin tin = tilted_triangle(9.3, lat, 0.75);
+    const auto areas = tinopt::geodesic_tin_areas(tin);
+    EXPECT_NEAR(areas.xy_area, tinopt::geodesic_polygon_area(tin.vertices), 1e-6 * areas.xy_area) << lat;
+    EXPECT_NEAR(areas.surface_area / areas.xy_area, 1.25, 2e-5) << lat;  // sqrt(1 + 0.75²)
+  }
+  // z in US survey feet: a rise of slope·ab metres is slope·ab/ft feet.
+  tinopt::Tin tin = tilted_triangle(9.3, 48, 0.75);
+  for (Vec3& v : tin.vertices) v.z /= kUsFoot;
+  const auto areas = tinopt::geodesic_tin_areas(tin, kUsFoot);
+  EXPECT_NEAR(areas.surface_area / areas.xy_area, 1.25, 2e-5);
+}
+
+// ---- frame.h and the CLI
+
+std::vector<Vec3> random_lonlat(std::size_t n, std::uint64_t seed) {
+  tinopt::Rng rng(seed);
+  std::vector<Vec3> p(n);
+  for (Vec3& v : p) v = {rng.uniform(9.0, 9.2), rng.uniform(48.0, 48.15), rng.uniform(300, 400)};
+  return p;
+}
+
+std::set<std::array<tinopt::Index, 3>> triangle_set(const tinopt::Tin& tin) {
+  std::set<std::array<tinopt::Index, 3>> s;
+  for (tinopt::Triangle t : tin.triangles) {
+    std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+    s.insert(t);
+  }
+  return s;
+}
+
+TEST(Frame, PrepareAndRestoreLonLat) {
+  const std::string wgs84 = tinopt::crs_from_user_input("EPSG:4326");
+  const auto original = random_lonlat(200, 3);
+  std::vector<Vec3> p = original;
+  const tinopt::GeometryFrame frame = tinopt::prepare_for_geometry(p, wgs84);
+  EXPECT_TRUE(frame.geographic);
+  EXPECT_EQ(frame.note, "lon/lat: triangulated in UTM zone 32N");
+  EXPECT_GT(p[0].x, 400000);  // metres now
+  tinopt::Tin tin;
+  tin.vertices = p;
+  tinopt::restore(frame, tin);
+  EXPECT_EQ(tin.crs, wgs84);
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    EXPECT_NEAR(tin.vertices[k].x, original[k].x, 1e-11);
+    EXPECT_NEAR(tin.vertices[k].y, original[k].y, 1e-11);
+  }
+}
+
+TEST(Frame, ProjectedFeetScaleZ) {
+  const std::string crs = tinopt::crs_from_user_input("EPSG:26915+6360");
+  std::vector<Vec3> p = {{500000, 4000000, 100}};
+  const tinopt::GeometryFrame frame = tinopt::prepare_for_geometry(p, crs);
+  EXPECT_FALSE(frame.geographic);
+  EXPECT_NEAR(frame.z_scale, kUsFoot, 1e-15);
+  EXPECT_NEAR(p[0].z, 100 * kUsFoot, 1e-12);
+  EXPECT_THAT(frame.units_note, HasSubstr("0.3048006096 m"));
+}
+
+TEST(Frame, CliLonLatCsvKeepsTheInputCoordinatesAndUtmConnectivity) {
+  TempDir tmp;
+  const auto pts = random_lonlat(300, 11);
+  std::string csv = "lon,lat,z\n";
+  char line[128];
+  for (const Vec3& v : pts) {
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g\n", v.x, v.y, v.z);
+    csv += line;
+  }
+  tinopt::test::write_file(tmp / "pts.csv", csv);
+  auto r = tinopt::test::run_tinopt("triangulate '" + tmp / "pts.csv" + "' --crs EPSG:4326 -o '" + tmp / "ll.ply" + "'",
+                                    tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("tinopt: lon/lat: triangulated in UTM zone 32N"));
+  const tinopt::Tin ll = tinopt::read_tin(tmp / "ll.ply");
+  ASSERT_EQ(ll.vertices.size(), pts.size());
+  for (std::size_t k = 0; k < pts.size(); ++k) EXPECT_EQ(ll.vertices[k], pts[k]) << k;  // bit for bit
+  EXPECT_TRUE(tinopt::crs_is_geographic(ll.crs));
+  // The same points projected to UTM 32N independently (GeographicLib) give the same triangles.
+  std::vector<Vec3> utm = pts;
+  for (Vec3& v : utm) {
+    int zone = 0;
+    bool northp = false;
+    GeographicLib::UTMUPS::Forward(v.y, v.x, zone, northp, v.x, v.y, 32);
+  }
+  const tinopt::Tin expected = tinopt::triangulate(utm).tin;
+  EXPECT_EQ(triangle_set(ll), triangle_set(expected));
+
+  // --t_srs: the vertices come out in UTM metres.
+  r = tinopt::test::run_tinopt("triangulate '" + tmp / "pts.csv" + "' --crs EPSG:4326 --t_srs EPSG:32632 -o '" +
+                                   tmp / "utm.ply" + "'",
+                               tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const tinopt::Tin out = tinopt::read_tin(tmp / "utm.ply");
+  EXPECT_THAT(tinopt::crs_name(out.crs), HasSubstr("UTM zone 32N"));
+  ASSERT_EQ(out.vertices.size(), utm.size());
+  for (std::size_t k = 0; k < utm.size(); ++k) {
+    EXPECT_NEAR(out.vertices[k].x, utm[k].x, 1e-6);
+    EXPECT_NEAR(out.vertices[k].y, utm[k].y, 1e-6);
+  }
+  EXPECT_EQ(triangle_set(out), triangle_set(expected));
+
+  // stats: true square metres for the lon/lat TIN, close to the UTM TIN's (UTM's area scale is within 0.1 %).
+  r = tinopt::test::run_tinopt("stats --json '" + tmp / "ll.ply" + "'", tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("metres"));
+  r = tinopt::test::run_tinopt("stats --json '" + tmp / "utm.ply" + "'", tmp);
+  const auto ju = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(ju.contains("metres"));
+  EXPECT_NEAR(j["metres"]["xy_area"].get<double>(), ju["xy_area"].get<double>(), 1e-3 * ju["xy_area"].get<double>());
+  EXPECT_GT(j["metres"]["surface_area"].get<double>(), j["metres"]["xy_area"].get<double>());
+}
+
+TEST(Frame, CliStatsInUsFeet) {
+  TempDir tmp;
+  tinopt::Tin tin = tinopt::test::random_terrain(50, 4);
+  tin.crs = tinopt::crs_from_user_input("EPSG:2263");  // ftUS both ways (no vertical CRS: z in the same unit)
+  tinopt::write_tin(tin, tmp / "ft.ply");
+  auto r = tinopt::test::run_tinopt("stats --json '" + tmp / "ft.ply" + "'", tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("metres"));
+  EXPECT_NEAR(j["metres"]["xy_area"].get<double>(), j["xy_area"].get<double>() * kUsFoot * kUsFoot,
+              1e-9 * j["metres"]["xy_area"].get<double>());
+  r = tinopt::test::run_tinopt("stats '" + tmp / "ft.ply" + "'", tmp);
+  EXPECT_THAT(r.out, HasSubstr("xy area m2"));
+}
+
+}  // namespace

@@ -1,0 +1,2 @@
+// Planted violation: OGRSpatialReference belongs to crs/ only, even where GDAL is allowed.
+#include <ogr_spatialref.h>

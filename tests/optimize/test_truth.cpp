@@ -1,0 +1,241 @@
+// End to end against analytic ground truth: the vertical RMSE of optimised TINs on the road and roof
+// terrains of tools/terrains.h. The thresholds come from bench/quality.cpp (docs/optimizer.md) with margin.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <map>
+#include <algorithm>
+#include <vector>
+
+#include "triangulate/delaunay.h"
+#include "optimize/optimize.h"
+#include "terrains.h"
+#include "io/text_reader.h"
+#include "core/tin_sample.h"
+#include "core/validate.h"
+
+namespace tinopt {
+namespace {
+
+struct Rmse {
+  double all = 0, near = 0;  // metres; near = within 2 m of a crease
+};
+
+template <class Truth, class Crease>
+Rmse rmse(const Tin& tin, const terrains::Extent& e, Truth truth, Crease crease) {
+  const double step = 0.5;  // 160 k nodes: fine enough for creases sampled every 3 m, fast under sanitizers
+  const Grid g{e.x0 + step / 2, e.y0 + step / 2, step, step, static_cast<std::size_t>((e.x1 - e.x0) / step) - 1,
+               static_cast<std::size_t>((e.y1 - e.y0) / step) - 1};
+  const std::vector<double> z = sample_grid(tin, g);
+  double s = 0, sn = 0;
+  std::size_t n = 0, nn = 0;
+  for (std::size_t j = 0; j < g.ny; ++j)
+    for (std::size_t i = 0; i < g.nx; ++i) {
+      const double v = z[j * g.nx + i];
+      EXPECT_FALSE(std::isnan(v)) << "grid node outside the TIN";
+      const double x = g.x0 + static_cast<double>(i) * step, y = g.y0 + static_cast<double>(j) * step;
+      const double d = v - truth(x, y);
+      s += d * d, ++n;
+      if (crease(x, y) < 2) sn += d * d, ++nn;
+    }
+  return {std::sqrt(s / static_cast<double>(n)), std::sqrt(sn / static_cast<double>(nn))};
+}
+
+Rmse road_rmse(const Tin& tin, const terrains::RoadParams& p) {
+  return rmse(
+      tin, terrains::extent(p), [&](double x, double y) { return terrains::road_height(p, x, y); },
+      [&](double x, double y) { return terrains::distance_to_crease(p, x, y); });
+}
+
+Tin optimised(const Tin& delaunay, Strategy strategy, double gamma, std::uint64_t seed = 1,
+              double min_thickness = SwapRules{}.min_thickness) {
+  Tin tin = delaunay;
+  OptimizeOptions o;
+  o.strategy = strategy;
+  o.rules.min_thickness = min_thickness;
+  o.energy.gamma = gamma;
+  o.seed = seed;
+  optimize(tin, o);
+  EXPECT_TRUE(validate(tin).ok);
+  return tin;
+}
+
+TEST(TruthRoad, AnnealingRecoversTheRoadOfTestdata) {
+  const terrains::RoadParams p;  // testdata/road.xyz is RoadParams{} sampled with kRoadSampling
+  const Tin delaunay = triangulate(read_text_points(std::string(TINOPT_SOURCE_DIR) + "/testdata/road.xyz", {}).points).tin;
+  const Rmse d = road_rmse(delaunay, p);
+  const Rmse a = road_rmse(optimised(delaunay, Strategy::Anneal, 4), p);
+  // Measured: Delaunay 11.1 mm overall, 36.6 mm near creases; annealed 4.7 and 3.1 mm.
+  EXPECT_LT(a.near, 0.2 * d.near);
+  EXPECT_LT(a.all, 0.6 * d.all);
+}
+
+TEST(TruthRoad, OnAFinerRoadAnnealingBeatsGreedy) {
+  const terrains::RoadParams p;
+  terrains::SampleParams s = terrains::kRoadSampling;
+  s.n_random = 15000;  // random points 3x denser than the crease points: Delaunay cuts most creases
+  const Tin delaunay = triangulate(terrains::sample_road(p, s)).tin;
+  const Rmse d = road_rmse(delaunay, p);
+  const Rmse g = road_rmse(optimised(delaunay, Strategy::Greedy, 4), p);
+  // Annealing is a random search: judge its typical result, the median of three seeds.
+  std::vector<Rmse> runs;
+  for (std::uint64_t seed : {1, 2, 3}) runs.push_back(road_rmse(optimised(delaunay, Strategy::Anneal, 4, seed), p));
+  std::sort(runs.begin(), runs.end(), [](const Rmse& x, const Rmse& y) { return x.near < y.near; });
+  const Rmse a = runs[1];
+  // Measured: Delaunay 50.2 mm near creases, greedy 6.2 mm (stuck), annealed 1.3-5.1 mm over 8 seeds
+  // (median 2.0; seeds 1-3: 5.1, 1.6, 2.4).
+  EXPECT_LT(g.near, 0.25 * d.near);
+  EXPECT_LT(a.near, 0.1 * d.near);
+  EXPECT_LT(a.near, 0.7 * g.near);
+  EXPECT_LT(a.all, g.all);
+}
+
+// Median near-crease result of default annealing over seeds 1-3.
+template <class Measure>
+Rmse median_of_three_seeds(const Tin& delaunay, Measure measure, double min_thickness = SwapRules{}.min_thickness) {
+  std::vector<Rmse> runs;
+  for (std::uint64_t seed : {1, 2, 3})
+    runs.push_back(measure(optimised(delaunay, Strategy::Anneal, 4, seed, min_thickness)));
+  std::sort(runs.begin(), runs.end(), [](const Rmse& x, const Rmse& y) { return x.near < y.near; });
+  return runs[1];
+}
+
+TEST(TruthRoad, OnASparseRoadThinTrianglesMustNotBeCreated) {
+  const terrains::RoadParams p;
+  terrains::SampleParams s = terrains::kRoadSampling;
+  s.n_random = 1500;  // random points 5 m apart, crease points 3 m apart
+  const Tin delaunay = triangulate(terrains::sample_road(p, s)).tin;
+  auto measure = [&](const Tin& tin) { return road_rmse(tin, p); };
+  const Rmse d = measure(delaunay);
+  const Rmse a = median_of_three_seeds(delaunay, measure);
+  const Rmse paper = median_of_three_seeds(delaunay, measure, 0);  // thin triangles allowed
+  // Measured (bench/quality.cpp): Delaunay 18.2 mm near creases, the default 4.7, and 9.6 when thin
+  // triangles may be created: long edges then skip crease points, which the 1/gamma root rewards.
+  EXPECT_LT(a.near, 0.3 * d.near);
+  EXPECT_GT(paper.near, 1.5 * a.near);
+}
+
+TEST(TruthRoad, OnTheGentleRoadGammaFourIsNeeded) {
+  terrains::RoadParams p;
+  p.z_scale = 0.1;  // all dihedral angles small: the case the paper's gamma exists for
+  terrains::SampleParams s = terrains::kRoadSampling;
+  s.n_random = 15000;
+  const Tin delaunay = triangulate(terrains::sample_road(p, s)).tin;
+  const Rmse d = road_rmse(delaunay, p);
+  const Rmse g1 = road_rmse(optimised(delaunay, Strategy::Anneal, 1), p);
+  const Rmse g4 = road_rmse(optimised(delaunay, Strategy::Anneal, 4), p);
+  // Measured: Delaunay 5.0 mm near creases, gamma 1 2.7 mm, gamma 4 0.24-0.57 mm over seeds 1-5.
+  EXPECT_GT(g1.near, 0.3 * d.near);
+  EXPECT_LT(g4.near, 0.15 * d.near);
+  EXPECT_LT(g4.near, 0.3 * g1.near);
+}
+
+TEST(TruthRoof, PiecewisePlanarRoofIsRecoveredExactly) {
+  const terrains::RoofParams p;
+  const Tin delaunay = triangulate(read_text_points(std::string(TINOPT_SOURCE_DIR) + "/testdata/roof.xyz", {}).points).tin;
+  auto roof = [&](const Tin& tin) {
+    return rmse(
+        tin, terrains::extent(p), [&](double x, double y) { return terrains::roof_height(p, x, y); },
+        [&](double x, double y) { return terrains::distance_to_crease(p, x, y); });
+  };
+  const Rmse d = roof(delaunay);
+  EXPECT_GT(d.near, 0.01);  // Delaunay cuts the hips and eaves by centimetres
+  for (Strategy s : {Strategy::Anneal, Strategy::Greedy}) {
+    const Rmse r = roof(optimised(delaunay, s, 4));
+    EXPECT_LT(r.all, 1e-6) << to_string(s);  // every triangle inside one facet: exact to rounding
+  }
+}
+
+TEST(TruthRoof, DenseRoofIsRecoveredExactlyWhateverTheSeed) {
+  const terrains::RoofParams p;
+  terrains::SampleParams s = terrains::kRoofSampling;
+  s.n_random = 4000;
+  const Tin delaunay = triangulate(terrains::sample_roof(p, s)).tin;
+  // A single chain ends, for some seeds, one crease short of the exact roof at almost its energy (F ratio
+  // 0.351 against 0.350); keeping the best of the default four chains finds it (seeds 1-5, measured).
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const Tin tin = optimised(delaunay, Strategy::Anneal, 4, seed);
+    const Rmse r = rmse(
+        tin, terrains::extent(p), [&](double x, double y) { return terrains::roof_height(p, x, y); },
+        [&](double x, double y) { return terrains::distance_to_crease(p, x, y); });
+    EXPECT_LT(r.all, 1e-6) << "seed " << seed;
+  }
+}
+
+}  // namespace
+}  // namespace tinopt
+
+namespace tinopt {
+namespace {
+
+// A closed cube of side n with every face an n x n grid of squares split into two triangles, outward.
+Tin grid_cube(int n) {
+  Tin tin;
+  std::map<std::array<int, 3>, Index> id;
+  auto vertex = [&](std::array<int, 3> c) {
+    const auto [it, fresh] = id.try_emplace(c, static_cast<Index>(tin.vertices.size()));
+    if (fresh) tin.vertices.push_back({double(c[0]), double(c[1]), double(c[2])});
+    return it->second;
+  };
+  // Each face: origin and two axes whose cross product points outward.
+  const std::array<std::array<std::array<int, 3>, 3>, 6> faces = {{
+      {{{0, 0, 0}, {0, 0, 1}, {0, 1, 0}}}, {{{n, 0, 0}, {0, 1, 0}, {0, 0, 1}}},
+      {{{0, 0, 0}, {1, 0, 0}, {0, 0, 1}}}, {{{0, n, 0}, {0, 0, 1}, {1, 0, 0}}},
+      {{{0, 0, 0}, {0, 1, 0}, {1, 0, 0}}}, {{{0, 0, n}, {1, 0, 0}, {0, 1, 0}}},
+  }};
+  for (const auto& [o, u, v] : faces)
+    for (int a = 0; a < n; ++a)
+      for (int b = 0; b < n; ++b) {
+        auto p = [&](int da, int db) {
+          return vertex({o[0] + (a + da) * u[0] + (b + db) * v[0], o[1] + (a + da) * u[1] + (b + db) * v[1],
+                         o[2] + (a + da) * u[2] + (b + db) * v[2]});
+        };
+        const Index p00 = p(0, 0), p10 = p(1, 0), p11 = p(1, 1), p01 = p(0, 1);
+        tin.triangles.push_back({p00, p10, p11});
+        tin.triangles.push_back({p00, p11, p01});
+      }
+  build_neighbours(tin, "cube");
+  return tin;
+}
+
+// Edges along the cube's 12 sharp edges: both ends share two extreme coordinates.
+std::size_t crease_edges(const Tin& tin, int n) {
+  std::size_t count = 0;
+  for (std::size_t t = 0; t < tin.triangles.size(); ++t)
+    for (Index i = 0; i < 3; ++i) {
+      const Index nb = tin.neighbours[t][i];
+      if (nb < static_cast<Index>(t)) continue;  // each edge once
+      const Vec3 &a = tin.vertices[tin.triangles[t][next3(i)]], &b = tin.vertices[tin.triangles[t][prev3(i)]];
+      int shared = 0;
+      for (double Vec3::*c : {&Vec3::x, &Vec3::y, &Vec3::z})
+        shared += a.*c == b.*c && (a.*c == 0 || a.*c == n);
+      count += shared >= 2;
+    }
+  return count;
+}
+
+TEST(TruthGeneral, AnnealingRecoversTheCubeEdgesAfterRandomSwaps) {
+  const int n = 8;
+  Tin tin = grid_cube(n);
+  const std::size_t creases = crease_edges(tin, n);
+  ASSERT_EQ(creases, 12u * n);
+  OptimizeOptions o;
+  o.rules.terrain = false;
+  o.strategy = Strategy::Randomize;
+  o.random_swaps = 3 * tin.triangles.size();
+  optimize(tin, o);
+  const std::size_t corrupted = crease_edges(tin, n);
+  EXPECT_LT(corrupted, creases * 3 / 4);  // the corruption really cut the sharp edges
+
+  o.strategy = Strategy::Anneal;
+  o.energy.gamma = 2;  // the paper's choice for a general mesh (the bunny)
+  optimize(tin, o);
+  const Validation v = validate(tin, {.terrain = false, .require_single_boundary = false});
+  EXPECT_TRUE(v.ok) << (v.problems.empty() ? "" : v.problems.front());
+  EXPECT_EQ(v.euler, 2);
+  EXPECT_GE(crease_edges(tin, n), creases * 9 / 10) << "corrupted: " << corrupted;
+}
+
+}  // namespace
+}  // namespace tinopt

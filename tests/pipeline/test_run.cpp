@@ -1,0 +1,322 @@
+// `tinopt run` end to end, and the lon/lat round trip through the metric frame.
+#include <gtest/gtest.h>
+#include <ogrsf_frmts.h>
+
+#include <GeographicLib/UTMUPS.hpp>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "crs/gdal_util.h"
+#include "test_util.h"
+#include "io/text_reader.h"
+#include "io/tin_io.h"
+
+namespace tinopt {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kRoad = std::string(TINOPT_SOURCE_DIR) + "/testdata/road.xyz";
+
+struct Layer {
+  std::string geometry;
+  std::size_t features = 0;
+  std::vector<double> elev;
+  std::vector<std::vector<std::array<double, 2>>> lines;
+  bool has_crs = false;
+};
+
+Layer read_layer(const std::string& path) {
+  gdal_register_once();
+  GDALDatasetUniquePtr ds(GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
+  if (!ds) throw std::runtime_error("OGR cannot open " + path);
+  OGRLayer* layer = ds->GetLayer(0);
+  Layer out;
+  out.geometry = OGRGeometryTypeToName(layer->GetGeomType());
+  out.has_crs = layer->GetSpatialRef() != nullptr;
+  for (const auto& f : *layer) {
+    ++out.features;
+    const int field = f->GetFieldIndex("ELEV");
+    if (field >= 0) out.elev.push_back(f->GetFieldAsDouble(field));
+    std::vector<std::array<double, 2>> pts;
+    if (const OGRGeometry* g = f->GetGeometryRef(); g && wkbFlatten(g->getGeometryType()) == wkbLineString) {
+      for (const OGRPoint& p : *g->toLineString()) pts.push_back({p.getX(), p.getY()});
+    }
+    out.lines.push_back(std::move(pts));
+  }
+  return out;
+}
+
+json read_json(const std::string& path) { return json::parse(test::read_file(path)); }
+
+class RunOnRoad : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    tmp_ = new test::TempDir;
+    result_ = new test::RunResult(test::run_tinopt("run '" + kRoad + "' -o '" + (*tmp_ / "out") + "' --seed 7", *tmp_));
+  }
+  static void TearDownTestSuite() {
+    delete result_;
+    delete tmp_;
+  }
+  static std::string out(const std::string& name) { return *tmp_ / ("out/" + name); }
+  static test::TempDir* tmp_;
+  static test::RunResult* result_;
+};
+test::TempDir* RunOnRoad::tmp_ = nullptr;
+test::RunResult* RunOnRoad::result_ = nullptr;
+
+TEST_F(RunOnRoad, WritesEveryFileAndPrintsTheReportPath) {
+  ASSERT_EQ(result_->status, 0) << result_->err;
+  for (const char* name : {"delaunay.ply", "optimized.ply", "contours-delaunay.shp", "contours-delaunay.dbf",
+                           "contours-delaunay.shx", "contours-optimized.shp", "report.json", "report.html"})
+    EXPECT_TRUE(fs::exists(out(name))) << name;
+  EXPECT_EQ(result_->out, out("report.html") + "\n");
+  // Nothing else: no staging folder, no temporary.
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(*tmp_ / "out")) {
+    ++entries;
+    EXPECT_NE(e.path().filename().string()[0], '.') << e.path();
+  }
+  EXPECT_EQ(entries, 10u);
+}
+
+TEST_F(RunOnRoad, ReportAgreesWithStatsOfTheWrittenTins) {
+  ASSERT_EQ(result_->status, 0) << result_->err;
+  const json r = read_json(out("report.json"));
+  const std::size_t points = read_text_points(kRoad, {}).points.size();
+  EXPECT_EQ(r["input"]["points_read"].get<std::size_t>(), points);
+  EXPECT_EQ(r["input"]["files"][0]["format"], "text");
+  for (const char* which : {"delaunay", "optimized"}) {
+    const std::string file = std::string(which) + ".ply";
+    const test::RunResult s = test::run_tinopt("stats --json '" + out(file) + "'", *tmp_);
+    ASSERT_EQ(s.status, 0) << s.err;
+    const json st = json::parse(s.out);
+    const json& t = r["tins"][which];
+    EXPECT_EQ(t["file"], file);
+    EXPECT_EQ(t["vertices"], st["vertices"]);
+    EXPECT_EQ(t["faces"], st["faces"]);
+    EXPECT_DOUBLE_EQ(t["xy_area"].get<double>(), st["xy_area"].get<double>());
+    EXPECT_DOUBLE_EQ(t["energies"]["Fc"].get<double>(), st["energies"]["Fc"].get<double>());
+    EXPECT_TRUE(st["validation"]["ok"].get<bool>());
+  }
+  // Table 1: the optimiser's own figures match the TINs' energies at the chosen gamma.
+  const json& o = r["optimize"];
+  EXPECT_EQ(o["strategy"], "anneal");
+  EXPECT_EQ(o["gamma"], 4);
+  EXPECT_EQ(o["seed"], 7);
+  EXPECT_LT(o["F_after"].get<double>(), o["F_before"].get<double>());
+  EXPECT_NEAR(o["energies"]["after"]["Fc"].get<double>(), r["tins"]["optimized"]["energies"]["Fc"].get<double>(),
+              1e-9 * o["F_after"].get<double>());
+  EXPECT_LT(r["tins"]["optimized"]["energies"]["Fc"].get<double>(), r["tins"]["delaunay"]["energies"]["Fc"].get<double>());
+  // The surfaces differ, but by less than the height range, and only where edges were swapped.
+  EXPECT_GT(r["difference"]["max_abs"].get<double>(), 0);
+  EXPECT_LT(r["difference"]["max_abs"].get<double>(),
+            r["tins"]["delaunay"]["zmax"].get<double>() - r["tins"]["delaunay"]["zmin"].get<double>());
+  for (const char* stage : {"read", "triangulate", "optimize", "contour", "write_tins", "render", "total"})
+    EXPECT_TRUE(r["timings"][stage].is_number()) << stage;
+  EXPECT_GT(r["peak_memory_bytes"].get<double>(), 1e6);
+}
+
+TEST_F(RunOnRoad, ContoursMatchTinoptContourRunSeparately) {
+  ASSERT_EQ(result_->status, 0) << result_->err;
+  const json r = read_json(out("report.json"));
+  const json& c = r["contours"];
+  const double interval = c["interval"].get<double>();
+  const std::size_t levels = c["levels"].get<std::size_t>();
+  EXPECT_GE(levels, 20u);  // the automatic interval
+  EXPECT_LE(levels, 40u);
+  for (const char* which : {"delaunay", "optimized"}) {
+    const Layer mine = read_layer(out(std::string("contours-") + which + ".shp"));
+    EXPECT_EQ(mine.geometry, "Line String");
+    EXPECT_EQ(mine.features, c[which]["features"].get<std::size_t>());
+    const std::string separate = *tmp_ / (std::string("separate-") + which + ".gpkg");
+    char i[32];
+    std::snprintf(i, sizeof i, "%.17g", interval);
+    const test::RunResult s =
+        test::run_tinopt("contour '" + out(std::string(which) + ".ply") + "' -o '" + separate + "' -i " + i, *tmp_);
+    ASSERT_EQ(s.status, 0) << s.err;
+    const Layer other = read_layer(separate);
+    EXPECT_EQ(other.features, mine.features);
+    EXPECT_EQ(other.elev, mine.elev);
+    ASSERT_EQ(other.lines.size(), mine.lines.size());
+    for (std::size_t k = 0; k < mine.lines.size(); ++k) EXPECT_EQ(other.lines[k], mine.lines[k]) << "line " << k;
+  }
+}
+
+TEST_F(RunOnRoad, PageEmbedsThePicturesAndTheTables) {
+  ASSERT_EQ(result_->status, 0) << result_->err;
+  const std::string html = test::read_file(out("report.html"));
+  std::size_t images = 0;
+  for (std::size_t at = html.find("data:image/png;base64,"); at != std::string::npos;
+       at = html.find("data:image/png;base64,", at + 1))
+    ++images;
+  EXPECT_EQ(images, 8u);  // two wireframes, two insets, two contour maps, the difference, the histogram
+  EXPECT_NE(html.find("Table 1"), std::string::npos);
+  EXPECT_NE(html.find("Table 2"), std::string::npos);
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos);  // self-contained
+}
+
+TEST(Run, SameSeedSameBytes) {
+  test::TempDir tmp;
+  // LandXML records the time of writing unless SOURCE_DATE_EPOCH fixes it (reproducible builds' convention).
+  setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
+  for (const char* dir : {"a", "b"}) {
+    const test::RunResult r = test::run_tinopt(
+        "run '" + kRoad + "' -o '" + (tmp / dir) + "' --no-html --tin-format xml --contour-format gpkg -q", tmp);
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  unsetenv("SOURCE_DATE_EPOCH");
+  EXPECT_TRUE(test::read_file(tmp / "a/optimized.xml") == test::read_file(tmp / "b/optimized.xml"));
+  EXPECT_TRUE(test::read_file(tmp / "a/delaunay.xml") == test::read_file(tmp / "b/delaunay.xml"));
+  EXPECT_FALSE(fs::exists(tmp / "a/report.html"));
+  const Tin a = read_tin(tmp / "a/optimized.xml");
+  EXPECT_EQ(a.vertices.size(), read_text_points(kRoad, {}).points.size());
+  EXPECT_GT(read_layer(tmp / "a/contours-optimized.gpkg").features, 0u);
+}
+
+TEST(Run, NonEmptyOutdirNeedsOverwrite) {
+  test::TempDir tmp;
+  fs::create_directory(tmp / "out");
+  test::write_file(tmp / "out/delaunay.ply", "not mine");
+  const test::RunResult r = test::run_tinopt("run '" + kRoad + "' -o '" + (tmp / "out") + "' --no-html", tmp);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("not empty; use --overwrite"), std::string::npos) << r.err;
+  EXPECT_EQ(test::read_file(tmp / "out/delaunay.ply"), "not mine");
+  const test::RunResult again =
+      test::run_tinopt("run '" + kRoad + "' -o '" + (tmp / "out") + "' --no-html --overwrite -q", tmp);
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(read_tin(tmp / "out/delaunay.ply").vertices.size(), read_text_points(kRoad, {}).points.size());
+}
+
+TEST(Run, AnErrorMidwayLeavesNoFinalFile) {
+  test::TempDir tmp;
+  // The bad record comes after thousands of good ones.
+  std::string text = test::read_file(kRoad);
+  text += "1.0 2.0 oops\n";
+  test::write_file(tmp / "late.xyz", text);
+  const test::RunResult r = test::run_tinopt("run '" + (tmp / "late.xyz") + "' -o '" + (tmp / "out") + "'", tmp);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("late.xyz:"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  ASSERT_TRUE(fs::is_directory(tmp / "out"));
+  EXPECT_TRUE(fs::is_empty(tmp / "out"));
+}
+
+TEST(Run, UnwritableOutdirFailsBeforeTheWork) {
+  test::TempDir tmp;
+  test::write_file(tmp / "file", "x");
+  const test::RunResult r = test::run_tinopt("run '" + kRoad + "' -o '" + (tmp / "file/out") + "'", tmp);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("cannot create the output folder"), std::string::npos) << r.err;
+}
+
+// Points in UTM zone 32N and the same points in lon/lat: triangulated and contoured in WGS 84, the curves
+// land on the same ground as those of the UTM data, to well under a millimetre.
+TEST(LonLatRoundTrip, CurvesLandWhereTheUtmCurvesDo) {
+  test::TempDir tmp;
+  const std::vector<Vec3> local = read_text_points(kRoad, {}).points;
+  std::string utm = "x,y,z\n", lonlat = "lon,lat,z\n";
+  char line[128];
+  for (const Vec3& p : local) {
+    // Points on the straight sides of the square would be collinear in UTM but not quite after the trip
+    // through lon/lat, and the hull would differ by slivers: keep the corners and the inside only.
+    const bool on_side = p.x == 500000 || p.x == 500200 || p.y == 5400000 || p.y == 5400200;
+    const bool corner = (p.x == 500000 || p.x == 500200) && (p.y == 5400000 || p.y == 5400200);
+    if (on_side && !corner) continue;
+    // Stretched from 200 m to about 5 km so the projection's curvature matters.
+    const double e = 500000 + 25 * (p.x - 500000), n = 5400000 + 25 * (p.y - 5400000);
+    double lat = 0, lon = 0;
+    GeographicLib::UTMUPS::Reverse(32, true, e, n, lat, lon);
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g\n", e, n, p.z);
+    utm += line;
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g\n", lon, lat, p.z);
+    lonlat += line;
+  }
+  test::write_file(tmp / "utm.csv", utm);
+  test::write_file(tmp / "lonlat.csv", lonlat);
+  for (const auto& [name, crs] : {std::pair{"utm", "EPSG:32632"}, std::pair{"lonlat", "EPSG:4326"}}) {
+    const std::string base = tmp / name;
+    test::RunResult r = test::run_tinopt("triangulate '" + base + ".csv' --crs " + crs + " -o '" + base + ".ply'", tmp);
+    ASSERT_EQ(r.status, 0) << r.err;
+    r = test::run_tinopt("contour '" + base + ".ply' -i 1 -o '" + base + ".gpkg'", tmp);
+    ASSERT_EQ(r.status, 0) << r.err;
+    if (std::string(name) == "lonlat") {
+      EXPECT_NE(r.err.find("UTM zone 32N"), std::string::npos) << r.err;
+    }
+  }
+  const Layer a = read_layer(tmp / "utm.gpkg"), b = read_layer(tmp / "lonlat.gpkg");
+  EXPECT_TRUE(a.has_crs);
+  EXPECT_TRUE(b.has_crs);
+  ASSERT_GT(a.features, 10u);
+  ASSERT_EQ(a.features, b.features);
+  EXPECT_EQ(a.elev, b.elev);
+  // The two TINs number their triangles differently, so lines come in another order and rings start at
+  // another point: match each lon/lat curve to the UTM curve of its level that lies closest.
+  double worst = 0;
+  for (std::size_t k = 0; k < b.lines.size(); ++k) {
+    std::vector<std::array<double, 2>> projected;
+    for (const auto& p : b.lines[k]) {
+      int zone = 0;
+      bool north = true;
+      double e = 0, n = 0;
+      GeographicLib::UTMUPS::Forward(p[1], p[0], zone, north, e, n, 32);
+      projected.push_back({e, n});
+    }
+    double best = INFINITY;
+    for (std::size_t j = 0; j < a.lines.size(); ++j) {
+      if (a.elev[j] != b.elev[k] || a.lines[j].size() != projected.size()) continue;
+      double far = 0;  // the largest distance from a lon/lat point to the nearest UTM point
+      for (const auto& p : projected) {
+        double near = INFINITY;
+        for (const auto& q : a.lines[j]) near = std::min(near, std::hypot(p[0] - q[0], p[1] - q[1]));
+        far = std::max(far, near);
+      }
+      best = std::min(best, far);
+    }
+    worst = std::max(worst, best);
+  }
+  EXPECT_LT(worst, 1e-3) << "metres";
+}
+
+// --t_srs on optimize and contour: the outputs land in the target CRS (here UTM -> lon/lat).
+TEST(LonLatRoundTrip, OptimizeAndContourTransformToTSrs) {
+  test::TempDir tmp;
+  test::RunResult r = test::run_tinopt("triangulate '" + kRoad + "' --crs EPSG:32632 -o '" + (tmp / "utm.ply") + "'", tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = test::run_tinopt("optimize '" + (tmp / "utm.ply") + "' --strategy greedy --t_srs EPSG:4326 -o '" +
+                           (tmp / "ll.ply") + "'",
+                       tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Tin utm = read_tin(tmp / "utm.ply"), ll = read_tin(tmp / "ll.ply");
+  ASSERT_EQ(ll.vertices.size(), utm.vertices.size());
+  for (std::size_t i = 0; i < ll.vertices.size(); i += 97) {
+    double lat = 0, lon = 0;
+    GeographicLib::UTMUPS::Reverse(32, true, utm.vertices[i].x, utm.vertices[i].y, lat, lon);
+    EXPECT_NEAR(ll.vertices[i].x, lon, 1e-9);
+    EXPECT_NEAR(ll.vertices[i].y, lat, 1e-9);
+    EXPECT_EQ(ll.vertices[i].z, utm.vertices[i].z);
+  }
+  r = test::run_tinopt("contour '" + (tmp / "utm.ply") + "' -i 2 --t_srs EPSG:4326 -o '" + (tmp / "c.gpkg") + "'", tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Layer c = read_layer(tmp / "c.gpkg");
+  ASSERT_GT(c.features, 0u);
+  for (const auto& line : c.lines)
+    for (const auto& p : line) {
+      EXPECT_NEAR(p[0], 9.0, 0.1);   // zone 32's central meridian
+      EXPECT_NEAR(p[1], 48.75, 0.1);
+    }
+  r = test::run_tinopt("triangulate '" + kRoad + "' -o '" + (tmp / "nocrs.ply") + "'", tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = test::run_tinopt("contour '" + (tmp / "nocrs.ply") + "' -i 2 --t_srs EPSG:4326 -o '" + (tmp / "x.gpkg") + "'", tmp);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("--t_srs needs the TIN's CRS"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(tmp / "x.gpkg"));
+}
+
+}  // namespace
+}  // namespace tinopt
