@@ -102,7 +102,7 @@ inline std::set<EdgeKey> all_edges(const Tin& tin) {
   return out;
 }
 
-// ---- reference geometry, written independently of src/energy.cpp ----
+// ---- reference geometry, written independently of src/core/energy.cpp ----
 
 // Unit normal of a stored triangle (no canonical rotation); zero when degenerate by the kSliver rule.
 inline Vec3 ref_normal(const Tin& tin, Index t) {

@@ -20,7 +20,7 @@
 namespace tinopt::terrains {
 
 // ---------------------------------------------------------------------------------------------------
-// Deterministic RNG: the project's xoshiro256** seeded by splitmix64 (src/rng.h).
+// Deterministic RNG: the project's xoshiro256** seeded by splitmix64 (src/core/rng.h).
 using Rng = tinopt::Rng;
 
 // ---------------------------------------------------------------------------------------------------

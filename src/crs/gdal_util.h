@@ -1,4 +1,4 @@
-// Small GDAL helpers shared by crs.cpp and the GDAL/OGR readers (the only files that may include GDAL).
+// Small GDAL helpers shared by the crs/ and io/ layers (the only layers that may include GDAL).
 #pragma once
 #include <string>
 
