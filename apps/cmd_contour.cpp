@@ -65,10 +65,10 @@ void run_contour(const ContourCommandArgs& a) {
 void add_contour_command(CLI::App& app) {
   auto args = std::make_shared<ContourCommandArgs>();
   CLI::App* cmd = app.add_subcommand("contour", "Contour lines of a TIN as an OGR vector layer");
-  cmd->add_option("tin", args->input, "TIN file (.ply, .obj, .off, .xml)")->required();
-  cmd->add_option("-o,--output", args->output, "Output (.shp .gpkg .geojson .json .fgb .dxf .csv)")->required();
+  cmd->add_option("tin", args->input, "TIN file (" + tin_extensions(true) + ")")->required();
+  cmd->add_option("-o,--output", args->output, "Output (" + vector_extensions(" ", " ") + ")")->required();
   add_contour_options(cmd, args->contours);
-  cmd->add_option("-f,--format", args->driver, "OGR format (ESRI Shapefile, GPKG, GeoJSON, FlatGeobuf, DXF, CSV)");
+  cmd->add_option("-f,--format", args->driver, "OGR format (" + vector_drivers(", ", ", ") + ")");
   cmd->add_option("--crs", args->crs, "Assign this CRS to the output (EPSG:n, WKT, ...); default: the TIN's");
   cmd->add_option("--t_srs", args->t_srs, "Transform the curves to this CRS");
   cmd->add_flag("--overwrite", args->overwrite, "Replace an existing output (and its sidecar files)");

@@ -82,10 +82,8 @@ void run_optimize(const OptimizeCommandArgs& a) {
 void add_optimize_command(CLI::App& app) {
   auto a = std::make_shared<OptimizeCommandArgs>();
   CLI::App* cmd = app.add_subcommand("optimize", "Swap edges so the TIN follows the sharp features");
-  cmd->add_option("tin", a->input, "Input TIN (.ply, .obj, .off or .xml LandXML)")->required();
-  cmd->add_option("-o,--output", a->output,
-                  "Output TIN (.ply, .obj, .off, .xml LandXML; .gpkg .shp .fgb .geojson: one polygon per triangle)")
-      ->required();
+  cmd->add_option("tin", a->input, "Input TIN (" + tin_extensions(true) + " LandXML)")->required();
+  cmd->add_option("-o,--output", a->output, tin_output_help())->required();
   add_optimize_options(cmd, a->optimize);
   cmd->add_option("--report", a->report, "Write the optimiser's report (JSON)");
   cmd->add_option("--t_srs", a->t_srs, "Write the TIN in this CRS (the input's by default)");

@@ -16,12 +16,12 @@ namespace {
 struct RenderArgs {
   std::string input;
   std::string output;
-  bool hillshade = false;
+  bool hillshade = false;  // a flag: with none of the layers given, run_render draws MapOptions' hillshade
   bool tint = false;
   bool wireframe = false;
   bool contours = false;
   double interval = 0;
-  int size = 1024;
+  int size = MapOptions{}.size_px;
   std::string window;
   bool overwrite = false;
   bool quiet = false;
@@ -65,11 +65,12 @@ void run_render(const RenderArgs& a) {
 void add_render_command(CLI::App& app) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand("render", "Top-view picture of a TIN: hillshade, tint, wireframe, contours");
-  cmd->add_option("tin", args->input, "TIN file (.ply, .obj, .off or .xml)")->required();
-  cmd->add_option("-o,--output", args->output, "Image (.png, .svg or .pdf)")->required();
+  cmd->add_option("tin", args->input, "TIN file (" + tin_extensions(true) + ")")->required();
+  cmd->add_option("-o,--output", args->output, "Image (" + join(kImageFormats.names(".")) + ")")->required();
   cmd->add_flag("--hillshade", args->hillshade, "Grey hillshade, light from the north-west (the default layer)");
   cmd->add_flag("--tint", args->tint, "Hypsometric colours (under the hillshade when both are given)");
-  cmd->add_flag("--wireframe", args->wireframe, "Triangle edges (skipped above 200000 edges in the window)");
+  cmd->add_flag("--wireframe", args->wireframe,
+                "Triangle edges (skipped above " + std::to_string(MapOptions{}.max_edges) + " edges in the window)");
   cmd->add_flag("--contours", args->contours, "Contour lines; every 5th interval thicker");
   cmd->add_option("-i,--interval", args->interval, "Contour interval (default: a round one giving about 30 levels)")
       ->check(CLI::PositiveNumber);

@@ -10,33 +10,22 @@ namespace tinopt::cli {
 namespace {
 
 struct RunArgs {
-  std::vector<std::string> inputs;
-  std::string outdir, t_srs, tin_format = "ply", contour_format = "shp";
+  RunOptions run;  // inputs, output folder, CRS, formats, picture size, overwrite: bound in place
   PointArgs points;
   OptimizeArgs optimize;
   ContourArgs contours;
-  int image_px = 900;
-  bool no_html = false, overwrite = false, quiet = false;
-  std::string command_line;
+  bool no_html = false, quiet = false;
 };
 
 void run_run(const RunArgs& a) {
-  RunOptions o;
-  o.inputs = a.inputs;
-  o.outdir = a.outdir;
-  o.overwrite = a.overwrite;
+  RunOptions o = a.run;
   o.read = to_read_options(a.points);
   o.triangulate = to_triangulate_options(a.points);
   o.optimize = to_optimize_options(a.optimize);
-  o.t_srs = a.t_srs;
   o.levels = to_contour_levels(a.contours, false);
   o.simplify = a.contours.simplify;
   o.contour_write = to_contour_write_options(a.contours);
-  o.tin_format = a.tin_format;
-  o.contour_format = a.contour_format;
   o.html = !a.no_html;
-  o.image_px = a.image_px;
-  o.command_line = a.command_line;
 
   RunHooks hooks;
   std::unique_ptr<TerminalProgress> bar;
@@ -64,7 +53,7 @@ void run_run(const RunArgs& a) {
   std::fprintf(stderr, "tinopt: %zu contour levels; %zu lines (Delaunay), %zu lines (optimised)\n",
                c["levels"].get<std::size_t>(), c["delaunay"]["features"].get<std::size_t>(),
                c["optimized"]["features"].get<std::size_t>());
-  std::fprintf(stderr, "tinopt: %zu files written to %s in %.2f s\n", r.files.size(), a.outdir.c_str(),
+  std::fprintf(stderr, "tinopt: %zu files written to %s in %.2f s\n", r.files.size(), a.run.outdir.c_str(),
                r.report["timings"]["total"].get<double>());
   if (!r.report_html.empty()) std::printf("%s\n", r.report_html.c_str());
 }
@@ -73,26 +62,26 @@ void run_run(const RunArgs& a) {
 
 void add_run_command(CLI::App& app, int argc, char** argv) {
   auto a = std::make_shared<RunArgs>();
-  for (int i = 0; i < argc; ++i) a->command_line += (i ? " " : "") + std::string(argv[i]);
+  for (int i = 0; i < argc; ++i) a->run.command_line += (i ? " " : "") + std::string(argv[i]);
   CLI::App* cmd = app.add_subcommand(
       "run", "Points -> Delaunay and optimised TINs, their height curves and a report (report.json, report.html)");
-  cmd->add_option("inputs", a->inputs, "Point files (text, LAS, rasters, point layers)")->required();
-  cmd->add_option("-o,--output", a->outdir, "Output folder")->required();
+  cmd->add_option("inputs", a->run.inputs, "Point files (text, LAS, rasters, point layers)")->required();
+  cmd->add_option("-o,--output", a->run.outdir, "Output folder")->required();
   add_point_options(cmd, a->points);
   add_optimize_options(cmd, a->optimize, false);
   add_contour_options(cmd, a->contours);
-  cmd->add_option("--t_srs", a->t_srs, "Write every output in this CRS (the input's by default)");
-  cmd->add_option("--tin-format", a->tin_format, "TIN files: ply | gpkg | xml | obj | off")
-      ->check(CLI::IsMember({"ply", "gpkg", "xml", "obj", "off"}))
+  cmd->add_option("--t_srs", a->run.t_srs, "Write every output in this CRS (the input's by default)");
+  cmd->add_option("--tin-format", a->run.tin_format, "TIN files: " + kTinFormats.list(" | ", " | "))
+      ->check(choices(kTinFormats))
       ->capture_default_str();
-  cmd->add_option("--contour-format", a->contour_format, "Contour files: shp | gpkg | geojson | fgb | dxf")
-      ->check(CLI::IsMember({"shp", "gpkg", "geojson", "fgb", "dxf"}))
+  cmd->add_option("--contour-format", a->run.contour_format, "Contour files: " + kVectorFormats.list(" | ", " | "))
+      ->check(choices(kVectorFormats))
       ->capture_default_str();
-  cmd->add_option("--image-size", a->image_px, "Longest side of each picture in report.html (pixels)")
+  cmd->add_option("--image-size", a->run.image_px, "Longest side of each picture in report.html (pixels)")
       ->check(CLI::Range(64, 8192))
       ->capture_default_str();
   cmd->add_flag("--no-html", a->no_html, "Skip report.html and its pictures");
-  cmd->add_flag("--overwrite", a->overwrite, "Write into an output folder that is not empty");
+  cmd->add_flag("--overwrite", a->run.overwrite, "Write into an output folder that is not empty");
   cmd->add_flag("-q,--quiet", a->quiet, "No progress or summary on stderr");
   cmd->callback([a] { run_run(*a); });
 }

@@ -17,7 +17,7 @@ struct StatsArgs {
   bool json = false;
   bool general = false;
   bool check = false;
-  double gamma = 4;
+  double gamma = EnergyParams{}.gamma;
 };
 
 void print_energies(const EnergyTable& e, double gamma, const DihedralHistogram& h) {
@@ -79,7 +79,7 @@ int run_stats(const StatsArgs& a) {
 void add_stats_command(CLI::App& app) {
   auto args = std::make_shared<StatsArgs>();
   CLI::App* cmd = app.add_subcommand("stats", "Sizes, extent, areas and validity of a TIN");
-  cmd->add_option("tin", args->input, "TIN file (.ply, .obj, .off or .xml LandXML)")->required();
+  cmd->add_option("tin", args->input, "TIN file (" + tin_extensions(true) + " LandXML)")->required();
   cmd->add_flag("--json", args->json, "Print JSON instead of text");
   cmd->add_flag("--general", args->general, "A general 3D mesh: skip the terrain (upward, planar) checks");
   cmd->add_flag("--check", args->check, "Exit with status 2 when the TIN is not valid");

@@ -82,7 +82,7 @@ void add_triangulate_command(CLI::App& app) {
   cmd->add_option("inputs", args->inputs,
                   "Point files (.xyz .txt .csv .pts .las; rasters .tif .asc .img ...; point layers .shp .gpkg ...)")
       ->required();
-  cmd->add_option("-o,--output", args->output, "Output TIN (.ply, .obj, .off, .xml LandXML; .gpkg .shp .fgb .geojson: one polygon per triangle)")->required();
+  cmd->add_option("-o,--output", args->output, tin_output_help())->required();
   add_point_options(cmd, args->points);
   cmd->add_option("--t_srs", args->t_srs, "Write the TIN in this CRS (the input's by default)");
   cmd->add_flag("--ascii", args->ascii, "Write ASCII PLY instead of binary");

@@ -1,23 +1,40 @@
 // Option groups shared by the subcommands: each is declared once and feeds triangulate / optimize /
-// contour and run alike (PDAL's "a stage declares its options once").
+// contour and run alike (PDAL's "a stage declares its options once"). The options bind to the library's
+// option structs, so every default shown by --help is the library's; only names and units are converted.
 #pragma once
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "contour/contour.h"
 #include "triangulate/delaunay.h"
 #include "optimize/optimize.h"
 #include "io/point_reader.h"
+#include "io/tin_io.h"
 #include "io/vector_writer.h"
+#include "pipeline/run_pipeline.h"
 
 namespace tinopt::cli {
 
+// The library's run defaults, for the options that no option struct of a stage holds.
+inline const RunOptions kRunDefaults;
+
+// Choices for CLI::IsMember and the "a | b | c" of the help, from a library name table.
+template <class Table>
+CLI::IsMember choices(const Table& table) {
+  return CLI::IsMember(table.names());
+}
+
+// "Output TIN (.ply, ...; .gpkg ...: one polygon per triangle)" for triangulate and optimize -o.
+std::string tin_output_help();
+
 // Reading points (every reader) and merging duplicates.
 struct PointArgs {
-  std::string duplicates = "mean", columns, classes, returns = "all", crs, z_field, layer;
-  bool keep_withheld = false, keep_noise = false;
-  int band = 1, stride = 1;
+  PointReadOptions read;  // CRS, raster band and stride, LAS flags, vector field and layer: bound in place
+  TriangulateOptions triangulate;
+  std::string duplicates = to_string(triangulate.duplicates), returns = to_string(read.las.returns);
+  std::string columns, classes;  // lists, parsed into read.text.columns and read.las.classes
 };
 void add_point_options(CLI::App* cmd, PointArgs& a);
 PointReadOptions to_read_options(const PointArgs& a);
@@ -25,12 +42,13 @@ TriangulateOptions to_triangulate_options(const PointArgs& a);
 
 // The optimiser.
 struct OptimizeArgs {
-  std::string strategy = "anneal", energy = "c", schedule = "adaptive";
-  double gamma = 4, max_dihedral_deg = 120, min_thickness = SwapRules{}.min_thickness, t0_factor = 0, cooling = 0.9;
-  int sweeps_per_level = 0, max_levels = 1000, threads = 2, chains = 0;
+  OptimizeOptions options;  // the numbers are bound in place
+  std::string strategy = to_string(options.strategy), energy = to_string(options.energy.kind),
+              schedule = to_string(options.schedule);
+  double max_dihedral_deg = options.rules.max_dihedral * 180 / std::numbers::pi;
+  bool general = !options.rules.terrain;
+  // The library's 0 swaps nothing; --strategy randomize without --swaps should do something visible.
   std::size_t swaps = 1000;
-  std::uint64_t seed = 1;
-  bool general = false;
 };
 void add_optimize_options(CLI::App* cmd, OptimizeArgs& a, bool allow_general = true);
 OptimizeOptions to_optimize_options(const OptimizeArgs& a);
@@ -39,10 +57,12 @@ LevelFn level_display(bool quiet);
 
 // Contour levels and fields (gdal_contour's names).
 struct ContourArgs {
-  std::string levels, elev = "ELEV";
-  double interval = NAN, offset = 0, simplify = 0;  // NAN: no -i
-  int index_every = 0;
-  bool three_d = false;
+  ContourLevels spec;          // offset bound in place
+  ContourWriteOptions write;   // field name, 3D, index contours bound in place
+  std::string levels;
+  // NAN: no -i given; the library's interval 0 would not tell "not given" from "-i 0".
+  double interval = NAN;
+  double simplify = kRunDefaults.simplify;
 };
 void add_contour_options(CLI::App* cmd, ContourArgs& a);
 // require_levels: without -i or --levels it is an error (contour); otherwise interval 0 = automatic (run).

@@ -4,8 +4,10 @@ include(GoogleTest)
 # Its folders mirror src/ (and apps/, tools/).
 add_executable(tinopt_tests
   apps/test_cli.cpp
+  apps/test_options.cpp
   contour/test_contour.cpp
   core/test_duplicates.cpp
+  core/test_enum_table.cpp
   core/test_energy.cpp
   core/test_rasterize.cpp
   core/test_reorder.cpp
@@ -29,7 +31,7 @@ add_executable(tinopt_tests
   tools/test_terrains.cpp
   triangulate/test_delaunay.cpp
 )
-target_link_libraries(tinopt_tests PRIVATE tinopt_lib tinopt_terrains GTest::gtest_main)
+target_link_libraries(tinopt_tests PRIVATE tinopt_lib tinopt_cli tinopt_terrains GTest::gtest_main)
 target_include_directories(tinopt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tinopt_tests PRIVATE PkgConfig::CAIRO)  # test_render.cpp reads PNGs back
 # test_raster_reader / test_ogr_reader write their inputs with GDAL; test_crs checks against GeographicLib.

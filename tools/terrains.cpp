@@ -260,11 +260,11 @@ std::vector<RoadCreaseLine> road_crease_lines(const RoadParams& p, double spacin
   require(s_lo < s_hi, "the road does not cross the extent");
 
   std::vector<RoadCreaseLine> lines;
-  const RoadCrease kinds[4] = {RoadCrease::left_edge, RoadCrease::right_edge, RoadCrease::left_embankment,
-                               RoadCrease::right_embankment};
+  const RoadCrease kinds[4] = {RoadCrease::LeftEdge, RoadCrease::RightEdge, RoadCrease::LeftEmbankment,
+                               RoadCrease::RightEmbankment};
   for (RoadCrease kind : kinds) {
-    const int side = (kind == RoadCrease::left_edge || kind == RoadCrease::left_embankment) ? -1 : 1;
-    const bool edge = kind == RoadCrease::left_edge || kind == RoadCrease::right_edge;
+    const int side = (kind == RoadCrease::LeftEdge || kind == RoadCrease::LeftEmbankment) ? -1 : 1;
+    const bool edge = kind == RoadCrease::LeftEdge || kind == RoadCrease::RightEdge;
     auto offset = [&](double s) { return side * (edge ? half : embankment_offset(p, s, side)); };
     auto point = [&](double s) { return crease_point(p, f, s, offset(s)); };
     auto inside = [&](double s) {
@@ -328,7 +328,7 @@ std::vector<Vec3> sample_road(const RoadParams& p, const SampleParams& s) {
   check_sampling(s);
   std::vector<Vec3> creases;
   for (const RoadCreaseLine& line : road_crease_lines(p, s.crease_spacing)) {
-    const bool edge = line.kind == RoadCrease::left_edge || line.kind == RoadCrease::right_edge;
+    const bool edge = line.kind == RoadCrease::LeftEdge || line.kind == RoadCrease::RightEdge;
     for (const Vec3& q : line.points) {
       // Where cut turns to fill the embankment line merges into the road edge: no sliver-thin strip.
       if (!edge && std::abs(road_coords(p, q.x, q.y).d) - 0.5 * p.width < s.min_separation) continue;
@@ -406,9 +406,9 @@ RoofFacet roof_facet(const RoofParams& p, double x, double y) {
   double a, b;
   footprint_of(p, roof_frame(p), x, y, a, b);
   const double to_end = p.half_length - std::abs(a), to_side = p.half_width - std::abs(b);
-  if (std::min(to_end, to_side) <= 0) return RoofFacet::ground;
-  if (to_side <= to_end) return b > 0 ? RoofFacet::side_pos : RoofFacet::side_neg;
-  return a > 0 ? RoofFacet::end_pos : RoofFacet::end_neg;
+  if (std::min(to_end, to_side) <= 0) return RoofFacet::Ground;
+  if (to_side <= to_end) return b > 0 ? RoofFacet::SidePos : RoofFacet::SideNeg;
+  return a > 0 ? RoofFacet::EndPos : RoofFacet::EndNeg;
 }
 
 std::vector<Vec3> roof_corners(const RoofParams& p) {

@@ -86,7 +86,7 @@ double embankment_offset(const RoadParams& p, double s, int side);
 // > 0 where the hill is above the road at the edge on `side` (cut), < 0 in fill (before z_scale).
 double cut_depth(const RoadParams& p, double s, int side);
 
-enum class RoadCrease { left_edge, right_edge, left_embankment, right_embankment };
+enum class RoadCrease { LeftEdge, RightEdge, LeftEmbankment, RightEmbankment };
 struct RoadCreaseLine {
   RoadCrease kind;
   std::vector<Vec3> points;  // polyline in world coordinates, from boundary to boundary, exact z
@@ -127,7 +127,7 @@ struct RoofParams {
   double angle_deg = 30.0;
 };
 
-enum class RoofFacet { ground, side_pos, side_neg, end_pos, end_neg };  // side_pos: b > 0; end_pos: a > 0
+enum class RoofFacet { Ground, SidePos, SideNeg, EndPos, EndNeg };  // SidePos: b > 0; EndPos: a > 0
 
 struct Segment {
   Vec3 a, b;

@@ -8,26 +8,6 @@
 
 namespace tinopt {
 
-DuplicatePolicy parse_duplicate_policy(const std::string& name) {
-  if (name == "first") return DuplicatePolicy::First;
-  if (name == "min") return DuplicatePolicy::Min;
-  if (name == "max") return DuplicatePolicy::Max;
-  if (name == "mean") return DuplicatePolicy::Mean;
-  if (name == "error") return DuplicatePolicy::Error;
-  throw Error("unknown duplicate policy '" + name + "' (use first, min, max, mean or error)");
-}
-
-const char* to_string(DuplicatePolicy policy) {
-  switch (policy) {
-    case DuplicatePolicy::First: return "first";
-    case DuplicatePolicy::Min: return "min";
-    case DuplicatePolicy::Max: return "max";
-    case DuplicatePolicy::Mean: return "mean";
-    case DuplicatePolicy::Error: return "error";
-  }
-  return "?";
-}
-
 MergeResult merge_duplicates(std::vector<Vec3> points, std::vector<DuplicatePair> pairs, DuplicatePolicy policy) {
   MergeResult out;
   if (pairs.empty()) {  // the common case: nothing to fold, nothing to allocate

@@ -6,14 +6,20 @@
 #include <utility>
 #include <vector>
 
+#include "core/enum_table.h"
 #include "core/vec3.h"
 
 namespace tinopt {
 
 enum class DuplicatePolicy { First, Min, Max, Mean, Error };
-
-DuplicatePolicy parse_duplicate_policy(const std::string& name);  // throws Error on an unknown name
-const char* to_string(DuplicatePolicy policy);
+inline constexpr auto kDuplicatePolicies = name_table<EnumName<DuplicatePolicy>>(
+    "duplicate policy", {{DuplicatePolicy::First, "first"},
+                         {DuplicatePolicy::Min, "min"},
+                         {DuplicatePolicy::Max, "max"},
+                         {DuplicatePolicy::Mean, "mean"},
+                         {DuplicatePolicy::Error, "error"}});
+static_assert(kDuplicatePolicies.indexed());
+constexpr const auto& names_of(DuplicatePolicy) { return kDuplicatePolicies; }
 
 // A point found at the XY of an earlier-inserted one: `point` duplicates `kept` (input indices).
 struct DuplicatePair {

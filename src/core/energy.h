@@ -8,11 +8,18 @@
 #include <cmath>
 #include <vector>
 
+#include "core/enum_table.h"
 #include "core/tin.h"
 
 namespace tinopt {
 
 enum class EnergyKind { Cosine, Angle, Curvature };
+inline constexpr auto kEnergyKinds = name_table<EnumName<EnergyKind>>(
+    "energy", {{EnergyKind::Cosine, "c", "[l(1-cos a)]^(1/g)"},
+               {EnergyKind::Angle, "alpha", "[l a]^(1/g)"},
+               {EnergyKind::Curvature, "curvature", "Dyn et al."}});
+static_assert(kEnergyKinds.indexed());
+constexpr const auto& names_of(EnergyKind) { return kEnergyKinds; }
 
 struct EnergyParams {
   EnergyKind kind = EnergyKind::Cosine;

@@ -291,7 +291,7 @@ enum Action : unsigned char { kKeep, kDropNoise, kDropClass };
 struct Filter {
   std::array<Action, 256> by_class{};
   bool keep_withheld = false;
-  LasReturns returns = LasReturns::all;
+  LasReturns returns = LasReturns::All;
 };
 
 Filter make_filter(const LasReadOptions& o) {
@@ -347,7 +347,7 @@ void decode(const unsigned char* p, std::size_t n, std::size_t length, const Las
       continue;
     }
     // A return number or count of 0 (unset by some writers) is taken as a single return.
-    if ((f.returns == LasReturns::first && ret > 1) || (f.returns == LasReturns::last && ret < of)) {
+    if ((f.returns == LasReturns::First && ret > 1) || (f.returns == LasReturns::Last && ret < of)) {
       ++counts.returns;
       continue;
     }

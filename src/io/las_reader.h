@@ -14,17 +14,22 @@
 #include <string>
 #include <vector>
 
+#include "core/enum_table.h"
 #include "core/point_cloud.h"
 #include "core/progress.h"
 #include "core/vec3.h"
 
 namespace tinopt {
 
-enum class LasReturns { all, first, last };
+enum class LasReturns { All, First, Last };
+inline constexpr auto kLasReturns = name_table<EnumName<LasReturns>>(
+    "returns", {{LasReturns::All, "all"}, {LasReturns::First, "first"}, {LasReturns::Last, "last"}});
+static_assert(kLasReturns.indexed());
+constexpr const auto& names_of(LasReturns) { return kLasReturns; }
 
 struct LasReadOptions {
   std::vector<int> classes;  // keep only these classes; empty = all. A noise class listed here is kept.
-  LasReturns returns = LasReturns::all;  // first: return number 1; last: return number == number of returns
+  LasReturns returns = LasReturns::All;  // first: return number 1; last: return number == number of returns
   bool keep_withheld = false;
   bool keep_noise = false;
 };

@@ -65,6 +65,8 @@ void write_stream(const Tin& tin, std::ostream& out, TinFormat format, const Tin
   out.flush();
 }
 
+std::string write_only() { return "write-only format, use " + tin_extensions(true, "/", "/"); }
+
 }  // namespace
 
 // ---- InputBuffer ----
@@ -243,16 +245,22 @@ bool parse_crs_comment(std::string_view comment, std::string& crs) {
 
 // ---- public interface ----
 
-TinFormat tin_format_from_path(const std::string& path) {
-  const std::string ext = lower_extension(path);
-  if (ext == ".ply") return TinFormat::Ply;
-  if (ext == ".obj") return TinFormat::Obj;
-  if (ext == ".off") return TinFormat::Off;
-  if (ext == ".xml") return TinFormat::LandXml;
-  if (ext == ".gpkg" || ext == ".shp" || ext == ".fgb" || ext == ".geojson") return TinFormat::OgrPolygons;
-  throw Error(path + ": unknown TIN format '" + ext +
-              "' (use .ply, .obj, .off or .xml; .gpkg, .shp, .fgb or .geojson for polygons, output only)");
+std::string tin_extensions(bool readable, std::string_view sep, std::string_view last) {
+  std::vector<std::string> v;
+  for (const TinFileFormat& f : kTinFormats.rows)
+    if (f.readable == readable) v.emplace_back(f.extension);
+  return join(v, sep, last);
 }
+
+const TinFileFormat& tin_file_format(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  for (const TinFileFormat& f : kTinFormats.rows)
+    if (ext == f.extension) return f;
+  throw Error(path + ": unknown TIN format '" + ext + "' (use " + tin_extensions(true) + "; " +
+              tin_extensions(false) + " for polygons, output only)");
+}
+
+TinFormat tin_format_from_path(const std::string& path) { return tin_file_format(path).format; }
 
 void write_tin(const Tin& tin, std::ostream& out, TinFormat format, const TinWriteOptions& options) {
   write_stream(tin, out, format, options, "TIN output");
@@ -286,7 +294,7 @@ Tin read_tin(std::istream& in, TinFormat format, const std::string& name) {
       case TinFormat::Obj: read_obj(buffer, tin); break;
       case TinFormat::Off: read_off(buffer, tin); break;
       case TinFormat::LandXml: read_landxml(buffer, tin); break;
-      case TinFormat::OgrPolygons: buffer.fail("write-only format, use .ply/.obj/.off/.xml");
+      case TinFormat::OgrPolygons: buffer.fail(write_only());
     }
   } catch (const std::bad_alloc&) {
     throw Error(name + ": out of memory while reading");
@@ -299,7 +307,7 @@ Tin read_tin(std::istream& in, TinFormat format, const std::string& name) {
 
 Tin read_tin(const std::string& path) {
   const TinFormat format = tin_format_from_path(path);
-  if (format == TinFormat::OgrPolygons) throw Error(path + ": write-only format, use .ply/.obj/.off/.xml");
+  if (format == TinFormat::OgrPolygons) throw Error(path + ": " + write_only());
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open: " + std::strerror(errno));
   return read_tin(in, format, path);

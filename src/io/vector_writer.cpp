@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
+#include <string_view>
 
 #include "core/error.h"
 #include "io/ogr_dataset.h"
@@ -33,32 +34,38 @@ std::vector<std::string> layer_options(const std::string& driver) {
 
 }  // namespace
 
+std::string vector_drivers(std::string_view sep, std::string_view last) {
+  std::vector<std::string> v;
+  for (const VectorFormat& f : kVectorFormats.rows) v.emplace_back(f.driver);
+  return join(v, sep, last);
+}
+
+std::string vector_extensions(std::string_view sep, std::string_view last) {
+  std::vector<std::string> v;
+  for (const VectorFormat& f : kVectorFormats.rows)
+    for (const char* e : f.extensions)
+      if (e) v.emplace_back(e);
+  return join(v, sep, last);
+}
+
 std::string vector_driver_for(const std::string& path, const std::string& driver) {
-  std::string ext = lower(std::filesystem::path(path).extension().string());
+  const std::string ext = lower(std::filesystem::path(path).extension().string());
   if (!driver.empty()) {
     const std::string d = lower(driver);
-    std::string name;
-    if (d == "esri shapefile" || d == "shapefile" || d == "shp") name = "ESRI Shapefile";
-    else if (d == "gpkg" || d == "geopackage") name = "GPKG";
-    else if (d == "geojson") name = "GeoJSON";
-    else if (d == "flatgeobuf" || d == "fgb") name = "FlatGeobuf";
-    else if (d == "dxf") name = "DXF";
-    else if (d == "csv") name = "CSV";
-    else
-      throw Error(path + ": unknown vector format '" + driver +
-                  "' (ESRI Shapefile, GPKG, GeoJSON, FlatGeobuf, DXF or CSV)");
-    // The shapefile driver turns a name without .shp into a folder of layers.
-    if (name == "ESRI Shapefile" && ext != ".shp") throw Error(path + ": a shapefile's name must end in .shp");
-    return name;
+    for (const VectorFormat& f : kVectorFormats.rows) {
+      if (d != f.name && d != lower(f.driver) && d != f.alias) continue;
+      // The shapefile driver turns a name without .shp into a folder of layers.
+      if (std::string_view(f.driver) == "ESRI Shapefile" && ext != f.extensions[0])
+        throw Error(path + ": a shapefile's name must end in .shp");
+      return f.driver;
+    }
+    throw Error(path + ": unknown vector format '" + driver + "' (" + vector_drivers() + ")");
   }
-  if (ext == ".shp") return "ESRI Shapefile";
-  if (ext == ".gpkg") return "GPKG";
-  if (ext == ".geojson" || ext == ".json") return "GeoJSON";
-  if (ext == ".fgb") return "FlatGeobuf";
-  if (ext == ".dxf") return "DXF";
-  if (ext == ".csv") return "CSV";
-  throw Error(path + ": unknown vector format '" + ext +
-              "': use .shp, .gpkg, .geojson, .json, .fgb, .dxf or .csv, or name the format with -f");
+  for (const VectorFormat& f : kVectorFormats.rows)
+    for (const char* e : f.extensions)
+      if (e && ext == e) return f.driver;
+  throw Error(path + ": unknown vector format '" + ext + "': use " + vector_extensions() +
+              ", or name the format with -f");
 }
 
 void check_vector_output(const std::string& path, const VectorWriteOptions& options) {

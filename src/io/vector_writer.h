@@ -5,17 +5,40 @@
 #include <string>
 #include <vector>
 
+#include <array>
+
 #include "contour/contour.h"
+#include "core/enum_table.h"
 #include "core/tin.h"
 
 namespace tinopt {
 
-// Formats: "ESRI Shapefile" (.shp; the CRS in a .prj), "GPKG" (.gpkg; written in transactions),
-// "GeoJSON" (.geojson .json), "FlatGeobuf" (.fgb), "DXF" (.dxf: no attribute table, so the lines always
-// carry their height as Z and no fields are written; no CRS), "CSV" (.csv, geometry as a WKT column;
-// no CRS). -f also takes "shp", "shapefile", "geopackage", "fgb" (any case).
+// The vector formats the writers take: `run --contour-format` takes the names, contour -o the extensions,
+// -f the names, drivers or aliases (any case), and the CLI's help lists them from here.
+struct VectorFormat {
+  const char* name;                        // --contour-format
+  const char* driver;                      // OGR's name
+  std::array<const char*, 2> extensions;   // lower case; the first is the one run writes; nullptr: none
+  const char* alias;                       // another -f name, or ""
+  const char* description;
+  bool crs;                                // false: the format holds no CRS (none is written)
+  bool attributes;                         // false: no fields, the lines carry their height as Z
+};
+inline constexpr auto kVectorFormats = name_table<VectorFormat>(
+    "contour format",
+    {{"shp", "ESRI Shapefile", {".shp"}, "shapefile", "ESRI Shapefile (the CRS in a .prj)", true, true},
+     {"gpkg", "GPKG", {".gpkg"}, "geopackage", "GeoPackage (written in transactions)", true, true},
+     {"geojson", "GeoJSON", {".geojson", ".json"}, "", "GeoJSON", true, true},
+     {"fgb", "FlatGeobuf", {".fgb"}, "", "FlatGeobuf", true, true},
+     {"dxf", "DXF", {".dxf"}, "", "DXF (no fields: the height as Z; no CRS)", false, false},
+     {"csv", "CSV", {".csv"}, "", "CSV (the geometry as a WKT column; no CRS)", false, true}});
+
+// "ESRI Shapefile, GPKG, ..." and ".shp, .gpkg, ... or .csv" for help and messages.
+std::string vector_drivers(std::string_view sep = ", ", std::string_view last = " or ");
+std::string vector_extensions(std::string_view sep = ", ", std::string_view last = " or ");
+
 struct VectorWriteOptions {
-  std::string driver;        // OGR driver name; empty = from the extension (.shp .gpkg .geojson .json .fgb .dxf .csv)
+  std::string driver;        // a kVectorFormats name, driver or alias; empty = from the extension
   std::string crs;           // WKT (or any SetFromUserInput text); empty = no CRS
   bool overwrite = false;    // replace the dataset, removing old sidecars the new one does not have
 };

@@ -14,41 +14,6 @@
 
 namespace tinopt {
 
-const char* to_string(Strategy s) {
-  switch (s) {
-    case Strategy::Anneal: return "anneal";
-    case Strategy::Greedy: return "greedy";
-    case Strategy::None: return "none";
-    case Strategy::Randomize: return "randomize";
-  }
-  return "?";
-}
-
-const char* to_string(Schedule s) { return s == Schedule::Paper ? "paper" : "adaptive"; }
-
-const char* to_string(EnergyKind k) {
-  switch (k) {
-    case EnergyKind::Cosine: return "c";
-    case EnergyKind::Angle: return "alpha";
-    case EnergyKind::Curvature: return "curvature";
-  }
-  return "?";
-}
-
-const char* to_string(Rejection r) {
-  switch (r) {
-    case Rejection::None: return "none";
-    case Rejection::Locked: return "locked";
-    case Rejection::Valence: return "valence";
-    case Rejection::Upward: return "upward";
-    case Rejection::ExistingEdge: return "existing_edge";
-    case Rejection::Degenerate: return "degenerate";
-    case Rejection::Thin: return "thin";
-    case Rejection::Dihedral: return "dihedral";
-  }
-  return "?";
-}
-
 namespace {
 
 // Random allowed swaps regardless of energy: how tests corrupt a mesh before recovering it.
@@ -252,7 +217,7 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
   if (o.strategy == Strategy::Anneal && rep.energy_after > rep.energy_before) {
     tin.triangles = input;
     build_neighbours(tin);
-    rep.restored_best = true;
+    rep.restored_input = true;
     rep.after = rep.before;
     rep.energy_after = rep.energy_before;
   }

@@ -14,7 +14,19 @@
 namespace tinopt {
 
 enum class Strategy { Anneal, Greedy, None, Randomize };
+inline constexpr auto kStrategies = name_table<EnumName<Strategy>>(
+    "strategy", {{Strategy::Anneal, "anneal", "simulated annealing"},
+                 {Strategy::Greedy, "greedy", "greedy descent"},
+                 {Strategy::None, "none"},
+                 {Strategy::Randomize, "randomize"}});
+static_assert(kStrategies.indexed());
+constexpr const auto& names_of(Strategy) { return kStrategies; }
+
 enum class Schedule { Paper, Adaptive };
+inline constexpr auto kSchedules =
+    name_table<EnumName<Schedule>>("schedule", {{Schedule::Paper, "paper"}, {Schedule::Adaptive, "adaptive"}});
+static_assert(kSchedules.indexed());
+constexpr const auto& names_of(Schedule) { return kSchedules; }
 
 struct OptimizeOptions {
   Strategy strategy = Strategy::Anneal;
@@ -57,7 +69,7 @@ struct OptimizeReport {
   int chains = 1, chain = 0;        // annealing chains run, and the one kept (lowest F)
   std::vector<double> chain_energy;  // F at the end of each chain
   bool max_levels_hit = false;
-  bool restored_best = false;  // annealing ended above the best state seen and went back to it
+  bool restored_input = false;  // annealing ended above the input's F and went back to the input
   std::size_t attempts = 0, swaps = 0;
   std::array<std::size_t, kRejectionKinds> rejected{};  // indexed by Rejection
   double seconds = 0;
@@ -79,11 +91,6 @@ int effective_chains(const OptimizeOptions& o, std::size_t triangles);
 
 // Optimises tin in place. The vertex set, the boundary and (for terrain) upward orientation are kept.
 OptimizeReport optimize(Tin& tin, const OptimizeOptions& options, const LevelFn& on_level = {});
-
-const char* to_string(Strategy s);
-const char* to_string(Schedule s);
-const char* to_string(EnergyKind k);
-const char* to_string(Rejection r);
 
 // ---- building blocks, shared by the strategies (and tested one by one) ----
 

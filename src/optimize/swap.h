@@ -21,8 +21,21 @@ struct SwapRules {
   double min_thickness = 0.02;
 };
 
-enum class Rejection : std::uint8_t { None, Locked, Valence, Upward, ExistingEdge, Degenerate, Thin, Dihedral };
-inline constexpr int kRejectionKinds = 8;
+// Why a swap was refused. One list makes both the enum and its names, so the counters sized by
+// kRejectionKinds cannot miss a kind.
+#define TINOPT_REJECTIONS(X)                                                                       \
+  X(None, "none") X(Locked, "locked") X(Valence, "valence") X(Upward, "upward")                  \
+  X(ExistingEdge, "existing_edge") X(Degenerate, "degenerate") X(Thin, "thin") X(Dihedral, "dihedral")
+#define TINOPT_REJECTION_ENUMERATOR(value, name) value,
+#define TINOPT_REJECTION_ROW(value, name) {Rejection::value, name},
+enum class Rejection : std::uint8_t { TINOPT_REJECTIONS(TINOPT_REJECTION_ENUMERATOR) };
+inline constexpr auto kRejections = name_table<EnumName<Rejection>>("rejection", {TINOPT_REJECTIONS(TINOPT_REJECTION_ROW)});
+#undef TINOPT_REJECTION_ROW
+#undef TINOPT_REJECTION_ENUMERATOR
+#undef TINOPT_REJECTIONS
+static_assert(kRejections.indexed());
+constexpr const auto& names_of(Rejection) { return kRejections; }
+inline constexpr int kRejectionKinds = static_cast<int>(kRejections.size());
 
 struct OptMesh {
   Tin* tin = nullptr;

@@ -142,26 +142,14 @@ Pictures draw(const Tin& del, const Tin& opt, const FrameCurves& del_curves, con
 
 }  // namespace
 
-std::string tin_format_extension(const std::string& name) {
-  for (const char* f : {"ply", "gpkg", "xml", "obj", "off", "shp", "fgb", "geojson"})
-    if (name == f) return std::string(".") + f;
-  throw Error("unknown TIN format '" + name + "' (ply, gpkg, xml, obj, off, shp, fgb, geojson)");
-}
-
-std::string contour_format_extension(const std::string& name) {
-  for (const char* f : {"shp", "gpkg", "geojson", "fgb", "dxf", "csv"})
-    if (name == f) return std::string(".") + f;
-  throw Error("unknown contour format '" + name + "' (shp, gpkg, geojson, fgb, dxf, csv)");
-}
-
 RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   const Clock::time_point t0 = Clock::now();
   auto say = [&](const std::string& s) {
     if (hooks.message) hooks.message(s);
   };
   // Everything that can be refused is refused before the long work starts.
-  const std::string tin_ext = tin_format_extension(o.tin_format);
-  const std::string contour_ext = contour_format_extension(o.contour_format);
+  const std::string tin_ext = kTinFormats.at(o.tin_format).extension;
+  const std::string contour_ext = kVectorFormats.at(o.contour_format).extensions[0];
   if (o.levels.interval < 0) throw Error("the contour interval must be positive");
   if (o.inputs.empty()) throw Error("no input files given");
   const std::string target_crs = o.t_srs.empty() ? std::string() : crs_from_user_input(o.t_srs);

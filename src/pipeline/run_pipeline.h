@@ -27,8 +27,9 @@ struct RunOptions {
   ContourLevels levels;                   // interval 0 and no fixed levels: automatic (20-40 levels)
   double simplify = 0;                    // contour simplification tolerance (0: none)
   ContourWriteOptions contour_write;      // field name, 3D, index contours; its driver/CRS are set here
-  std::string tin_format = "ply";         // ply | gpkg | xml | obj | off
-  std::string contour_format = "shp";     // shp | gpkg | geojson | fgb | dxf
+  // Every format the writers take is offered: names from kTinFormats (io/tin_io.h), kVectorFormats.
+  std::string tin_format = "ply";
+  std::string contour_format = "shp";
   bool html = true;                       // report.html with its pictures
   int image_px = 900;                     // longest side of each map in the page
   std::string command_line;               // recorded in the report
@@ -46,10 +47,6 @@ struct RunResult {
   std::vector<std::string> files;   // final paths, sorted
   std::string report_html;          // its path, empty without html
 };
-
-// The file extension for a --tin-format / --contour-format name; throws Error for an unknown one.
-std::string tin_format_extension(const std::string& name);
-std::string contour_format_extension(const std::string& name);
 
 // Runs the whole job. Every output is staged and moved into outdir only when all succeeded, so an error
 // midway leaves no file under a final name. Throws Error for bad options, bad input or failed output.

@@ -44,10 +44,8 @@ ImageSize image_size(const Window& window, int size_px) {
 
 ImageFormat image_format_from_path(const std::string& path) {
   const std::string ext = lower_extension(path);
-  if (ext == ".png") return ImageFormat::png;
-  if (ext == ".svg") return ImageFormat::svg;
-  if (ext == ".pdf") return ImageFormat::pdf;
-  throw Error(path + ": unknown image format '" + ext + "' (use .png, .svg or .pdf)");
+  if (const ImageFormatInfo* f = ext.empty() ? nullptr : kImageFormats.find(ext.substr(1))) return f->value;
+  throw Error(path + ": unknown image format '" + ext + "' (use " + join(kImageFormats.names(".")) + ")");
 }
 
 }  // namespace tinopt

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "contour/contour.h"
+#include "core/enum_table.h"
 #include "core/tin.h"
 #include "core/tin_stats.h"
 
@@ -39,7 +40,16 @@ struct ImageSize {
 // Longest side size_px (>= 1), the other one from the window's aspect (at least 1 pixel).
 ImageSize image_size(const Window& window, int size_px);
 
-enum class ImageFormat { png, svg, pdf };
+enum class ImageFormat { Png, Svg, Pdf };
+struct ImageFormatInfo {
+  ImageFormat value;
+  const char* name;       // the extension without its dot
+  const char* words;      // for messages
+};
+inline constexpr auto kImageFormats = name_table<ImageFormatInfo>(
+    "image format", {{ImageFormat::Png, "png", "PNG"}, {ImageFormat::Svg, "svg", "SVG"}, {ImageFormat::Pdf, "pdf", "PDF"}});
+static_assert(kImageFormats.indexed());
+constexpr const auto& names_of(ImageFormat) { return kImageFormats; }
 // From the extension (.png, .svg, .pdf; case-insensitive); throws Error naming the path otherwise.
 ImageFormat image_format_from_path(const std::string& path);
 

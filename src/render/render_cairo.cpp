@@ -61,16 +61,16 @@ void write_picture(const std::string& path, bool overwrite, ImageSize size, cons
   const ImageFormat format = image_format_from_path(path);
   AtomicFile file(path, overwrite);
   const std::string& tmp = file.temp_path();
-  if (format == ImageFormat::png) {
+  if (format == ImageFormat::Png) {
     Surface s(cairo_image_surface_create(CAIRO_FORMAT_RGB24, size.width, size.height));
     draw_on(s.get(), size, draw, path);
-    check(cairo_surface_write_to_png(s.get(), tmp.c_str()), path + ": cannot write PNG");
+    check(cairo_surface_write_to_png(s.get(), tmp.c_str()), path + ": cannot write " + kImageFormats[format].words);
   } else {
-    Surface s(format == ImageFormat::svg ? cairo_svg_surface_create(tmp.c_str(), size.width, size.height)
+    Surface s(format == ImageFormat::Svg ? cairo_svg_surface_create(tmp.c_str(), size.width, size.height)
                                          : cairo_pdf_surface_create(tmp.c_str(), size.width, size.height));
     draw_on(s.get(), size, draw, path);
     cairo_surface_finish(s.get());  // flushes the file; errors show in the status
-    check(cairo_surface_status(s.get()), path + ": cannot write " + (format == ImageFormat::svg ? "SVG" : "PDF"));
+    check(cairo_surface_status(s.get()), path + ": cannot write " + kImageFormats[format].words);
   }
   file.commit();
 }
@@ -139,7 +139,7 @@ double draw_text(cairo_t* cr, double x, double y, const std::string& text, doubl
   cairo_set_font_size(cr, size);
   cairo_text_extents_t e;
   cairo_text_extents(cr, text.c_str(), &e);
-  const double x0 = align == Align::left ? x : align == Align::centre ? x - e.x_advance / 2 : x - e.x_advance;
+  const double x0 = align == Align::Left ? x : align == Align::Centre ? x - e.x_advance / 2 : x - e.x_advance;
   set_colour(cr, colour);
   cairo_move_to(cr, x0, y);
   cairo_show_text(cr, text.c_str());
@@ -183,8 +183,8 @@ void draw_scale_bar(cairo_t* cr, const Frame& f) {
   cairo_set_line_width(cr, 1 * u);
   cairo_rectangle(cr, x, y - h, w, h);
   cairo_stroke(cr);
-  draw_text(cr, x, y - h - 5 * u, "0", 11 * u, Align::centre);
-  draw_text(cr, x + w, y - h - 5 * u, format_number(length) + " m", 11 * u, Align::centre);
+  draw_text(cr, x, y - h - 5 * u, "0", 11 * u, Align::Centre);
+  draw_text(cr, x + w, y - h - 5 * u, format_number(length) + " m", 11 * u, Align::Centre);
 }
 
 void draw_highlights(cairo_t* cr, const Frame& f, const std::vector<Window>& windows) {

@@ -50,9 +50,9 @@ struct Raster {
 std::vector<Index> triangle_ids(const Tin& tin, const Frame& f);
 
 void set_colour(cairo_t* cr, const Rgb& c, double alpha = 1);
-enum class Align { left, centre, right };
+enum class Align { Left, Centre, Right };
 // Text with its baseline at y; returns its advance width.
-double draw_text(cairo_t* cr, double x, double y, const std::string& text, double size, Align align = Align::left,
+double draw_text(cairo_t* cr, double x, double y, const std::string& text, double size, Align align = Align::Left,
                  const Rgb& colour = kTextColour);
 // A round number (1, 2 or 5 x 10^k) close to and not above v > 0.
 double nice_floor(double v);

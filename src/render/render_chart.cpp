@@ -50,7 +50,7 @@ void draw_chart(cairo_t* cr, ImageSize size, const DihedralHistogram& a, const D
     cairo_move_to(cr, left, y);
     cairo_line_to(cr, right, y);
     cairo_stroke(cr);
-    draw_text(cr, left - 6 * u, y + font * 0.35, format_number(v), font, Align::right);
+    draw_text(cr, left - 6 * u, y + font * 0.35, format_number(v), font, Align::Right);
   }
 
   // Bars: two per bin, centred in the bin's slot.
@@ -65,9 +65,9 @@ void draw_chart(cairo_t* cr, ImageSize size, const DihedralHistogram& a, const D
       set_colour(cr, s == 0 ? kSeriesA : kSeriesB);
       cairo_rectangle(cr, x0, y, bar, bottom - y);
       cairo_fill(cr);
-      if (bar >= 18 * u) draw_text(cr, x0 + bar / 2, y - 3 * u, std::to_string(c), 9 * u, Align::centre);
+      if (bar >= 18 * u) draw_text(cr, x0 + bar / 2, y - 3 * u, std::to_string(c), 9 * u, Align::Centre);
     }
-    draw_text(cr, x, bottom + 16 * u, bin_label(a.edges_deg[k], a.edges_deg[k + 1]), font, Align::centre);
+    draw_text(cr, x, bottom + 16 * u, bin_label(a.edges_deg[k], a.edges_deg[k + 1]), font, Align::Centre);
   }
 
   // Axes, titles, legend.
@@ -76,11 +76,11 @@ void draw_chart(cairo_t* cr, ImageSize size, const DihedralHistogram& a, const D
   cairo_line_to(cr, left, bottom);
   cairo_line_to(cr, right, bottom);
   cairo_stroke(cr);
-  draw_text(cr, (left + right) / 2, bottom + 40 * u, "dihedral angle (degrees)", 12 * u, Align::centre);
+  draw_text(cr, (left + right) / 2, bottom + 40 * u, "dihedral angle (degrees)", 12 * u, Align::Centre);
   cairo_save(cr);
   cairo_translate(cr, 20 * u, (top + bottom) / 2);
   cairo_rotate(cr, -std::acos(-1.0) / 2);
-  draw_text(cr, 0, 0, o.log_scale ? "interior edges (log scale)" : "interior edges", 12 * u, Align::centre);
+  draw_text(cr, 0, 0, o.log_scale ? "interior edges (log scale)" : "interior edges", 12 * u, Align::Centre);
   cairo_restore(cr);
   cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_BOLD);
   cairo_set_font_size(cr, 15 * u);

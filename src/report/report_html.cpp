@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "optimize/optimize.h"
 #include "report/base64.h"
 
 namespace tinopt {
@@ -58,9 +59,9 @@ std::string percent_change(const json& before, const json& after) {
 }
 
 std::string strategy_words(const json& s) {
-  if (s == "anneal") return "simulated annealing";
-  if (s == "greedy") return "greedy descent";
-  return num(s);
+  if (!s.is_string()) return num(s);
+  const auto* row = kStrategies.find(s.get<std::string>());
+  return row && *row->words ? row->words : num(s);
 }
 
 std::string image(const std::string& png, const std::string& alt) {

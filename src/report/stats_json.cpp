@@ -45,7 +45,8 @@ nlohmann::json to_json(const DihedralHistogram& h) {
 
 nlohmann::json to_json(const OptimizeReport& r) {
   nlohmann::json rejected;
-  for (int k = 1; k < kRejectionKinds; ++k) rejected[to_string(static_cast<Rejection>(k))] = r.rejected[k];
+  for (const auto& kind : kRejections.rows)
+    if (kind.value != Rejection::None) rejected[kind.name] = r.rejected[static_cast<int>(kind.value)];
   nlohmann::json log = nlohmann::json::array();
   for (const LevelLog& l : r.log)
     log.push_back({{"level", l.level}, {"temperature", l.temperature}, {"attempts", l.attempts}, {"swaps", l.swaps},
@@ -69,7 +70,7 @@ nlohmann::json to_json(const OptimizeReport& r) {
       {"chain", r.chain},
       {"chain_F", r.chain_energy},
       {"max_levels_hit", r.max_levels_hit},
-      {"restored_input", r.restored_best},
+      {"restored_input", r.restored_input},
       {"attempts", r.attempts},
       {"swaps", r.swaps},
       {"rejected", rejected},

@@ -22,8 +22,8 @@ double z_at(const Tin& tin, double x, double y) {
 
 TEST(Duplicates, PolicyNamesRoundTrip) {
   for (const char* name : {"first", "min", "max", "mean", "error"})
-    EXPECT_STREQ(to_string(parse_duplicate_policy(name)), name);
-  EXPECT_THROW(parse_duplicate_policy("last"), Error);
+    EXPECT_STREQ(to_string(parse<DuplicatePolicy>(name)), name);
+  EXPECT_THROW(parse<DuplicatePolicy>("last"), Error);
 }
 
 TEST(Duplicates, EachPolicyChoosesTheHeight) {

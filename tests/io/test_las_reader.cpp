@@ -316,10 +316,10 @@ TEST(LasReader, FiltersAndTheirDropCounts) {
   LasReadOptions o;
   o.classes = {2, 9};
   cases.push_back({o, {0, 1, 2, 8, 9}, 2, 2, 1, 0});
-  o.returns = LasReturns::last;
+  o.returns = LasReturns::Last;
   cases.push_back({o, {0, 2, 8}, 2, 2, 1, 2});
   o.classes = {2};
-  o.returns = LasReturns::first;
+  o.returns = LasReturns::First;
   cases.push_back({o, {0, 1}, 2, 2, 2, 2});
   o = {};
   o.classes = {7};  // a noise class asked for by name is kept; the other noise class is still noise

@@ -307,8 +307,8 @@ TEST(OptimizeAnneal, SameSeedSameResultDifferentSeedDifferentResult) {
   EXPECT_TRUE(same_connectivity(a, b));
   EXPECT_EQ(r1.energy_after, r2.energy_after);
   EXPECT_EQ(r1.swaps, r2.swaps);
-  EXPECT_FALSE(r1.restored_best);
-  EXPECT_FALSE(r3.restored_best);
+  EXPECT_FALSE(r1.restored_input);
+  EXPECT_FALSE(r3.restored_input);
   EXPECT_FALSE(same_mesh(a, c));  // ~1200 triangles: two anneals never end in the same mesh
 }
 
@@ -402,7 +402,7 @@ TEST(OptimizeLocalMinimum, NothingChangesAndNothingIsRestored) {
     EXPECT_EQ(rep.levels, 0);
     EXPECT_EQ(rep.swaps, 0u);
     EXPECT_TRUE(same_mesh(tin, out));
-    EXPECT_FALSE(rep.restored_best) << "restored although nothing changed";
+    EXPECT_FALSE(rep.restored_input) << "restored although nothing changed";
     EXPECT_EQ(rep.energy_after, rep.energy_before);
   }
   {
@@ -412,7 +412,7 @@ TEST(OptimizeLocalMinimum, NothingChangesAndNothingIsRestored) {
     const Tin out = run_checked(tin, options(Strategy::Anneal, Schedule::Adaptive), &rep);
     EXPECT_GT(rep.t0, 0.0);
     EXPECT_LE(rep.energy_after, rep.energy_before);
-    if (rep.restored_best) {
+    if (rep.restored_input) {
       EXPECT_TRUE(same_mesh(tin, out));
       EXPECT_EQ(rep.energy_after, rep.energy_before);
     }

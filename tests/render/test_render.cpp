@@ -120,9 +120,9 @@ TEST(RenderWindow, ParsesAndSizes) {
   const ImageSize t = image_size({0, 0, 1, 3}, 300);
   EXPECT_EQ(t.width, 100);
   EXPECT_EQ(t.height, 300);
-  EXPECT_EQ(image_format_from_path("a/b.PNG"), ImageFormat::png);
-  EXPECT_EQ(image_format_from_path("b.svg"), ImageFormat::svg);
-  EXPECT_EQ(image_format_from_path("b.pdf"), ImageFormat::pdf);
+  EXPECT_EQ(image_format_from_path("a/b.PNG"), ImageFormat::Png);
+  EXPECT_EQ(image_format_from_path("b.svg"), ImageFormat::Svg);
+  EXPECT_EQ(image_format_from_path("b.pdf"), ImageFormat::Pdf);
   EXPECT_THROW(image_format_from_path("b.jpg"), Error);
   EXPECT_THROW(image_format_from_path("png"), Error);
   // The default window holds every vertex with a margin.

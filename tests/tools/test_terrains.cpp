@@ -217,7 +217,7 @@ TEST(TerrainsRoad, CreaseLinesAreOnTheCreases) {
   int kinks = 0;
   for (const auto& line : lines) {
     ASSERT_GT(line.points.size(), 80u);  // ~220 m of road at 2.5 m
-    const bool edge = line.kind == tt::RoadCrease::left_edge || line.kind == tt::RoadCrease::right_edge;
+    const bool edge = line.kind == tt::RoadCrease::LeftEdge || line.kind == tt::RoadCrease::RightEdge;
     for (std::size_t i = 0; i < line.points.size(); ++i) {
       const Vec3& q = line.points[i];
       EXPECT_NEAR(tt::distance_to_crease(p, q.x, q.y), 0.0, 1e-6);
