@@ -9,7 +9,6 @@
 #include "io/atomic_file.h"
 #include "commands.h"
 #include "core/error.h"
-#include "io/path_util.h"
 #include "io/geotiff_writer.h"
 #include "core/rasterize.h"
 #include "core/number_list.h"
@@ -23,7 +22,7 @@ struct RasterizeArgs {
   std::string output;
   double res = 0;
   std::string bounds;
-  double nodata = -9999;
+  double nodata = GeoTiffOptions{}.nodata;
   bool overwrite = false;
   bool quiet = false;
 };
@@ -36,8 +35,7 @@ std::array<double, 4> parse_bounds(const std::string& text) {
 
 void run_rasterize(const RasterizeArgs& a) {
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string ext = lower_extension(a.output);
-  if (ext != ".tif" && ext != ".tiff") throw Error(a.output + ": the raster output must be a GeoTIFF (.tif or .tiff)");
+  check_geotiff_path(a.output);
   check_output_path(a.output, a.overwrite);
   if (!(a.res > 0) || !std::isfinite(a.res)) throw Error("--res must be a positive number of CRS units per pixel");
   std::array<double, 4> bounds{};
@@ -74,7 +72,7 @@ void run_rasterize(const RasterizeArgs& a) {
 void add_rasterize_command(CLI::App& app) {
   auto a = std::make_shared<RasterizeArgs>();
   CLI::App* cmd = app.add_subcommand("rasterize", "Sample a TIN into a float32 GeoTIFF elevation raster");
-  cmd->add_option("tin", a->input, "Input TIN (.ply, .obj, .off or .xml)")->required();
+  cmd->add_option("tin", a->input, "Input TIN (" + tin_extensions(true) + ")")->required();
   cmd->add_option("-o,--output", a->output, "Output GeoTIFF (.tif)")->required();
   cmd->add_option("--res", a->res, "Pixel size in CRS units (square pixels)")->required();
   cmd->add_option("--bounds", a->bounds,

@@ -10,8 +10,17 @@
 #include "io/atomic_file.h"
 #include "core/error.h"
 #include "crs/gdal_util.h"
+#include "io/path_util.h"
 
 namespace tinopt {
+
+void check_geotiff_path(const std::string& path) {
+  const std::string ext = lower_extension(path);
+  for (const char* e : kGeoTiffExtensions)
+    if (ext == e) return;
+  throw Error(path + ": the raster output must be a GeoTIFF (" + kGeoTiffExtensions[0] + " or " +
+              kGeoTiffExtensions[1] + ")");
+}
 
 struct GeoTiffWriter::Impl {
   AtomicFile file;

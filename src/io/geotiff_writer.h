@@ -9,6 +9,11 @@
 
 namespace tinopt {
 
+// The extensions a GeoTIFF output may have (lower case).
+inline constexpr std::array<const char*, 2> kGeoTiffExtensions{".tif", ".tiff"};
+// Throws Error naming the path unless it ends in one of them (any case).
+void check_geotiff_path(const std::string& path);
+
 struct GeoTiffOptions {
   std::string crs;       // WKT (or any CRS text GDAL takes, e.g. "EPSG:25832"); empty = none
   double nodata = -9999;  // the band's nodata value

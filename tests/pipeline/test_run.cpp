@@ -179,6 +179,17 @@ TEST(Run, SameSeedSameBytes) {
   EXPECT_GT(read_layer(tmp / "a/contours-optimized.gpkg").features, 0u);
 }
 
+// The formats only the tables' rows gave `run` (shapefile TINs, CSV contours) are written too.
+TEST(Run, WritesEveryTableFormat) {
+  test::TempDir tmp;
+  const test::RunResult r = test::run_tinopt("run '" + kRoad + "' -o '" + (tmp / "out") +
+                                                 "' --no-html --strategy none --tin-format shp --contour-format csv -q",
+                                             tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_GT(read_layer(tmp / "out/optimized.shp").features, 0u);
+  EXPECT_GT(read_layer(tmp / "out/contours-delaunay.csv").features, 0u);
+}
+
 TEST(Run, NonEmptyOutdirNeedsOverwrite) {
   test::TempDir tmp;
   fs::create_directory(tmp / "out");
