@@ -10,6 +10,7 @@
 #include "crs/frame.h"
 #include "optimize/optimize.h"
 #include "options.h"
+#include "pipeline/stages.h"
 #include "report/stats_json.h"
 #include "io/tin_io.h"
 #include "core/validate.h"
@@ -51,19 +52,12 @@ void run_optimize(const OptimizeCommandArgs& a) {
                   "); use --general for a 3D mesh");
   }
   // Lon/lat or feet over metres: optimise in the metric frame, then give back the vertices as read.
-  const std::vector<Vec3> original = tin.vertices;
-  const GeometryFrame frame = prepare_for_geometry(tin.vertices, tin.crs, {.verb = "optimised"});
-  if (!a.quiet && !frame.note.empty()) std::fprintf(stderr, "tinopt: %s\n", frame.note.c_str());
-  if (!a.quiet && !frame.units_note.empty()) std::fprintf(stderr, "tinopt: note: %s\n", frame.units_note.c_str());
+  std::unique_ptr<TerminalProgress> bar;
+  FramedTin framed = tin_into_frame(std::move(tin), {.verb = "optimised"}, terminal_hooks(a.quiet, bar));
   const LevelFn on_level = level_display(a.quiet);
-  const OptimizeReport r = optimize(tin, options, on_level);
+  const OptimizeReport r = optimize(framed.tin, options, on_level);
   if (on_level && !r.log.empty()) std::fputc('\n', stderr);
-  tin.vertices = original;  // the optimiser changes only the connectivity
-  if (!target.empty()) {
-    transform_points(tin.vertices, tin.crs, target);
-    tin.crs = target;
-  }
-
+  tin = tin_for_output(framed, std::move(framed.tin), target);
   write_tin(tin, a.output, {.ascii = a.ascii, .overwrite = a.overwrite});
   if (!a.report.empty()) write_report(r, a.report, a.overwrite);
   if (!a.quiet) {

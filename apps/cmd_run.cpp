@@ -27,17 +27,10 @@ void run_run(const RunArgs& a) {
   o.contour_write = to_contour_write_options(a.contours);
   o.html = !a.no_html;
 
-  RunHooks hooks;
   std::unique_ptr<TerminalProgress> bar;
-  if (!a.quiet) {
-    hooks.message = [](const std::string& s) { std::fprintf(stderr, "tinopt: %s\n", s.c_str()); };
-    hooks.progress = [&bar](const std::string& label) {
-      bar = std::make_unique<TerminalProgress>(label);
-      return bar->fn();
-    };
-    hooks.stage_done = [&bar] { bar.reset(); };
-    hooks.on_level = level_display(a.quiet);
-  }
+  RunHooks hooks;
+  static_cast<StageHooks&>(hooks) = terminal_hooks(a.quiet, bar);
+  hooks.on_level = level_display(a.quiet);
   const RunResult r = run_pipeline(o, hooks);
   if (a.quiet) return;
   if (hooks.on_level && r.report["optimize"]["levels"].get<int>() > 0) std::fputc('\n', stderr);

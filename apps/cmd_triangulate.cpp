@@ -9,6 +9,7 @@
 #include "crs/frame.h"
 #include "options.h"
 #include "io/point_reader.h"
+#include "pipeline/stages.h"
 #include "io/tin_io.h"
 
 namespace tinopt::cli {
@@ -31,46 +32,18 @@ void run_triangulate(const TriangulateArgs& a) {
   const std::string target_crs = a.t_srs.empty() ? std::string() : crs_from_user_input(a.t_srs);
   const TriangulateOptions tri_options = to_triangulate_options(a.points);
 
-  PointReadReport report;
-  PointCloud cloud;
-  {
-    TerminalProgress bar("Reading points", a.quiet);
-    cloud = read_points(a.inputs, read_options, &report, bar.fn());
-  }
-  for (const InputFileReport& file : report.files) {
-    for (const std::string& w : file.warnings) std::fprintf(stderr, "tinopt: warning: %s: %s\n", file.path.c_str(), w.c_str());
-    std::string drops;
-    for (const auto& [why, n] : file.dropped)
-      if (n > 0) drops += (drops.empty() ? "" : ", ") + std::to_string(n) + " " + why;
-    if (!a.quiet && !drops.empty())
-      std::fprintf(stderr, "tinopt: %s: %zu of %zu records kept; dropped: %s\n", file.path.c_str(), file.points,
-                   file.records, drops.c_str());
-  }
-  if (!a.quiet && cloud.lonlat_named && cloud.crs.empty())
-    std::fprintf(stderr, "tinopt: note: the columns are named lon/lat but no CRS is known: give --crs EPSG:4326 to "
-                         "triangulate in metres\n");
-  // Lon/lat: triangulate in a metric frame, then put the input's exact coordinates back.
-  std::vector<Vec3> lonlat;
-  if (crs_is_geographic(cloud.crs)) lonlat = cloud.points;
-  const GeometryFrame frame = prepare_for_geometry(cloud.points, cloud.crs, {.scale_z = false});
-  if (!a.quiet && !frame.note.empty()) std::fprintf(stderr, "tinopt: %s\n", frame.note.c_str());
-  if (!a.quiet && !frame.units_note.empty()) std::fprintf(stderr, "tinopt: note: %s\n", frame.units_note.c_str());
-  TriangulateResult result;
-  {
-    TerminalProgress bar("Triangulating", a.quiet);
-    result = triangulate(std::move(cloud.points), tri_options, bar.fn());
-  }
-  if (frame.geographic)
-    restore_exact(frame, result.tin, lonlat, result.vertex_of_input, target_crs);
-  else
-    restore(frame, result.tin, target_crs);
-  write_tin(result.tin, a.output, {.ascii = a.ascii, .overwrite = a.overwrite});
+  std::unique_ptr<TerminalProgress> bar;
+  // z is left alone: the 2D Delaunay triangulation does not look at it.
+  PointsTin points = points_to_tin(a.inputs, read_options, tri_options, {.scale_z = false}, terminal_hooks(a.quiet, bar));
+  const TriangulateResult& result = points.triangulation;
+  const Tin tin = tin_for_output(points, std::move(points.triangulation.tin), target_crs);
+  write_tin(tin, a.output, {.ascii = a.ascii, .overwrite = a.overwrite});
   if (!a.quiet) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::fprintf(stderr, "tinopt: %zu points read from %zu file(s), %zu duplicates merged (%s); ", report.points,
-                 report.files.size(), result.duplicates_merged, a.points.duplicates.c_str());
-    std::fprintf(stderr, "TIN of %zu vertices, %zu triangles written to %s in %.2f s\n", result.tin.vertices.size(),
-                 result.tin.triangles.size(), a.output.c_str(), s);
+    std::fprintf(stderr, "tinopt: %zu points read from %zu file(s), %zu duplicates merged (%s); ", points.read.points,
+                 points.read.files.size(), result.duplicates_merged, a.points.duplicates.c_str());
+    std::fprintf(stderr, "TIN of %zu vertices, %zu triangles written to %s in %.2f s\n", tin.vertices.size(),
+                 tin.triangles.size(), a.output.c_str(), s);
   }
 }
 

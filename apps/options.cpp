@@ -124,6 +124,19 @@ OptimizeOptions to_optimize_options(const OptimizeArgs& a) {
   return o;
 }
 
+StageHooks terminal_hooks(bool quiet, std::unique_ptr<TerminalProgress>& bar) {
+  StageHooks hooks;
+  hooks.warning = [](const std::string& s) { std::fprintf(stderr, "tinopt: warning: %s\n", s.c_str()); };
+  if (quiet) return hooks;
+  hooks.message = [](const std::string& s) { std::fprintf(stderr, "tinopt: %s\n", s.c_str()); };
+  hooks.progress = [&bar](const std::string& label) {
+    bar = std::make_unique<TerminalProgress>(label);
+    return bar->fn();
+  };
+  hooks.step_done = [&bar] { bar.reset(); };
+  return hooks;
+}
+
 LevelFn level_display(bool quiet) {
   if (quiet || !isatty(STDERR_FILENO)) return {};
   return [](const LevelLog& l) {

@@ -4,6 +4,7 @@
 #pragma once
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <string>
 
@@ -13,6 +14,7 @@
 #include "io/point_reader.h"
 #include "io/tin_io.h"
 #include "io/vector_writer.h"
+#include "pipeline/stages.h"
 #include "pipeline/run_pipeline.h"
 
 namespace tinopt::cli {
@@ -52,6 +54,10 @@ struct OptimizeArgs {
 };
 void add_optimize_options(CLI::App* cmd, OptimizeArgs& a, bool allow_general = true);
 OptimizeOptions to_optimize_options(const OptimizeArgs& a);
+// The terminal side of a stage's hooks: warnings always, notes and progress bars unless quiet. `bar` holds
+// the bar of the running step; it must outlive the hooks.
+StageHooks terminal_hooks(bool quiet, std::unique_ptr<TerminalProgress>& bar);
+
 // Shows each temperature level on one self-overwriting line when stderr is a terminal; empty otherwise.
 LevelFn level_display(bool quiet);
 

@@ -26,6 +26,7 @@ add_executable(tinopt_tests
   optimize/test_swap.cpp
   optimize/test_truth.cpp
   pipeline/test_run.cpp
+  pipeline/test_stages.cpp
   render/test_render.cpp
   report/test_report_pieces.cpp
   tools/test_terrains.cpp

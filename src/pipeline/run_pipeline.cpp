@@ -38,9 +38,10 @@ class Stages {
     return hooks_.progress && !label.empty() ? hooks_.progress(label) : ProgressFn{};
   }
   void end() {
-    timings_[name_] = timings_.value(name_, 0.0) + seconds_since(start_);
-    if (hooks_.stage_done) hooks_.stage_done();
+    add(name_, seconds_since(start_));
+    if (hooks_.step_done) hooks_.step_done();
   }
+  void add(const std::string& name, double seconds) { timings_[name] = timings_.value(name, 0.0) + seconds; }
   json timings(double total) const {
     json t = timings_;
     t["total"] = total;
@@ -140,13 +141,93 @@ Pictures draw(const Tin& del, const Tin& opt, const FrameCurves& del_curves, con
   return p;
 }
 
+// The two TINs as they are written: the same vertices, bit for bit; only the connectivity differs.
+struct OutputTins {
+  Tin delaunay, optimized;
+  std::string delaunay_name, optimized_name;
+};
+
+OutputTins write_tins(const PointsTin& points, const Tin& optimized, const std::string& target_crs,
+                      const std::string& extension, OutputDir& out) {
+  OutputTins t;
+  t.delaunay = tin_for_output(points, points.triangulation.tin, target_crs);
+  t.optimized.vertices = t.delaunay.vertices;
+  t.optimized.triangles = optimized.triangles;
+  t.optimized.neighbours = optimized.neighbours;
+  t.optimized.crs = t.delaunay.crs;
+  t.delaunay_name = "delaunay" + extension;
+  t.optimized_name = "optimized" + extension;
+  write_tin(t.delaunay, out.staged(t.delaunay_name), {.overwrite = true});
+  write_tin(t.optimized, out.staged(t.optimized_name), {.overwrite = true});
+  return t;
+}
+
+// Height curves of both TINs at the same levels, which the Delaunay TIN's height range decides.
+struct Curves {
+  ContourLevels spec;  // with the interval chosen when none was given
+  std::vector<double> levels;
+  FrameCurves delaunay, optimized;
+};
+
+Curves contour_both(const Tin& delaunay_frame, const Tin& optimized_frame, const Tin& delaunay_out,
+                    const GeometryFrame& frame, const RunOptions& o, const std::string& target_crs,
+                    const ProgressFn& bar) {
+  Curves c;
+  const auto [zmin, zmax] = height_range(delaunay_out);
+  c.spec = o.levels;
+  if (c.spec.fixed.empty() && c.spec.interval == 0) c.spec.interval = auto_contour_interval(zmin, zmax);
+  c.levels = contour_levels(zmin, zmax, c.spec);
+  auto half = [&](double base) {
+    return bar ? ProgressFn([&bar, base](double f) { bar(base + f / 2); }) : ProgressFn{};
+  };
+  c.delaunay = contour_in_frame(delaunay_frame, frame, c.levels, o.simplify, target_crs, half(0));
+  c.optimized = contour_in_frame(optimized_frame, frame, c.levels, o.simplify, target_crs, half(0.5));
+  return c;
+}
+
+std::pair<std::string, std::string> write_curves(const Curves& c, const RunOptions& o, const std::string& crs,
+                                                 const std::string& extension, OutputDir& out) {
+  const std::string del_name = "contours-delaunay" + extension, opt_name = "contours-optimized" + extension;
+  ContourWriteOptions cw = o.contour_write;
+  cw.vector.driver = "";
+  cw.vector.crs = crs;
+  cw.vector.overwrite = true;
+  if (!c.levels.empty()) cw.first_level_number = contour_level_number(c.levels.front(), c.spec);
+  write_contours(c.delaunay.output, out.staged(del_name), cw);
+  write_contours(c.optimized.output, out.staged(opt_name), cw);
+  return {del_name, opt_name};
+}
+
+json contours_json(const Curves& c, const RunOptions& o, const std::string& crs,
+                   const std::pair<std::string, std::string>& files) {
+  json j = {{"interval", c.spec.interval > 0 ? json(c.spec.interval) : json()},
+            {"offset", c.spec.offset},
+            {"levels", c.levels.size()},
+            {"first_level", c.levels.empty() ? json() : json(c.levels.front())},
+            {"last_level", c.levels.empty() ? json() : json(c.levels.back())},
+            {"simplify", o.simplify},
+            {"delaunay", to_json(curve_stats(c.delaunay.output, crs))},
+            {"optimized", to_json(curve_stats(c.optimized.output, crs))}};
+  j["delaunay"]["file"] = files.first;
+  j["optimized"]["file"] = files.second;
+  return j;
+}
+
+// Vertical differences are reported in the output's height unit: the frame may have scaled z.
+json difference_json(const TinDifference& diff, double z_scale) {
+  return {{"max_abs", diff.max_abs / z_scale},
+          {"rms", diff.rms / z_scale},
+          {"mean_abs", diff.mean_abs / z_scale},
+          {"grid_spacing", diff.grid.dx},
+          {"grid_nodes", diff.nodes},
+          {"changed_fraction", diff.nodes ? double(diff.changed) / double(diff.nodes) : 0.0},
+          {"method", "both TINs sampled on a regular grid in the geometry frame"}};
+}
+
 }  // namespace
 
 RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   const Clock::time_point t0 = Clock::now();
-  auto say = [&](const std::string& s) {
-    if (hooks.message) hooks.message(s);
-  };
   // Everything that can be refused is refused before the long work starts.
   const std::string tin_ext = kTinFormats.at(o.tin_format).extension;
   const std::string contour_ext = kVectorFormats.at(o.contour_format).extensions[0];
@@ -156,119 +237,47 @@ RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   OutputDir out(o.outdir, o.overwrite);
   Stages stages(hooks);
 
-  PointReadReport read_report;
-  PointCloud cloud;
-  {
-    const ProgressFn bar = stages.begin("read", "Reading points");
-    cloud = read_points(o.inputs, o.read, &read_report, bar);
-    stages.end();
-  }
-  for (const InputFileReport& f : read_report.files)
-    for (const std::string& w : f.warnings) say("warning: " + f.path + ": " + w);
-  std::vector<Vec3> original;
-  if (crs_is_geographic(cloud.crs)) original = cloud.points;
-  const GeometryFrame frame = prepare_for_geometry(cloud.points, cloud.crs, {.verb = "triangulated and optimised"});
-  if (!frame.note.empty()) say(frame.note);
-  if (!frame.units_note.empty()) say("note: " + frame.units_note);
+  const PointsTin points = points_to_tin(o.inputs, o.read, o.triangulate, {.verb = "triangulated and optimised"}, hooks);
+  stages.add("read", points.read_seconds);
+  stages.add("triangulate", points.triangulate_seconds);
+  const Tin& delaunay = points.triangulation.tin;  // in the geometry frame, like `optimized`
 
-  TriangulateResult tri;
-  {
-    const ProgressFn bar = stages.begin("triangulate", "Triangulating");
-    tri = triangulate(std::move(cloud.points), o.triangulate, bar);
-    stages.end();
-  }
-  Tin opt = tri.tin;
-  OptimizeReport opt_report;
-  {
-    stages.begin("optimize", "");  // the optimiser shows its temperature levels instead of a bar
-    opt_report = optimize(opt, o.optimize, hooks.on_level);
-    stages.end();
-  }
-  // The TINs as written: in the input CRS (lon/lat exactly as read), or in --t_srs.
-  auto to_output = [&](Tin t) {
-    if (frame.geographic)
-      restore_exact(frame, t, original, tri.vertex_of_input, target_crs);
-    else
-      restore(frame, t, target_crs);
-    return t;
-  };
-  const std::string del_name = "delaunay" + tin_ext, opt_name = "optimized" + tin_ext;
-  const Tin del_out = to_output(tri.tin);
-  Tin opt_out;  // the same vertices, bit for bit: only the connectivity differs
-  opt_out.vertices = del_out.vertices;
-  opt_out.triangles = opt.triangles;
-  opt_out.neighbours = opt.neighbours;
-  opt_out.crs = del_out.crs;
-  stages.begin("write_tins", "Writing TINs");
-  write_tin(del_out, out.staged(del_name), {.overwrite = true});
-  write_tin(opt_out, out.staged(opt_name), {.overwrite = true});
+  Tin optimized = delaunay;
+  stages.begin("optimize", "");  // the optimiser shows its temperature levels instead of a bar
+  const OptimizeReport opt_report = optimize(optimized, o.optimize, hooks.on_level);
   stages.end();
 
-  // Height curves of both TINs at the same levels.
-  const auto [zmin, zmax] = height_range(del_out);
-  ContourLevels spec = o.levels;
-  if (spec.fixed.empty() && spec.interval == 0) spec.interval = auto_contour_interval(zmin, zmax);
-  const std::vector<double> levels = contour_levels(zmin, zmax, spec);
-  FrameCurves del_curves, opt_curves;
-  {
-    const ProgressFn bar = stages.begin("contour", "Contouring");
-    auto half = [&](double base) {
-      return bar ? ProgressFn([&bar, base](double f) { bar(base + f / 2); }) : ProgressFn{};
-    };
-    del_curves = contour_in_frame(tri.tin, frame, levels, o.simplify, target_crs, half(0));
-    opt_curves = contour_in_frame(opt, frame, levels, o.simplify, target_crs, half(0.5));
-    stages.end();
-  }
-  const std::string del_curves_name = "contours-delaunay" + contour_ext;
-  const std::string opt_curves_name = "contours-optimized" + contour_ext;
-  {
-    stages.begin("write_contours", "Writing contours");
-    ContourWriteOptions cw = o.contour_write;
-    cw.vector.driver = "";
-    cw.vector.crs = del_out.crs;
-    cw.vector.overwrite = true;
-    if (!levels.empty()) cw.first_level_number = contour_level_number(levels.front(), spec);
-    write_contours(del_curves.output, out.staged(del_curves_name), cw);
-    write_contours(opt_curves.output, out.staged(opt_curves_name), cw);
-    stages.end();
-  }
+  stages.begin("write_tins", "Writing TINs");
+  const OutputTins tins = write_tins(points, optimized, target_crs, tin_ext, out);
+  stages.end();
+
+  const ProgressFn contour_bar = stages.begin("contour", "Contouring");
+  const Curves curves = contour_both(delaunay, optimized, tins.delaunay, points.frame, o, target_crs, contour_bar);
+  stages.end();
+  stages.begin("write_contours", "Writing contours");
+  const auto curve_files = write_curves(curves, o, tins.delaunay.crs, contour_ext, out);
+  stages.end();
 
   stages.begin("difference", "Comparing");
-  const TinDifference diff = tin_difference(tri.tin, opt, grid_over(tri.tin, std::size_t{1} << 22));
+  const TinDifference diff = tin_difference(delaunay, optimized, grid_over(delaunay, std::size_t{1} << 22));
   stages.end();
 
   json r;
   r["tinopt_version"] = TINOPT_VERSION;
   r["command_line"] = o.command_line;
-  r["input"] = input_json(read_report, tri, o.triangulate, cloud.crs, frame);
+  r["input"] = input_json(points.read, points.triangulation, o.triangulate, points.crs, points.frame);
   stages.begin("stats", "Checking");
-  r["tins"] = {{"delaunay", tin_json(del_out, del_name, o.optimize.energy.gamma)},
-               {"optimized", tin_json(opt_out, opt_name, o.optimize.energy.gamma)}};
+  r["tins"] = {{"delaunay", tin_json(tins.delaunay, tins.delaunay_name, o.optimize.energy.gamma)},
+               {"optimized", tin_json(tins.optimized, tins.optimized_name, o.optimize.energy.gamma)}};
   stages.end();
   r["optimize"] = to_json(opt_report);
-  r["contours"] = {{"interval", spec.interval > 0 ? json(spec.interval) : json()},
-                   {"offset", spec.offset},
-                   {"levels", levels.size()},
-                   {"first_level", levels.empty() ? json() : json(levels.front())},
-                   {"last_level", levels.empty() ? json() : json(levels.back())},
-                   {"simplify", o.simplify},
-                   {"delaunay", to_json(curve_stats(del_curves.output, del_out.crs))},
-                   {"optimized", to_json(curve_stats(opt_curves.output, opt_out.crs))}};
-  r["contours"]["delaunay"]["file"] = del_curves_name;
-  r["contours"]["optimized"]["file"] = opt_curves_name;
-  const double zs = frame.z_scale;
-  r["difference"] = {{"max_abs", diff.max_abs / zs},
-                     {"rms", diff.rms / zs},
-                     {"mean_abs", diff.mean_abs / zs},
-                     {"grid_spacing", diff.grid.dx},
-                     {"grid_nodes", diff.nodes},
-                     {"changed_fraction", diff.nodes ? double(diff.changed) / double(diff.nodes) : 0.0},
-                     {"method", "both TINs sampled on a regular grid in the geometry frame"}};
+  r["contours"] = contours_json(curves, o, tins.delaunay.crs, curve_files);
+  r["difference"] = difference_json(diff, points.frame.z_scale);
 
   Pictures pictures;
   if (o.html) {
     stages.begin("render", "Drawing");
-    pictures = draw(tri.tin, opt, del_curves, opt_curves, spec, o.image_px);
+    pictures = draw(delaunay, optimized, curves.delaunay, curves.optimized, curves.spec, o.image_px);
     r["pictures"] = pictures.info;
     stages.end();
   }

@@ -11,6 +11,7 @@
 #include "triangulate/delaunay.h"
 #include "optimize/optimize.h"
 #include "io/point_reader.h"
+#include "pipeline/stages.h"
 #include "core/progress.h"
 #include "io/vector_writer.h"
 
@@ -35,11 +36,9 @@ struct RunOptions {
   std::string command_line;               // recorded in the report
 };
 
-struct RunHooks {
-  std::function<void(const std::string&)> message;               // one line for the user
-  std::function<ProgressFn(const std::string& stage)> progress;  // a progress bar for a stage
-  std::function<void()> stage_done;                              // closes the bar of the last stage
-  LevelFn on_level;                                              // the optimiser's temperature levels
+// What the stages say (pipeline/stages.h), and the optimiser's temperature levels.
+struct RunHooks : StageHooks {
+  LevelFn on_level;
 };
 
 struct RunResult {

@@ -1,0 +1,114 @@
+#include "pipeline/stages.h"
+
+#include <chrono>
+
+#include "core/error.h"
+#include "crs/crs.h"
+
+namespace tinopt {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// Runs one labelled step with its progress bar.
+template <class F>
+auto step(const StageHooks& hooks, const std::string& label, F&& work) {
+  const ProgressFn bar = hooks.progress ? hooks.progress(label) : ProgressFn{};
+  struct Done {
+    const StageHooks& h;
+    ~Done() {
+      if (h.step_done) h.step_done();
+    }
+  } done{hooks};
+  return work(bar);
+}
+
+// "66 of 100 records kept; dropped: 34 class", or "" when nothing was dropped.
+std::string drops_line(const InputFileReport& file) {
+  std::string drops;
+  for (const auto& [why, n] : file.dropped)
+    if (n > 0) drops += (drops.empty() ? "" : ", ") + std::to_string(n) + " " + why;
+  if (drops.empty()) return {};
+  return std::to_string(file.points) + " of " + std::to_string(file.records) + " records kept; dropped: " + drops;
+}
+
+// "a.las (66 of 100 records kept; dropped: 34 class), b.xyz": the inputs a failure is about.
+std::string inputs_named(const PointReadReport& read) {
+  std::string text;
+  for (const InputFileReport& f : read.files) {
+    const std::string drops = drops_line(f);
+    text += (text.empty() ? "" : ", ") + f.path + (drops.empty() ? "" : " (" + drops + ")");
+  }
+  return text;
+}
+
+}  // namespace
+
+PointsTin points_to_tin(const std::vector<std::string>& inputs, const PointReadOptions& read,
+                        const TriangulateOptions& triangulate_options, const FrameOptions& frame_options,
+                        const StageHooks& hooks) {
+  PointsTin out;
+  auto t = std::chrono::steady_clock::now();
+  PointCloud cloud = step(hooks, "Reading points", [&](const ProgressFn& bar) {
+    return read_points(inputs, read, &out.read, bar);
+  });
+  out.read_seconds = seconds_since(t);
+  for (const InputFileReport& f : out.read.files) {
+    if (hooks.warning)
+      for (const std::string& w : f.warnings) hooks.warning(f.path + ": " + w);
+    const std::string drops = drops_line(f);
+    if (hooks.message && !drops.empty()) hooks.message(f.path + ": " + drops);
+  }
+  if (hooks.message && cloud.lonlat_named && cloud.crs.empty())
+    hooks.message("note: the columns are named lon/lat but no CRS is known: give --crs EPSG:4326 to triangulate in metres");
+
+  out.crs = cloud.crs;
+  if (crs_is_geographic(cloud.crs)) out.original = cloud.points;  // lon/lat comes back exactly as read
+  out.frame = prepare_for_geometry(cloud.points, cloud.crs, frame_options);
+  if (hooks.message && !out.frame.note.empty()) hooks.message(out.frame.note);
+  if (hooks.message && !out.frame.units_note.empty()) hooks.message("note: " + out.frame.units_note);
+
+  t = std::chrono::steady_clock::now();
+  try {
+    out.triangulation = step(hooks, "Triangulating", [&](const ProgressFn& bar) {
+      return triangulate(std::move(cloud.points), triangulate_options, bar);
+    });
+  } catch (const Error& e) {
+    throw Error(inputs_named(out.read) + ": " + e.what());
+  }
+  out.triangulate_seconds = seconds_since(t);
+  return out;
+}
+
+Tin tin_for_output(const PointsTin& points, Tin tin, const std::string& target_crs) {
+  if (points.frame.geographic)
+    restore_exact(points.frame, tin, points.original, points.triangulation.vertex_of_input, target_crs);
+  else
+    restore(points.frame, tin, target_crs);
+  return tin;
+}
+
+FramedTin tin_into_frame(Tin tin, const FrameOptions& frame_options, const StageHooks& hooks) {
+  FramedTin out;
+  out.original = tin.vertices;
+  out.frame = prepare_for_geometry(tin.vertices, tin.crs, frame_options);
+  if (hooks.message && !out.frame.note.empty()) hooks.message(out.frame.note);
+  if (hooks.message && !out.frame.units_note.empty()) hooks.message("note: " + out.frame.units_note);
+  out.tin = std::move(tin);
+  return out;
+}
+
+Tin tin_for_output(const FramedTin& framed, Tin tin, const std::string& target_crs) {
+  tin.vertices = framed.original;  // the stages change only the connectivity
+  tin.crs = framed.frame.crs;
+  if (!target_crs.empty()) {
+    if (tin.crs.empty()) throw Error("--t_srs needs the TIN's CRS, and it has none");
+    transform_points(tin.vertices, tin.crs, target_crs);
+    tin.crs = target_crs;
+  }
+  return tin;
+}
+
+}  // namespace tinopt

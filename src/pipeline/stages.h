@@ -1,0 +1,57 @@
+// The stages the commands share: points read and triangulated in the geometry frame (triangulate, run),
+// and a TIN file moved into its frame and back (optimize). The library never prints: a stage tells the
+// user through StageHooks, and the commands decide what to show.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/progress.h"
+#include "core/tin.h"
+#include "crs/frame.h"
+#include "io/point_reader.h"
+#include "triangulate/delaunay.h"
+
+namespace tinopt {
+
+struct StageHooks {
+  std::function<void(const std::string&)> message;  // a note or a count ("f.las: 66 of 100 records kept; ...")
+  std::function<void(const std::string&)> warning;  // a problem that did not stop the work ("f.las: ...")
+  std::function<ProgressFn(const std::string& label)> progress;  // a bar for a labelled step; may be empty
+  std::function<void()> step_done;                               // closes the bar of the last step
+};
+
+// Points read and triangulated in the geometry frame, with what it takes to write the TIN back out.
+struct PointsTin {
+  PointReadReport read;
+  std::string crs;                  // the points' CRS (WKT; "" when unknown)
+  GeometryFrame frame;
+  std::vector<Vec3> original;       // the points as read, for lon/lat input only (it comes back bit for bit)
+  TriangulateResult triangulation;  // its tin is in the frame
+  double read_seconds = 0, triangulate_seconds = 0;
+};
+
+// read_points, then prepare_for_geometry, then triangulate. Reader warnings, what each filter dropped and
+// the frame's notes go to the hooks. A triangulation that fails (too few or collinear points) is an Error
+// that names the input files and what their filters dropped.
+PointsTin points_to_tin(const std::vector<std::string>& inputs, const PointReadOptions& read,
+                        const TriangulateOptions& triangulate, const FrameOptions& frame,
+                        const StageHooks& hooks = {});
+
+// `tin` (the vertices of points.triangulation.tin, any connectivity) in the input CRS, or in target_crs
+// when it is not empty.
+Tin tin_for_output(const PointsTin& points, Tin tin, const std::string& target_crs = "");
+
+// A TIN read from a file, with its vertices moved into the geometry frame; the originals are kept.
+struct FramedTin {
+  Tin tin;
+  GeometryFrame frame;
+  std::vector<Vec3> original;
+};
+FramedTin tin_into_frame(Tin tin, const FrameOptions& frame, const StageHooks& hooks = {});
+
+// `tin` (the vertices of framed.tin, any connectivity) with the original vertices back, bit for bit, in
+// target_crs when it is not empty. Throws Error when target_crs is given and the TIN has no CRS.
+Tin tin_for_output(const FramedTin& framed, Tin tin, const std::string& target_crs = "");
+
+}  // namespace tinopt
