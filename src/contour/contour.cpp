@@ -8,9 +8,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <string>
-#include <thread>
 
 #include "core/error.h"
+#include "core/fork_join.h"
 
 namespace tinopt {
 namespace {
@@ -249,22 +249,19 @@ std::vector<ContourLine> contour(const Tin& tin, const std::vector<double>& leve
   const std::size_t nl = levels.size();
   // Two threads take the levels below and above the median segment; the output does not depend on it.
   std::size_t split = nl;
-  if (threads >= 2 && c.by_level.size() > 200000)
+  if (threads >= 2 && worth_two_threads(c.by_level.size()))
     split = static_cast<std::size_t>(
         std::upper_bound(c.level_start.begin(), c.level_start.end(), c.by_level.size() / 2) - c.level_start.begin());
   split = std::min(split, nl);
-  std::vector<ContourLine> lo, hi;
+  std::vector<ContourLine> part[2];
   std::vector<char> visited(c.start.back(), 0);
-  if (split < nl) {
-    std::thread other([&] { tracer.trace(split, nl, hi, visited); });
-    tracer.trace(0, split, lo, visited);
-    other.join();
-  } else {
-    tracer.trace(0, nl, lo, visited);
-  }
-  lo.insert(lo.end(), std::make_move_iterator(hi.begin()), std::make_move_iterator(hi.end()));
+  in_halves(split < nl, [&](int k) {
+    if (k == 0) tracer.trace(0, split, part[0], visited);
+    else tracer.trace(split, nl, part[1], visited);
+  });
+  part[0].insert(part[0].end(), std::make_move_iterator(part[1].begin()), std::make_move_iterator(part[1].end()));
   if (progress) progress(1.0);
-  return lo;
+  return std::move(part[0]);
 }
 
 }  // namespace tinopt

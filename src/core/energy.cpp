@@ -40,19 +40,10 @@ double signed_dihedral(const Tin& tin, const Vec3& np, const Vec3& nq, Index p, 
   return dot(np, tin.vertices[s] - tin.vertices[p]) < 0 ? a : -a;
 }
 
-namespace {
-
-// Large TINs: the linear passes over all triangles are cut in two at the middle.
-bool worth_splitting(const Tin& tin) { return tin.triangles.size() >= 100'000; }
-
-}  // namespace
-
 std::vector<Vec3> triangle_normals(const Tin& tin) {
   const std::size_t nt = tin.triangles.size();
-  const bool split = worth_splitting(tin);
   std::vector<Vec3> normals(nt);
-  in_halves(split, [&](int k) {
-    const std::size_t lo = split ? k * nt / 2 : 0, hi = split ? (k + 1) * nt / 2 : nt;
+  for_halves(nt, [&](std::size_t lo, std::size_t hi) {
     for (std::size_t t = lo; t < hi; ++t) {
       const Triangle& tri = tin.triangles[t];
       normals[t] = triangle_normal(tin, tri[0], tri[1], tri[2]);
@@ -89,10 +80,11 @@ EnergyTable energy_table(const Tin& tin, double gamma) {
   // sum two halves on two threads (always cut the same way: the sums do not depend on the machine).
   const std::vector<Vec3> normals = triangle_normals(tin);
   const std::size_t nt = tin.triangles.size();
-  const bool split = worth_splitting(tin);
+  const bool split = worth_two_threads(nt);
   EnergyTable partial[2];
   in_halves(split, [&](int k) {
     EnergyTable& e = partial[k];
+    const HalfRange half = half_of(nt, k, split);
     for_each_interior_edge(
         tin,
         [&](Index t, Index i, Index n) {
@@ -105,7 +97,7 @@ EnergyTable energy_table(const Tin& tin, double gamma) {
           e.Fc += bias(c1, gamma);  // [l x]^(1/gamma) = bias of the gamma = 1 energy
           e.Fa += bias(a1, gamma);
         },
-        split ? k * nt / 2 : 0, split ? (k + 1) * nt / 2 : nt);
+        half.begin, half.end);
   });
   if (!split) return partial[0];
   return {partial[0].Fc_g1 + partial[1].Fc_g1, partial[0].Fc + partial[1].Fc, partial[0].Fa_g1 + partial[1].Fa_g1,

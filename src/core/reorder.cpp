@@ -67,7 +67,7 @@ Reordering reorder_for_locality(Tin& tin) {
     }
     old_t = sorted_by(key);
   };
-  const bool split = tin.triangles.size() >= 100'000;
+  const bool split = worth_two_threads(tin.triangles.size());
   in_halves(split, [&](int k) {
     if (k == 0) vertex_order();
     if (k == 1 || !split) triangle_order();
@@ -82,8 +82,8 @@ Reordering reorder_for_locality(Tin& tin) {
   for (std::size_t i = 0; i < old_t.size(); ++i) new_t[old_t[i]] = static_cast<Index>(i);
   std::vector<Triangle> triangles(old_t.size()), neighbours(old_t.size());
   const std::size_t nt = old_t.size();
-  in_halves(split, [&](int h) {  // each row written once: the halves never meet
-    for (std::size_t i = split ? h * nt / 2 : 0, end = split ? (h + 1) * nt / 2 : nt; i < end; ++i)
+  for_halves(nt, [&](std::size_t lo, std::size_t hi) {  // each row written once: the halves never meet
+    for (std::size_t i = lo; i < hi; ++i)
       for (int k = 0; k < 3; ++k) {
         triangles[i][k] = new_v[tin.triangles[old_t[i]][k]];
         const Index n = tin.neighbours[old_t[i]][k];
@@ -101,9 +101,8 @@ void restore_order(Tin& tin, const Reordering& order) {
   tin.vertices = std::move(vertices);
   std::vector<Triangle> triangles(tin.triangles.size()), neighbours(tin.triangles.size());
   const std::size_t nt = order.old_triangle.size();
-  const bool split = nt >= 100'000;
-  in_halves(split, [&](int h) {  // each slot written once: the halves never meet
-    for (std::size_t i = split ? h * nt / 2 : 0, end = split ? (h + 1) * nt / 2 : nt; i < end; ++i) {
+  for_halves(nt, [&](std::size_t lo, std::size_t hi) {  // each slot written once: the halves never meet
+    for (std::size_t i = lo; i < hi; ++i) {
       const Index slot = order.old_triangle[i];
       for (int k = 0; k < 3; ++k) {
         triangles[slot][k] = order.old_vertex[tin.triangles[i][k]];

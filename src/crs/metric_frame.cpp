@@ -7,9 +7,9 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
-#include <thread>
 
 #include "core/error.h"
+#include "core/fork_join.h"
 
 namespace tinopt {
 namespace {
@@ -72,15 +72,6 @@ const PolarStereographic& ps_for(const MetricFrame& f) {
     key = {f.ellipsoid.a, f.ellipsoid.f};
   }
   return ps;
-}
-
-// Runs f(lo, hi) over [0, n) on two threads when the array is big enough to be worth it.
-template <class F>
-void for_range(std::size_t n, F&& f) {
-  if (n < 200000) return f(std::size_t{0}, n);
-  std::thread half([&] { f(n / 2, n); });
-  f(std::size_t{0}, n / 2);
-  half.join();
 }
 
 }  // namespace
@@ -174,13 +165,13 @@ double point_scale(const MetricFrame& f, Vec3 p) {
 }
 
 void to_metric(const MetricFrame& f, std::vector<Vec3>& points) {
-  for_range(points.size(), [&](std::size_t lo, std::size_t hi) {
+  for_halves(points.size(), [&](std::size_t lo, std::size_t hi) {
     for (std::size_t i = lo; i < hi; ++i) points[i] = to_metric(f, points[i]);
   });
 }
 
 void from_metric(const MetricFrame& f, std::vector<Vec3>& points) {
-  for_range(points.size(), [&](std::size_t lo, std::size_t hi) {
+  for_halves(points.size(), [&](std::size_t lo, std::size_t hi) {
     for (std::size_t i = lo; i < hi; ++i) points[i] = from_metric(f, points[i]);
   });
 }

@@ -4,8 +4,8 @@
 #include <atomic>
 #include <cmath>
 #include <numeric>
-#include <thread>
 
+#include "core/fork_join.h"
 #include "optimize/regions.h"
 
 namespace tinopt {
@@ -145,25 +145,15 @@ AnnealResult anneal(OptMesh& m, const OptimizeOptions& o, double floor, SwapCoun
       return Rng(o.seed ^ (0x9e3779b97f4a7c15ull * static_cast<std::uint64_t>(2 * level + region + 1)));
     };
     RegionLevel parts[2];
-    if (two) {
-      // The split moves by the golden ratio each level, so no edge stays on the border for long.
+    // The split moves by the golden ratio each level, so no edge stays on the border for long.
+    if (two)
       split_in_two(m, static_cast<std::size_t>(std::fmod(level * 0.6180339887498949, 1.0) * static_cast<double>(nt)),
                    split);
-      const std::uint8_t* owner = split.owner.data();
-      std::exception_ptr failure;
-      std::thread other([&] {
-        try {
-          parts[1] = sweep_region(m, edges[1], owner, 1, temperature, sweeps, floor, rng_for(1), cache, nullptr);
-        } catch (...) {
-          failure = std::current_exception();
-        }
-      });
-      parts[0] = sweep_region(m, edges[0], owner, 0, temperature, sweeps, floor, rng_for(0), cache, nullptr);
-      other.join();
-      if (failure) std::rethrow_exception(failure);
-    } else {
-      parts[0] = sweep_region(m, edges[0], nullptr, 0, temperature, sweeps, floor, rng_for(0), cache, counters.trace);
-    }
+    const std::uint8_t* owner = two ? split.owner.data() : nullptr;
+    in_halves(two, [&](int r) {
+      parts[r] = sweep_region(m, edges[r], owner, static_cast<std::uint8_t>(r), temperature, sweeps, floor, rng_for(r),
+                              cache, two ? nullptr : counters.trace);
+    });
     LevelLog entry{level, temperature, 0, 0, 0};
     bool quiet = true;
     for (int r = 0; r < result.regions; ++r) {

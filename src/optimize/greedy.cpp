@@ -1,8 +1,6 @@
 // Section 3.1: always perform the swap with the greatest energy decrease, until none decreases F.
 #include <algorithm>
-#include <exception>
 #include <queue>
-#include <thread>
 
 #include "optimize/optimize.h"
 #include "optimize/regions.h"

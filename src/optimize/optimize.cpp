@@ -4,10 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
-#include <thread>
 
 #include "optimize/anneal.h"
 #include "core/error.h"
+#include "core/fork_join.h"
 #include "optimize/regions.h"
 #include "core/reorder.h"
 #include "core/rng.h"
@@ -101,20 +101,11 @@ int anneal_chains(OptMesh& m, const OptimizeOptions& o, int chains, double floor
   auto mesh = [&](int k) -> OptMesh& { return k == 0 ? m : meshes[k - 1]; };
   std::vector<ChainResult> runs(static_cast<std::size_t>(chains));
   const bool parallel = o.threads >= 2 && chains > 1 && m.edges() < kParallelEdges;
-  std::exception_ptr failure;
-  std::thread other;
-  if (parallel)
-    other = std::thread([&] {
-      try {
-        for (int k = 1; k < chains; k += 2) runs[k] = run_chain(mesh(k), o, k, floor, {});
-      } catch (...) {
-        failure = std::current_exception();
-      }
-    });
-  for (int k = 0; k < chains; k += parallel ? 2 : 1)
-    runs[k] = run_chain(mesh(k), o, k, floor, k == 0 ? on_level : LevelFn{});
-  if (other.joinable()) other.join();
-  if (failure) std::rethrow_exception(failure);
+  // In parallel, this thread runs the even chains and the other the odd ones; only chain 0 reports levels.
+  in_halves(parallel, [&](int first) {
+    for (int k = first; k < chains; k += parallel ? 2 : 1)
+      runs[k] = run_chain(mesh(k), o, k, floor, k == 0 ? on_level : LevelFn{});
+  });
   int best = 0;
   for (int k = 0; k < chains; ++k) {
     counters.add(runs[k].counters);

@@ -15,6 +15,9 @@ namespace tinopt {
 
 inline constexpr std::uint8_t kBorder = 2;
 // Below this many edges one thread does it all: the border would cost more than the second core saves.
+// Unlike kTwoThreadItems (core/fork_join.h) this picks the algorithm (one region or two, one best-first
+// order or tiles; and which annealing chains run side by side), so it is part of what --threads means
+// and changing it changes results.
 inline constexpr std::size_t kParallelEdges = 50'000;
 
 struct Split {

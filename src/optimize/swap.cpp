@@ -64,11 +64,10 @@ OptMesh make_opt_mesh(Tin& tin, const EnergyParams& energy, const SwapRules& rul
   m.gap2_max = 2.0 * (1.0 - std::cos(rules.max_dihedral));
   // Lengths and (c, alpha) energies: every entry on its own, so large TINs fill two halves at once.
   const std::size_t ne = m.edges();
-  const bool curvature = energy.kind == EnergyKind::Curvature, split = ne >= 150'000;
+  const bool curvature = energy.kind == EnergyKind::Curvature;
   m.edge_len.resize(ne);
   if (!curvature) m.edge_energy.resize(ne);
-  in_halves(split, [&](int k) {
-    const std::size_t lo = split ? k * ne / 2 : 0, hi = split ? (k + 1) * ne / 2 : ne;
+  for_halves(ne, [&](std::size_t lo, std::size_t hi) {
     for (std::size_t e = lo; e < hi; ++e) {
       const Index h = m.edge_half[e], t = h / 3, n = tin.neighbours[t][h % 3];
       const Triangle& a = tin.triangles[t];

@@ -14,6 +14,7 @@
 #include "contour/contour_simplify.h"
 #include "triangulate/delaunay.h"
 #include "core/error.h"
+#include "core/fork_join.h"
 #include "test_util.h"
 #include "mesh_fixtures.h"
 #include "core/tin.h"
@@ -388,18 +389,38 @@ TEST(Contour, RandomTerrainHighSideOnTheRight) {
   check_valid(tin, levels, lines);
 }
 
-TEST(Contour, DeterministicAndThreadIndependent) {
-  const Tin tin = random_tin(3000, 5, hills);
+// How many (triangle, level) crossings: the count contour() compares with kTwoThreadItems.
+std::size_t crossings(const Tin& tin, const std::vector<double>& levels) {
+  std::size_t n = 0;
+  for (const Triangle& t : tin.triangles) {
+    const double a = tin.vertices[t[0]].z, b = tin.vertices[t[1]].z, c = tin.vertices[t[2]].z;
+    const double lo = std::min({a, b, c}), hi = std::max({a, b, c});
+    n += static_cast<std::size_t>(std::upper_bound(levels.begin(), levels.end(), hi) -
+                                  std::upper_bound(levels.begin(), levels.end(), lo));
+  }
+  return n;
+}
+
+void expect_thread_independent(const Tin& tin, double interval, bool split) {
   const auto [zmin, zmax] = height_range(tin);
-  const std::vector<double> levels = contour_levels(zmin, zmax, every(0.25));
+  const std::vector<double> levels = contour_levels(zmin, zmax, every(interval));
+  ASSERT_EQ(worth_two_threads(crossings(tin, levels)), split);  // the two-thread path is (not) taken
   const std::vector<ContourLine> a = contour(tin, levels, {}, 1), b = contour(tin, levels, {}, 2);
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].level, b[i].level);
+    EXPECT_EQ(a[i].closed, b[i].closed);
     EXPECT_EQ(a[i].points, b[i].points);
     if (i > 0) {
       EXPECT_LE(a[i - 1].level, a[i].level);
     }
   }
+}
+
+TEST(Contour, DeterministicAndThreadIndependent) {
+  expect_thread_independent(random_tin(3000, 5, hills), 0.25, false);
+  // Enough crossings for two threads: the levels below and above the median segment run apart.
+  expect_thread_independent(random_tin(20000, 6, hills), 0.02, true);
 }
 
 // ---- Heights on the levels --------------------------------------------------------------------------

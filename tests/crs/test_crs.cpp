@@ -15,6 +15,7 @@
 #include "crs/crs.h"
 #include "triangulate/delaunay.h"
 #include "core/error.h"
+#include "core/fork_join.h"
 #include "crs/frame.h"
 #include "crs/geodesic.h"
 #include "crs/metric_frame.h"
@@ -234,6 +235,25 @@ TEST(MetricFrame, ZScaleAndRefusals) {
   EXPECT_THAT(error_of([] { tinopt::metric_frame_for({{0, 91, 0}}); }), HasSubstr("point 0 (0, 91)"));
   EXPECT_THAT(error_of([] { tinopt::metric_frame_for(lonlat_grid(-50, 50, -10, 10)); }),
               HasSubstr("both hemispheres"));
+}
+
+// Arrays of kTwoThreadItems points or more are projected in two halves on two threads: the same bits as
+// one point at a time, both ways, in every kind of frame.
+TEST(MetricFrame, TwoThreadsGiveTheBitsOfOne) {
+  for (const auto& g : {lonlat_grid(6.2, 11.8, 47, 55, 320), lonlat_grid(0, 20, 40, 50, 320),
+                        lonlat_grid(-180, 179, 85, 89, 320)}) {
+    ASSERT_TRUE(tinopt::worth_two_threads(g.size()));
+    const MetricFrame f = tinopt::metric_frame_for(g);
+    std::vector<Vec3> p = g;
+    tinopt::to_metric(f, p);
+    std::vector<Vec3> back = p;
+    tinopt::from_metric(f, back);
+    for (std::size_t k = 0; k < g.size(); ++k) {
+      const Vec3 one = tinopt::to_metric(f, g[k]), one_back = tinopt::from_metric(f, one);
+      ASSERT_TRUE(p[k] == one) << tinopt::describe(f) << ", point " << k;
+      ASSERT_TRUE(back[k] == one_back) << tinopt::describe(f) << ", point " << k;
+    }
+  }
 }
 
 // ---- geodesic.h
