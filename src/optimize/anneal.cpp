@@ -114,66 +114,102 @@ double initial_temperature(const OptMesh& m, const OptimizeOptions& o, double fl
   return factor * uphill[uphill.size() / 2] / (2 * std::log(2.0));
 }
 
+namespace {
+
+// The regions one temperature level sweeps: the whole TIN, or (large TINs, two threads) two halves whose
+// border moves by the golden ratio of the triangle count every level, so no edge stays on it for long.
+// The result depends on the number of regions, not on timing.
+class Regions {
+ public:
+  Regions(const OptMesh& m, const OptimizeOptions& o, const SwapCounters& counters)
+      : two_(o.threads >= 2 && m.edges() >= kParallelEdges && !counters.trace) {
+    if (two_) return;
+    split_.edges[0].resize(m.edges());
+    std::iota(split_.edges[0].begin(), split_.edges[0].end(), Index{0});
+  }
+  int count() const { return two_ ? 2 : 1; }
+  bool two() const { return two_; }
+
+  // Moves the border for `level` (two regions only).
+  void place(const OptMesh& m, int level) {
+    if (!two_) return;
+    const double nt = static_cast<double>(m.tin->triangles.size());
+    split_in_two(m, static_cast<std::size_t>(std::fmod(level * 0.6180339887498949, 1.0) * nt), split_);
+  }
+  std::vector<Index>& edges(int region) { return split_.edges[region]; }
+  const std::uint8_t* owner() const { return two_ ? split_.owner.data() : nullptr; }
+
+ private:
+  bool two_;
+  Split split_;
+};
+
+// One temperature level: every region's sweeps, the regions on two threads at once. A level's random
+// numbers depend only on (seed, level, region).
+void run_level(OptMesh& m, const OptimizeOptions& o, double floor, Regions& regions, int level, double temperature,
+               EvalCache& cache, std::vector<double>* trace, RegionLevel (&parts)[2]) {
+  regions.place(m, level);
+  const int sweeps = effective_sweeps_per_level(o);
+  in_halves(regions.two(), [&](int r) {
+    const Rng rng(o.seed ^ (0x9e3779b97f4a7c15ull * static_cast<std::uint64_t>(2 * level + r + 1)));
+    parts[r] = sweep_region(m, regions.edges(r), regions.owner(), static_cast<std::uint8_t>(r), temperature, sweeps,
+                            floor, rng, cache, regions.two() ? nullptr : trace);
+  });
+}
+
+// Adds what the regions did in one level to the counters and to F; the level's log entry.
+LevelLog tally(int level, double temperature, const RegionLevel* parts, int regions, SwapCounters& counters,
+               double& energy) {
+  LevelLog entry{level, temperature, 0, 0, 0};
+  for (int r = 0; r < regions; ++r) {
+    counters.add(parts[r].counters);
+    entry.attempts += parts[r].counters.attempts;
+    entry.swaps += parts[r].counters.swaps;
+    energy += parts[r].delta;
+  }
+  entry.energy = energy;
+  return entry;
+}
+
+// The stopping rule after a level, given F before the first level and after each one: frozen (some sweep
+// of every region made no swap), or, adaptive schedule, calm (F moved less than rel_tol over the last
+// calm_levels levels).
+bool finished(const OptimizeOptions& o, const RegionLevel* parts, int regions, const std::vector<double>& level_energy) {
+  bool quiet = true;
+  for (int r = 0; r < regions; ++r) quiet = quiet && parts[r].quiet;
+  if (quiet) return true;
+  const std::size_t levels = level_energy.size() - 1;
+  if (o.schedule != Schedule::Adaptive || levels < static_cast<std::size_t>(o.calm_levels)) return false;
+  const double then = level_energy[levels - o.calm_levels], now = level_energy.back();
+  return std::fabs(then - now) <= o.rel_tol * std::fabs(then);
+}
+
+}  // namespace
+
 AnnealResult anneal(OptMesh& m, const OptimizeOptions& o, double floor, SwapCounters& counters,
                     std::vector<LevelLog>& log, const LevelFn& on_level) {
   AnnealResult result;
   result.t0 = initial_temperature(m, o, floor);
   if (result.t0 <= 0) return result;
   EvalCache cache(m.edges());
-  // Two regions on two threads for large TINs; the result depends on the region count, not on timing.
-  const bool two = o.threads >= 2 && m.edges() >= kParallelEdges && !counters.trace;
-  result.regions = two ? 2 : 1;
-  Split split;
-  std::vector<Index>* edges = split.edges;
-  if (!two) {
-    edges[0].resize(m.edges());
-    std::iota(edges[0].begin(), edges[0].end(), Index{0});
-  }
+  Regions regions(m, o, counters);
+  result.regions = regions.count();
   double energy = cached_energy(m);
   std::vector<double> level_energy{energy};
-  const int sweeps = effective_sweeps_per_level(o);
-  const std::size_t nt = m.tin->triangles.size();
-
   double temperature = result.t0;
   for (int level = 0;; ++level) {
     if (level >= o.max_levels) {
       result.max_levels_hit = true;
       break;
     }
-    // A level's random numbers depend only on (seed, level, region).
-    auto rng_for = [&](int region) {
-      return Rng(o.seed ^ (0x9e3779b97f4a7c15ull * static_cast<std::uint64_t>(2 * level + region + 1)));
-    };
     RegionLevel parts[2];
-    // The split moves by the golden ratio each level, so no edge stays on the border for long.
-    if (two)
-      split_in_two(m, static_cast<std::size_t>(std::fmod(level * 0.6180339887498949, 1.0) * static_cast<double>(nt)),
-                   split);
-    const std::uint8_t* owner = two ? split.owner.data() : nullptr;
-    in_halves(two, [&](int r) {
-      parts[r] = sweep_region(m, edges[r], owner, static_cast<std::uint8_t>(r), temperature, sweeps, floor, rng_for(r),
-                              cache, two ? nullptr : counters.trace);
-    });
-    LevelLog entry{level, temperature, 0, 0, 0};
-    bool quiet = true;
-    for (int r = 0; r < result.regions; ++r) {
-      counters.add(parts[r].counters);
-      entry.attempts += parts[r].counters.attempts;
-      entry.swaps += parts[r].counters.swaps;
-      energy += parts[r].delta;
-      quiet = quiet && parts[r].quiet;
-    }
-    entry.energy = energy;
+    run_level(m, o, floor, regions, level, temperature, cache, counters.trace, parts);
+    const LevelLog entry = tally(level, temperature, parts, result.regions, counters, energy);
     log.push_back(entry);
     level_energy.push_back(energy);
     result.levels = level + 1;
     if (on_level) on_level(entry);
-    if (quiet) break;  // a whole sweep without a swap (in every region): frozen
-    if (o.schedule == Schedule::Adaptive && level + 1 >= o.calm_levels) {
-      // Calm: F moved less than rel_tol over the last calm_levels levels.
-      const double then = level_energy[level_energy.size() - 1 - o.calm_levels];
-      if (std::fabs(then - energy) <= o.rel_tol * std::fabs(then)) break;
-    }
+    if (finished(o, parts, result.regions, level_energy)) break;
     temperature *= o.cooling;
   }
   return result;

@@ -109,94 +109,155 @@ Quad quad_of(const OptMesh& m, Index e) {
   return q;
 }
 
-SwapEval evaluate_swap(const OptMesh& m, Index e) {
-  const Tin& tin = *m.tin;
-  SwapEval ev;
-  if (m.locked[e]) return ev.rejection = Rejection::Locked, ev;
-  ev.quad = quad_of(m, e);
-  const Quad& q = ev.quad;
-  if (m.valence[q.p] <= 3 || m.valence[q.q] <= 3) return ev.rejection = Rejection::Valence, ev;
-  const Vec3 &vr = tin.vertices[q.r], &vp = tin.vertices[q.p], &vq = tin.vertices[q.q], &vs = tin.vertices[q.s];
-  if (m.rules.terrain) {
-    // Both new triangles counter-clockwise in XY <=> the quad is strictly convex; then r-s cannot exist yet.
-    if (orient2d(vr, vp, vs) <= 0 || orient2d(vs, vq, vr) <= 0) return ev.rejection = Rejection::Upward, ev;
-  } else if (joined(tin, q.t, q.r, q.s)) {
-    return ev.rejection = Rejection::ExistingEdge, ev;
-  }
-  double thick_t = 0, thick_n = 0;
-  ev.nt = triangle_normal(tin, q.r, q.p, q.s, thick_t);
-  ev.nn = triangle_normal(tin, q.s, q.q, q.r, thick_n);
-  if (is_zero(ev.nt) || is_zero(ev.nn)) return ev.rejection = Rejection::Degenerate, ev;
-  if (std::min(thick_t, thick_n) < m.rules.min_thickness) return ev.rejection = Rejection::Thin, ev;
+namespace {
 
-  // Outer edges in a fixed order: r-p, q-r (now on n), s-q, p-s (now on t).
-  const Index outer_tri[4] = {q.t_rp, q.t_qr, q.t_sq, q.t_ps};
-  const Index outer_u[4] = {q.r, q.q, q.s, q.p}, outer_v[4] = {q.p, q.r, q.q, q.s};
-  const Vec3* before_n[4] = {&m.normals[q.t], &m.normals[q.t], &m.normals[q.n], &m.normals[q.n]};
-  const Vec3* after_n[4] = {&ev.nt, &ev.nn, &ev.nn, &ev.nt};
+// Rules valence and upward (terrain) or existing_edge (general mesh): what the quad's corners allow.
+Rejection corner_rules(const OptMesh& m, const Quad& q) {
+  if (m.valence[q.p] <= 3 || m.valence[q.q] <= 3) return Rejection::Valence;
+  const Tin& tin = *m.tin;
+  if (m.rules.terrain) {
+    const Vec3 &vr = tin.vertices[q.r], &vp = tin.vertices[q.p], &vq = tin.vertices[q.q], &vs = tin.vertices[q.s];
+    // Both new triangles counter-clockwise in XY <=> the quad is strictly convex; then r-s cannot exist yet.
+    if (orient2d(vr, vp, vs) <= 0 || orient2d(vs, vq, vr) <= 0) return Rejection::Upward;
+  } else if (joined(tin, q.t, q.r, q.s)) {
+    return Rejection::ExistingEdge;
+  }
+  return Rejection::None;
+}
+
+// Rules degenerate and thin on the new triangles t = (r, p, s) and n = (s, q, r), whose normals it leaves
+// in ev.nt and ev.nn.
+Rejection new_triangle_rules(const OptMesh& m, SwapEval& ev) {
+  const Quad& q = ev.quad;
+  double thick_t = 0, thick_n = 0;
+  ev.nt = triangle_normal(*m.tin, q.r, q.p, q.s, thick_t);
+  ev.nn = triangle_normal(*m.tin, q.s, q.q, q.r, thick_n);
+  if (is_zero(ev.nt) || is_zero(ev.nn)) return Rejection::Degenerate;
+  if (std::min(thick_t, thick_n) < m.rules.min_thickness) return Rejection::Thin;
+  return Rejection::None;
+}
+
+// The four outer edges of the quad in a fixed order: r-p, q-r (now on n), s-q, p-s (now on t). For each,
+// the triangle across it (kNone on the boundary), its ends, and the normal on the quad's side before
+// and after the swap.
+struct OuterEdges {
+  Index tri[4];
+  Index u[4], v[4];
+  const Vec3* before[4];
+  const Vec3* after[4];
+};
+
+OuterEdges outer_edges(const OptMesh& m, const SwapEval& ev) {
+  const Quad& q = ev.quad;
+  return {{q.t_rp, q.t_qr, q.t_sq, q.t_ps},
+          {q.r, q.q, q.s, q.p},
+          {q.p, q.r, q.q, q.s},
+          {&m.normals[q.t], &m.normals[q.t], &m.normals[q.n], &m.normals[q.n]},
+          {&ev.nt, &ev.nn, &ev.nn, &ev.nt}};
+}
+
+// Rule dihedral: the new diagonal or an outer edge would bend by more than the ceiling.
+Rejection dihedral_rule(const OptMesh& m, const SwapEval& ev, const OuterEdges& outer) {
   auto too_sharp = [&](const Vec3& a, const Vec3& b) {
     const Vec3 d = a - b;
     return dot(d, d) > m.gap2_max;
   };
-  if (too_sharp(ev.nt, ev.nn)) return ev.rejection = Rejection::Dihedral, ev;
-  for (int k = 0; k < 4; ++k)
-    if (outer_tri[k] != kNone && !is_zero(m.normals[outer_tri[k]]) && too_sharp(*after_n[k], m.normals[outer_tri[k]]))
-      return ev.rejection = Rejection::Dihedral, ev;
-
-  const double l_rs = ev.new_length = edge_length(tin, q.r, q.s), l_pq = m.edge_len[e];
-  // Ids and lengths of the outer edges (boundary ones are never needed: they carry no energy).
-  const Index outer_id[4] = {m.edge_of[3 * q.t + prev3(q.i)], m.edge_of[3 * q.t + next3(q.i)],
-                             m.edge_of[3 * q.n + prev3(q.j)], m.edge_of[3 * q.n + next3(q.j)]};
-  double outer_len[4];
-  for (int k = 0; k < 4; ++k) outer_len[k] = outer_id[k] == kNone ? 0 : m.edge_len[outer_id[k]];
-  if (m.energy.kind == EnergyKind::Curvature) {
-    // Each changed edge moves l*b/4 at both its ends; only r, p, q, s are touched.
-    const double new_rs = quarter_lb(tin, l_rs, ev.nt, ev.nn, q.r, q.q);
-    const double old_pq = quarter_lb(tin, l_pq, m.normals[q.t], m.normals[q.n], q.p, q.s);
-    double dh[4] = {new_rs, -old_pq, -old_pq, new_rs};  // r, p, q, s
-    const int slot_u[4] = {0, 2, 3, 1}, slot_v[4] = {1, 0, 2, 3};  // r-p, q-r, s-q, p-s as indices into dh
-    for (int k = 0; k < 4; ++k) {
-      const Index o = outer_tri[k];
-      if (o == kNone) continue;
-      const Index w = far_corner(tin, o, k < 2 ? q.t : q.n);
-      const double len = outer_len[k];
-      const double d = quarter_lb(tin, len, *after_n[k], m.normals[o], outer_u[k], w) -
-                       quarter_lb(tin, len, *before_n[k], m.normals[o], outer_u[k], w);
-      dh[slot_u[k]] += d;
-      dh[slot_v[k]] += d;
-    }
-    const Index vid[4] = {q.r, q.p, q.q, q.s};
-    for (int k = 0; k < 4; ++k) {
-      const double h0 = m.vertex_h[vid[k]], h1 = h0 + dh[k];
-      ev.dh[k] = dh[k];
-      ev.delta += std::fabs(h1) - std::fabs(h0);
-      ev.scale += std::fabs(h1) + std::fabs(h0);
-    }
-    return ev;
+  if (too_sharp(ev.nt, ev.nn)) return Rejection::Dihedral;
+  for (int k = 0; k < 4; ++k) {
+    const Index o = outer.tri[k];
+    if (o != kNone && !is_zero(m.normals[o]) && too_sharp(*outer.after[k], m.normals[o])) return Rejection::Dihedral;
   }
+  return Rejection::None;
+}
 
-  // c / alpha: the diagonal's change, then the four outer edges' changes summed in an order fixed by
-  // their vertex ids, so the reverse swap sums the same numbers negated: delta(undo) == -delta exactly.
-  ev.new_energy[0] = edge_energy(m.energy.kind, m.energy.gamma, l_rs, ev.nt, ev.nn);
+// Ids and cached lengths of the outer edges (boundary ones are never needed: they carry no energy).
+struct OuterIds {
+  Index id[4];
+  double len[4];
+};
+
+OuterIds outer_ids(const OptMesh& m, const Quad& q) {
+  OuterIds out{{m.edge_of[3 * q.t + prev3(q.i)], m.edge_of[3 * q.t + next3(q.i)], m.edge_of[3 * q.n + prev3(q.j)],
+                m.edge_of[3 * q.n + next3(q.j)]},
+               {}};
+  for (int k = 0; k < 4; ++k) out.len[k] = out.id[k] == kNone ? 0 : m.edge_len[out.id[k]];
+  return out;
+}
+
+// Curvature: each changed edge moves l*b/4 at both its ends; only r, p, q, s are touched. Fills ev.dh,
+// ev.delta and ev.scale.
+void curvature_delta(const OptMesh& m, Index e, const OuterEdges& outer, SwapEval& ev) {
+  const Tin& tin = *m.tin;
+  const Quad& q = ev.quad;
+  const OuterIds ids = outer_ids(m, q);
+  const double new_rs = quarter_lb(tin, ev.new_length, ev.nt, ev.nn, q.r, q.q);
+  const double old_pq = quarter_lb(tin, m.edge_len[e], m.normals[q.t], m.normals[q.n], q.p, q.s);
+  double dh[4] = {new_rs, -old_pq, -old_pq, new_rs};  // r, p, q, s
+  const int slot_u[4] = {0, 2, 3, 1}, slot_v[4] = {1, 0, 2, 3};  // r-p, q-r, s-q, p-s as indices into dh
+  for (int k = 0; k < 4; ++k) {
+    const Index o = outer.tri[k];
+    if (o == kNone) continue;
+    const Index w = far_corner(tin, o, k < 2 ? q.t : q.n);
+    const double len = ids.len[k];
+    const double d = quarter_lb(tin, len, *outer.after[k], m.normals[o], outer.u[k], w) -
+                     quarter_lb(tin, len, *outer.before[k], m.normals[o], outer.u[k], w);
+    dh[slot_u[k]] += d;
+    dh[slot_v[k]] += d;
+  }
+  const Index vid[4] = {q.r, q.p, q.q, q.s};
+  for (int k = 0; k < 4; ++k) {
+    const double h0 = m.vertex_h[vid[k]], h1 = h0 + dh[k];
+    ev.dh[k] = dh[k];
+    ev.delta += std::fabs(h1) - std::fabs(h0);
+    ev.scale += std::fabs(h1) + std::fabs(h0);
+  }
+}
+
+// c / alpha: the diagonal's change, then the four outer edges' changes summed in an order fixed by
+// their vertex ids, so the reverse swap sums the same numbers negated: delta(undo) == -delta exactly.
+// Fills ev.new_energy, ev.delta and ev.scale.
+void edge_energy_delta(const OptMesh& m, Index e, const OuterEdges& outer, SwapEval& ev) {
+  const OuterIds ids = outer_ids(m, ev.quad);
+  ev.new_energy[0] = edge_energy(m.energy.kind, m.energy.gamma, ev.new_length, ev.nt, ev.nn);
   const double diag_before = m.edge_energy[e];
   std::pair<std::uint64_t, double> terms[4];
   ev.scale = ev.new_energy[0] + diag_before;
   for (int k = 0; k < 4; ++k) {
-    const Index o = outer_tri[k];
+    const Index o = outer.tri[k];
     double before = 0, after = 0;
     if (o != kNone) {
-      before = m.edge_energy[outer_id[k]];
-      after = edge_energy(m.energy.kind, m.energy.gamma, outer_len[k], *after_n[k], m.normals[o]);
+      before = m.edge_energy[ids.id[k]];
+      after = edge_energy(m.energy.kind, m.energy.gamma, ids.len[k], *outer.after[k], m.normals[o]);
     }
     ev.new_energy[k + 1] = after;
     ev.scale += before + after;
-    const auto a = static_cast<std::uint32_t>(std::min(outer_u[k], outer_v[k]));
-    const auto b = static_cast<std::uint32_t>(std::max(outer_u[k], outer_v[k]));
+    const auto a = static_cast<std::uint32_t>(std::min(outer.u[k], outer.v[k]));
+    const auto b = static_cast<std::uint32_t>(std::max(outer.u[k], outer.v[k]));
     terms[k] = {(std::uint64_t{a} << 32) | b, after - before};
   }
   std::sort(std::begin(terms), std::end(terms),
             [](const auto& x, const auto& y) { return x.first < y.first; });
   ev.delta = (ev.new_energy[0] - diag_before) + terms[0].second + terms[1].second + terms[2].second + terms[3].second;
+}
+
+}  // namespace
+
+// The rules in the order of docs/optimizer.md (each rejection counted under the first rule that fails),
+// then the energy change of the five edges that change.
+SwapEval evaluate_swap(const OptMesh& m, Index e) {
+  SwapEval ev;
+  if (m.locked[e]) {
+    ev.rejection = Rejection::Locked;
+    return ev;
+  }
+  ev.quad = quad_of(m, e);
+  if ((ev.rejection = corner_rules(m, ev.quad)) != Rejection::None) return ev;
+  if ((ev.rejection = new_triangle_rules(m, ev)) != Rejection::None) return ev;
+  const OuterEdges outer = outer_edges(m, ev);
+  if ((ev.rejection = dihedral_rule(m, ev, outer)) != Rejection::None) return ev;
+  ev.new_length = edge_length(*m.tin, ev.quad.r, ev.quad.s);
+  if (m.energy.kind == EnergyKind::Curvature) curvature_delta(m, e, outer, ev);
+  else edge_energy_delta(m, e, outer, ev);
   return ev;
 }
 
