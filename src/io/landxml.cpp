@@ -415,149 +415,211 @@ void write_landxml(const Tin& tin, OutputBuffer& out, std::string_view surface_n
   out.put("        </Faces>\n      </Definition>\n    </Surface>\n  </Surfaces>\n</LandXML>\n");
 }
 
+namespace {
+
+// The first TIN <Surface> of a LandXML file, read markup by markup: a state machine over the elements
+// (Surface > Definition > Pnts > P, Faces > F), plus the file-wide CoordinateSystem and units.
+class SurfaceReader {
+ public:
+  SurfaceReader(InputBuffer& in, Tin& tin, LandXmlInfo& info) : in_(in), tin_(tin), info_(info) {}
+
+  // True once the surface is complete.
+  bool done() const { return state_ == State::Done; }
+  // True inside <P> or <F>, whose character data are the coordinates or corners.
+  bool keeps_text() const { return state_ == State::P || state_ == State::F; }
+
+  // One start, empty or end tag (`tag`, with `text` the character data since the last tag when kept).
+  void markup(Markup kind, const Tag& tag, std::string& text, std::uint64_t line) {
+    const std::string_view name = kind == Markup::End ? local_name(tag.text) : tag.name();
+    if (kind != Markup::End && file_wide(name, tag, line)) return;
+    switch (state_) {
+      case State::Searching: return searching(kind, name, tag, line);
+      case State::SkipSurface:
+        if (kind == Markup::End && name == "Surface") state_ = State::Searching;
+        return;
+      case State::Surface: return surface(kind, name, tag, line);
+      case State::Definition: return definition(kind, name);
+      case State::Pnts: return points(kind, name, tag, text, line);
+      case State::P: return point_end(kind, name, text, line);
+      case State::Faces: return faces(kind, name, tag, text, line);
+      case State::F: return face_end(kind, name, text, line);
+      case State::Done: return;
+    }
+  }
+
+  // The checks at the end of the input, the CRS, unused points and the winding.
+  void finish() {
+    if (state_ != State::Done && state_ != State::Searching) {
+      std::string what = "unexpected end of file inside <Surface>";
+      if (!info_.surface_name.empty()) what.append(" ").append(quote(info_.surface_name));
+      in_.fail_line(what);
+    }
+    if (tin_.vertices.empty())
+      in_.fail(info_.surfaces == 0 ? "no LandXML <Surface> found (not a LandXML surface file?)"
+                                   : "no TIN <Surface> with points found (" + std::to_string(info_.surfaces) +
+                                         " surfaces read)");
+    if (!wkt_.empty()) tin_.crs = wkt_;
+    else if (!epsg_.empty()) tin_.crs = wkt_from_epsg(epsg_);
+    info_.unused_points = drop_unused_points(tin_);
+    // Tools differ in winding; the TIN convention is counter-clockwise.
+    info_.reversed = make_counter_clockwise(tin_);
+  }
+
+ private:
+  enum class State { Searching, Surface, SkipSurface, Definition, Pnts, P, Faces, F, Done };
+
+  // The first <CoordinateSystem> and the first <Metric> or <Imperial> (units), wherever they are.
+  bool file_wide(std::string_view name, const Tag& tag, std::uint64_t line) {
+    if (name == "CoordinateSystem" && !have_crs_) {
+      have_crs_ = true;
+      tag.attr("ogcWktCode", wkt_, in_, line);
+      tag.attr("epsgCode", epsg_, in_, line);
+      return true;
+    }
+    if ((name == "Metric" || name == "Imperial") && info_.linear_unit.empty()) {
+      if (!tag.attr("linearUnit", info_.linear_unit, in_, line))
+        info_.linear_unit = name == "Metric" ? "meter" : "foot";
+      return true;
+    }
+    return false;
+  }
+
+  // Into <P> or <F>, whose character data up to the end tag are kept in `text`.
+  void enter(State inside, std::string& text, std::uint64_t line) {
+    text.clear();
+    element_line_ = line;
+    state_ = inside;
+  }
+
+  // Inside <P> or <F> the only markup allowed is its end tag.
+  void expect_end(Markup kind, std::string_view name, std::string_view element, const char* what,
+                  std::uint64_t line) const {
+    if (kind != Markup::End || name != element)
+      in_.fail_line(line, "unexpected <" + std::string(name) + "> inside " + what);
+  }
+
+  void searching(Markup kind, std::string_view name, const Tag& tag, std::uint64_t line) {
+    if (kind == Markup::End || name != "Surface") return;
+    ++info_.surfaces;
+    info_.surface_name.clear();
+    tag.attr("name", info_.surface_name, in_, line);
+    state_ = kind == Markup::Empty ? State::Searching : State::Surface;
+  }
+
+  void surface(Markup kind, std::string_view name, const Tag& tag, std::uint64_t line) {
+    if (kind != Markup::End && name == "Definition") {
+      if (tag.attr("surfType", value_, in_, line) && !iequals(value_, "TIN")) {
+        state_ = State::SkipSurface;  // a grid surface: look for a TIN further on
+        ++info_.skipped_surfaces;
+      } else if (kind == Markup::Start) {
+        state_ = State::Definition;
+      }
+    } else if (kind == Markup::End && name == "Surface") {
+      state_ = tin_.vertices.empty() ? State::Searching : State::Done;
+    }
+  }
+
+  void definition(Markup kind, std::string_view name) {
+    if (kind == Markup::Start && name == "Pnts") state_ = State::Pnts;
+    else if (kind == Markup::Start && name == "Faces") state_ = State::Faces;
+    else if (kind == Markup::End && name == "Definition") state_ = State::Surface;
+  }
+
+  void points(Markup kind, std::string_view name, const Tag& tag, std::string& text, std::uint64_t line) {
+    if (kind != Markup::End && name == "P") {
+      if (!tag.attr("id", value_, in_, line)) in_.fail_line(line, "point <P> without an id");
+      if (!parse_int(value_, point_id_)) in_.fail_line(line, "bad point id " + quote(value_) + " (expected an integer)");
+      if (kind == Markup::Empty) in_.fail_line(line, "point " + value_ + " has no coordinates");
+      enter(State::P, text, line);
+    } else if (kind == Markup::End && name == "Pnts") {
+      state_ = State::Definition;
+    }
+  }
+
+  // </P>: the point's coordinates, northing easting elevation.
+  void point_end(Markup kind, std::string_view name, const std::string& text, std::uint64_t line) {
+    expect_end(kind, name, "P", "a point <P>", line);
+    std::string_view rest = text;
+    Vec3 v;
+    // LandXML lists northing, easting, elevation: y before x.
+    const std::string_view problem = parse_xyz(rest, v);
+    if (!problem.empty())
+      in_.fail_line(element_line_, "bad point " + std::to_string(point_id_) + ": " + std::string(problem) +
+                                       " (northing easting elevation), found " + quote(text));
+    if (!next_token(rest).empty())
+      in_.fail_line(element_line_, "point " + std::to_string(point_id_) + " has more than three coordinates");
+    if (tin_.vertices.size() >= kMaxVertices) in_.fail_line(element_line_, "too many points for 32-bit indices");
+    if (!ids_.add(point_id_)) in_.fail_line(element_line_, "duplicate point id " + std::to_string(point_id_));
+    tin_.vertices.push_back({v.y, v.x, v.z});
+    state_ = State::Pnts;
+  }
+
+  void faces(Markup kind, std::string_view name, const Tag& tag, std::string& text, std::uint64_t line) {
+    if (kind != Markup::End && name == "F") {
+      face_invisible_ = tag.attr("i", value_, in_, line) && value_ == "1";
+      if (kind == Markup::Empty) in_.fail_line(line, "face <F/> without corners");
+      enter(State::F, text, line);
+    } else if (kind == Markup::End && name == "Faces") {
+      state_ = State::Definition;
+    }
+  }
+
+  // </F>: the face's three corners, as point ids defined before it.
+  void face_end(Markup kind, std::string_view name, const std::string& text, std::uint64_t line) {
+    expect_end(kind, name, "F", "a face <F>", line);
+    state_ = State::Faces;
+    if (face_invisible_) {
+      ++info_.invisible_faces;
+      return;
+    }
+    std::string_view rest = text;
+    Triangle t{};
+    for (Index& corner : t) {
+      const std::string_view token = next_token(rest);
+      std::int64_t id;
+      if (!parse_int(token, id))
+        in_.fail_line(element_line_, token.empty() ? "face has fewer than three corners"
+                                                   : "bad face corner " + quote(token) + " (expected a point id)");
+      corner = ids_.find(id);
+      if (corner == kNone)
+        in_.fail_line(element_line_,
+                      "face refers to point id " + std::to_string(id) + ", which no <P> before it defines");
+    }
+    if (!next_token(rest).empty())
+      in_.fail_line(element_line_, "face has more than three corners; only triangles are supported");
+    if (tin_.triangles.size() >= kMaxTriangles) in_.fail_line(element_line_, "too many faces");
+    tin_.triangles.push_back(t);
+  }
+
+  InputBuffer& in_;
+  Tin& tin_;
+  LandXmlInfo& info_;
+  State state_ = State::Searching;
+  std::string value_, wkt_, epsg_;
+  bool have_crs_ = false;
+  IdMap ids_;
+  std::int64_t point_id_ = 0;
+  bool face_invisible_ = false;
+  std::uint64_t element_line_ = 0;  // where the current <P> or <F> starts
+};
+
+}  // namespace
+
 void read_landxml(InputBuffer& in, Tin& tin, LandXmlInfo* info) {
   LandXmlInfo local;
   LandXmlInfo& inf = info ? *info : local;
   inf = {};
   Chars chars(in);
   Tag tag;
-  std::string text, value, wkt, epsg;
-  bool have_crs = false;
-  enum class State { Searching, Surface, SkipSurface, Definition, Pnts, P, Faces, F, Done };
-  State state = State::Searching;
-  IdMap ids;
-  std::int64_t point_id = 0;
-  bool face_invisible = false;
-  std::uint64_t element_line = 0;
-
-  while (state != State::Done) {
-    const bool keep = state == State::P || state == State::F;
-    if (!chars.to_markup(keep ? &text : nullptr)) break;
+  std::string text;
+  SurfaceReader surface(in, tin, inf);
+  while (!surface.done()) {
+    if (!chars.to_markup(surface.keeps_text() ? &text : nullptr)) break;
     const std::uint64_t line = chars.line();
     const Markup kind = read_markup(chars, in, tag, text);
-    if (kind == Markup::Other) continue;
-    const std::string_view name = kind == Markup::End ? local_name(tag.text) : tag.name();
-    const bool opens = kind != Markup::End;
-
-    if (opens && name == "CoordinateSystem" && !have_crs) {
-      have_crs = true;
-      tag.attr("ogcWktCode", wkt, in, line);
-      tag.attr("epsgCode", epsg, in, line);
-      continue;
-    }
-    if (opens && (name == "Metric" || name == "Imperial") && inf.linear_unit.empty()) {
-      if (!tag.attr("linearUnit", inf.linear_unit, in, line)) inf.linear_unit = name == "Metric" ? "meter" : "foot";
-      continue;
-    }
-    switch (state) {
-      case State::Searching:
-        if (opens && name == "Surface") {
-          ++inf.surfaces;
-          inf.surface_name.clear();
-          tag.attr("name", inf.surface_name, in, line);
-          state = kind == Markup::Empty ? State::Searching : State::Surface;
-        }
-        break;
-      case State::SkipSurface:
-        if (kind == Markup::End && name == "Surface") state = State::Searching;
-        break;
-      case State::Surface:
-        if (opens && name == "Definition") {
-          if (tag.attr("surfType", value, in, line) && !iequals(value, "TIN")) {
-            state = State::SkipSurface;  // a grid surface: look for a TIN further on
-            ++inf.skipped_surfaces;
-          } else if (kind == Markup::Start) {
-            state = State::Definition;
-          }
-        } else if (kind == Markup::End && name == "Surface") {
-          state = tin.vertices.empty() ? State::Searching : State::Done;
-        }
-        break;
-      case State::Definition:
-        if (opens && name == "Pnts" && kind == Markup::Start) {
-          state = State::Pnts;
-        } else if (opens && name == "Faces" && kind == Markup::Start) {
-          state = State::Faces;
-        } else if (kind == Markup::End && name == "Definition") {
-          state = State::Surface;
-        }
-        break;
-      case State::Pnts:
-        if (opens && name == "P") {
-          if (!tag.attr("id", value, in, line)) in.fail_line(line, "point <P> without an id");
-          if (!parse_int(value, point_id)) in.fail_line(line, "bad point id " + quote(value) + " (expected an integer)");
-          if (kind == Markup::Empty) in.fail_line(line, "point " + value + " has no coordinates");
-          text.clear();
-          element_line = line;
-          state = State::P;
-        } else if (kind == Markup::End && name == "Pnts") {
-          state = State::Definition;
-        }
-        break;
-      case State::P: {
-        if (kind != Markup::End || name != "P") in.fail_line(line, "unexpected <" + std::string(name) + "> inside a point <P>");
-        std::string_view rest = text;
-        Vec3 v;
-        // LandXML lists northing, easting, elevation: y before x.
-        const std::string_view problem = parse_xyz(rest, v);
-        if (!problem.empty())
-          in.fail_line(element_line, "bad point " + std::to_string(point_id) + ": " + std::string(problem) +
-                                         " (northing easting elevation), found " + quote(text));
-        if (!next_token(rest).empty())
-          in.fail_line(element_line, "point " + std::to_string(point_id) + " has more than three coordinates");
-        if (tin.vertices.size() >= kMaxVertices) in.fail_line(element_line, "too many points for 32-bit indices");
-        if (!ids.add(point_id)) in.fail_line(element_line, "duplicate point id " + std::to_string(point_id));
-        tin.vertices.push_back({v.y, v.x, v.z});
-        state = State::Pnts;
-        break;
-      }
-      case State::Faces:
-        if (opens && name == "F") {
-          face_invisible = tag.attr("i", value, in, line) && value == "1";
-          if (kind == Markup::Empty) in.fail_line(line, "face <F/> without corners");
-          text.clear();
-          element_line = line;
-          state = State::F;
-        } else if (kind == Markup::End && name == "Faces") {
-          state = State::Definition;
-        }
-        break;
-      case State::F: {
-        if (kind != Markup::End || name != "F") in.fail_line(line, "unexpected <" + std::string(name) + "> inside a face <F>");
-        state = State::Faces;
-        if (face_invisible) {
-          ++inf.invisible_faces;
-          break;
-        }
-        std::string_view rest = text;
-        Triangle t{};
-        for (Index& corner : t) {
-          const std::string_view token = next_token(rest);
-          std::int64_t id;
-          if (!parse_int(token, id))
-            in.fail_line(element_line, token.empty() ? "face has fewer than three corners" : "bad face corner " + quote(token) + " (expected a point id)");
-          corner = ids.find(id);
-          if (corner == kNone)
-            in.fail_line(element_line, "face refers to point id " + std::to_string(id) + ", which no <P> before it defines");
-        }
-        if (!next_token(rest).empty()) in.fail_line(element_line, "face has more than three corners; only triangles are supported");
-        if (tin.triangles.size() >= kMaxTriangles) in.fail_line(element_line, "too many faces");
-        tin.triangles.push_back(t);
-        break;
-      }
-      case State::Done: break;
-    }
+    if (kind != Markup::Other) surface.markup(kind, tag, text, line);
   }
-  if (state != State::Done && state != State::Searching)
-    in.fail_line("unexpected end of file inside <Surface>" + (inf.surface_name.empty() ? "" : " " + quote(inf.surface_name)));
-  if (tin.vertices.empty())
-    in.fail(inf.surfaces == 0 ? "no LandXML <Surface> found (not a LandXML surface file?)"
-                              : "no TIN <Surface> with points found (" + std::to_string(inf.surfaces) + " surfaces read)");
-  if (!wkt.empty()) tin.crs = wkt;
-  else if (!epsg.empty()) tin.crs = wkt_from_epsg(epsg);
-  inf.unused_points = drop_unused_points(tin);
-  // Tools differ in winding; the TIN convention is counter-clockwise.
-  inf.reversed = make_counter_clockwise(tin);
+  surface.finish();
 }
 
 }  // namespace tinopt

@@ -218,69 +218,84 @@ std::string nan_message(std::uint64_t vertex) {
   in.fail_byte(at, "unexpected end of file in " + e.name + " " + std::to_string(i));
 }
 
-void read_binary_element(InputBuffer& in, const Element& e, Kind kind, bool swap, std::uint64_t nv, Tin& tin) {
-  // Records have one size when the only list is the corner list, whose count must be 3 anyway.
+// Where the values we keep sit in one binary record. Records have one size (`fixed`) when the only list
+// is the corner list, whose count must be 3 anyway.
+struct RecordLayout {
   bool fixed = true;
-  std::size_t stride = 0;
-  std::size_t offset[3] = {};
+  std::size_t stride = 0;       // bytes per record, when fixed
+  std::size_t offset[3] = {};   // x, y, z
   Type type[3] = {};
   const Property* corners = nullptr;
-  std::size_t corners_at = 0;
+  std::size_t corners_at = 0;   // where the corner list's count sits
+};
+
+RecordLayout record_layout(const Element& e) {
+  RecordLayout l;
   for (const Property& p : e.props) {
     if (p.role <= Role::Z) {
-      offset[static_cast<int>(p.role)] = stride;
-      type[static_cast<int>(p.role)] = p.type;
+      l.offset[static_cast<int>(p.role)] = l.stride;
+      l.type[static_cast<int>(p.role)] = p.type;
     }
     if (p.role == Role::Corners) {
-      corners = &p;
-      corners_at = stride;
-      stride += size_of(p.count_type) + 3 * size_of(p.type);
+      l.corners = &p;
+      l.corners_at = l.stride;
+      l.stride += size_of(p.count_type) + 3 * size_of(p.type);
     } else {
-      fixed = fixed && !p.list;
-      stride += size_of(p.type);
+      l.fixed = l.fixed && !p.list;
+      l.stride += size_of(p.type);
     }
   }
-  if (kind == Kind::Vertex) tin.vertices.reserve(reserve_hint(in, e, false));
-  if (kind == Kind::Face) tin.triangles.reserve(reserve_hint(in, e, false));
+  return l;
+}
 
-  if (fixed && kind == Kind::Other) {  // fixed-size records we don't need: skip in one go
-    const std::uint64_t start = in.offset();
-    if (!in.skip(sat_mul(e.count, stride))) {
-      const std::uint64_t i = (in.offset() - start) / stride;
-      truncated(in, start + i * stride, e, i);
-    }
-    return;
+// Checks that `v`, corner of face i, names one of the nv vertices.
+Index corner_index(const InputBuffer& in, std::uint64_t at, std::uint64_t face, std::int64_t v, std::uint64_t nv) {
+  if (v < 0 || static_cast<std::uint64_t>(v) >= nv) in.fail_byte(at, index_message(face, v, nv));
+  return static_cast<Index>(v);
+}
+
+// Fixed-size records we don't need: skipped in one go.
+void skip_fixed_records(InputBuffer& in, const Element& e, std::size_t stride) {
+  const std::uint64_t start = in.offset();
+  if (!in.skip(sat_mul(e.count, stride))) {
+    const std::uint64_t i = (in.offset() - start) / stride;
+    truncated(in, start + i * stride, e, i);
   }
-  if (fixed && kind == Kind::Vertex) {  // the common case: one fixed-size record per vertex
-    for (std::uint64_t i = 0; i < e.count; ++i) {
-      const std::uint64_t at = in.offset();
-      const char* p = in.take(stride);
-      if (!p) truncated(in, at, e, i);
-      const Vec3 v{load_as<double>(p + offset[0], type[0], swap), load_as<double>(p + offset[1], type[1], swap),
-                   load_as<double>(p + offset[2], type[2], swap)};
-      if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) in.fail_byte(at, nan_message(i));
-      tin.vertices.push_back(v);
-    }
-    return;
+}
+
+// The common vertex case: one fixed-size record per vertex.
+void read_fixed_vertices(InputBuffer& in, const Element& e, const RecordLayout& l, bool swap, Tin& tin) {
+  for (std::uint64_t i = 0; i < e.count; ++i) {
+    const std::uint64_t at = in.offset();
+    const char* p = in.take(l.stride);
+    if (!p) truncated(in, at, e, i);
+    const Vec3 v{load_as<double>(p + l.offset[0], l.type[0], swap), load_as<double>(p + l.offset[1], l.type[1], swap),
+                 load_as<double>(p + l.offset[2], l.type[2], swap)};
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) in.fail_byte(at, nan_message(i));
+    tin.vertices.push_back(v);
   }
-  if (fixed && kind == Kind::Face) {  // the common case: "3 a b c" plus scalars
-    const std::size_t item = size_of(corners->type), first = corners_at + size_of(corners->count_type);
-    for (std::uint64_t i = 0; i < e.count; ++i) {
-      const std::uint64_t at = in.offset();
-      const char* p = in.take(stride);
-      if (!p) truncated(in, at, e, i);
-      if (const auto n = load_as<std::int64_t>(p + corners_at, corners->count_type, swap); n != 3)
-        in.fail_byte(at, corner_count_message(i, n));
-      Triangle t;
-      for (int k = 0; k < 3; ++k) {
-        const auto v = load_as<std::int64_t>(p + first + k * item, corners->type, swap);
-        if (v < 0 || static_cast<std::uint64_t>(v) >= nv) in.fail_byte(at, index_message(i, v, nv));
-        t[k] = static_cast<Index>(v);
-      }
-      tin.triangles.push_back(t);
-    }
-    return;
+}
+
+// The common face case: "3 a b c" plus scalars.
+void read_fixed_faces(InputBuffer& in, const Element& e, const RecordLayout& l, bool swap, std::uint64_t nv,
+                      Tin& tin) {
+  const Property& corners = *l.corners;
+  const std::size_t item = size_of(corners.type), first = l.corners_at + size_of(corners.count_type);
+  for (std::uint64_t i = 0; i < e.count; ++i) {
+    const std::uint64_t at = in.offset();
+    const char* p = in.take(l.stride);
+    if (!p) truncated(in, at, e, i);
+    if (const auto n = load_as<std::int64_t>(p + l.corners_at, corners.count_type, swap); n != 3)
+      in.fail_byte(at, corner_count_message(i, n));
+    Triangle t;
+    for (int k = 0; k < 3; ++k)
+      t[k] = corner_index(in, at, i, load_as<std::int64_t>(p + first + k * item, corners.type, swap), nv);
+    tin.triangles.push_back(t);
   }
+}
+
+// Any other element: property by property, lists of any length (skipped unless they are the corners).
+void read_variable_records(InputBuffer& in, const Element& e, Kind kind, bool swap, std::uint64_t nv, Tin& tin) {
   for (std::uint64_t i = 0; i < e.count; ++i) {
     const std::uint64_t at = in.offset();
     double xyz[3] = {};
@@ -298,11 +313,7 @@ void read_binary_element(InputBuffer& in, const Element& e, Kind kind, bool swap
         if (n != 3) in.fail_byte(at, corner_count_message(i, n));
         const char* r = in.take(3 * item);
         if (!r) truncated(in, at, e, i);
-        for (int k = 0; k < 3; ++k) {
-          const auto v = load_as<std::int64_t>(r + k * item, p.type, swap);
-          if (v < 0 || static_cast<std::uint64_t>(v) >= nv) in.fail_byte(at, index_message(i, v, nv));
-          t[k] = static_cast<Index>(v);
-        }
+        for (int k = 0; k < 3; ++k) t[k] = corner_index(in, at, i, load_as<std::int64_t>(r + k * item, p.type, swap), nv);
       } else if (n < 0) {
         in.fail_byte(at, "negative list length in " + e.name + " " + std::to_string(i));
       } else if (!in.skip(sat_mul(static_cast<std::uint64_t>(n), item))) {
@@ -316,6 +327,18 @@ void read_binary_element(InputBuffer& in, const Element& e, Kind kind, bool swap
     } else if (kind == Kind::Face) {
       tin.triangles.push_back(t);
     }
+  }
+}
+
+void read_binary_element(InputBuffer& in, const Element& e, Kind kind, bool swap, std::uint64_t nv, Tin& tin) {
+  const RecordLayout layout = record_layout(e);
+  if (kind == Kind::Vertex) tin.vertices.reserve(reserve_hint(in, e, false));
+  if (kind == Kind::Face) tin.triangles.reserve(reserve_hint(in, e, false));
+  if (!layout.fixed) return read_variable_records(in, e, kind, swap, nv, tin);
+  switch (kind) {
+    case Kind::Other: return skip_fixed_records(in, e, layout.stride);
+    case Kind::Vertex: return read_fixed_vertices(in, e, layout, swap, tin);
+    case Kind::Face: return read_fixed_faces(in, e, layout, swap, nv, tin);
   }
 }
 
