@@ -5,3 +5,6 @@ tinopt_layer(io
         vector_writer.cpp
   PUBLIC tinopt_core tinopt_contour tinopt_crs
   PRIVATE GDAL::GDAL)
+
+# The LAZ decoder (io/laz/): a library of its own that needs only the standard library and core/error.h.
+add_subdirectory(laz)
