@@ -14,6 +14,7 @@ add_executable(tinopt_tests
   crs/test_crs.cpp
   io/test_landxml.cpp
   io/test_las_reader.cpp
+  io/test_laz_layered.cpp
   io/test_ogr_reader.cpp
   io/test_output_dir.cpp
   io/test_raster_reader.cpp
@@ -30,6 +31,7 @@ add_executable(tinopt_tests
   triangulate/test_delaunay.cpp
 )
 target_link_libraries(tinopt_tests PRIVATE tinopt_lib tinopt_terrains GTest::gtest_main)
+target_link_libraries(tinopt_tests PRIVATE tinopt_laz)  # test_laz_*.cpp call the LAZ decoder directly
 target_include_directories(tinopt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tinopt_tests PRIVATE PkgConfig::CAIRO)  # test_render.cpp reads PNGs back
 # test_raster_reader / test_ogr_reader write their inputs with GDAL; test_crs checks against GeographicLib.

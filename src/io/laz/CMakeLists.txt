@@ -3,7 +3,10 @@ add_library(tinopt_laz STATIC
   laz_arithmetic.cpp
   laz_integer.cpp
   laz_vlr.cpp
-  laz_items_v3_stub.cpp
+  laz_chunks.cpp
+  laz_items_v2.cpp
+  laz_decoder.cpp
+  laz_items_v3.cpp
 )
 # Headers are included as "io/laz/...", the error type as "core/error.h": both relative to src/.
 target_include_directories(tinopt_laz PUBLIC ${PROJECT_SOURCE_DIR}/src)
