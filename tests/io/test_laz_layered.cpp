@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "io/laz/laz_decoder.h"
 #include "io/laz/laz_items_v3.h"
 #include "io/laz/laz_vlr.h"
 #include "core/rng.h"
@@ -171,6 +172,48 @@ TEST(LazLayered, Format8NirAndExtraBytesMatchTwin) {
   expect_twin("append-bug", 1, 8);
 }
 
+// The same files through the whole driver (chunk table, one or two threads), record by record.
+struct MemorySource : tinopt::laz::ByteSource {
+  const Bytes& bytes;
+  explicit MemorySource(const Bytes& b) : bytes(b) {}
+  std::uint64_t size() const override { return bytes.size(); }
+  void read_at(std::uint64_t offset, void* buffer, std::size_t n, const std::string& what) const override {
+    if (offset > bytes.size() || n > bytes.size() - offset) throw tinopt::Error("truncated in " + what);
+    std::memcpy(buffer, bytes.data() + offset, n);
+  }
+};
+
+void expect_driver_twin(const std::string& name, int threads) {
+  const Sample s = load(name);
+  const LasInfo twin = las_info(s.las);
+  const std::uint64_t evlr = u64(s.laz, 235);
+  std::uint64_t seen = 0;
+  std::size_t bad = 0;
+  tinopt::laz::decode_laz_points(
+      s.path, MemorySource(s.laz), s.vlr, s.info.point_data_offset, evlr != 0 ? evlr : s.laz.size(), s.info.points,
+      s.info.record_length, threads, [&](std::uint64_t first, const std::uint8_t* records, std::size_t n) {
+        EXPECT_EQ(first, seen);
+        for (std::size_t i = 0; i < n; ++i) {
+          const std::uint8_t* want = s.las.data() + twin.point_data_offset + (first + i) * twin.record_length;
+          if (std::memcmp(records + i * s.info.record_length, want, s.info.record_length) != 0 && bad++ < 5)
+            ADD_FAILURE() << name << ": record " << first + i << " differs from the twin";
+        }
+        seen += n;
+      });
+  EXPECT_EQ(seen, s.info.points);
+  EXPECT_EQ(bad, 0u);
+}
+
+TEST(LazLayered, DriverMatchesTwins) {
+  for (const char* name : {"1_4_w_evlr", "simple.copc", "append-bug"}) {
+    if (!std::filesystem::exists(sample(std::string(name) + ".laz"))) GTEST_SKIP() << name << ".laz not present (the shared sample data)";
+    for (int threads : {1, 2}) {
+      SCOPED_TRACE(std::string(name) + ", threads " + std::to_string(threads));
+      expect_driver_twin(name, threads);
+    }
+  }
+}
+
 // ---- Corrupt input: precise errors, never a read outside the chunk (ASan checks the latter) ----
 
 std::string error_of(const std::function<void()>& f) {
@@ -269,11 +312,13 @@ TEST_F(LazLayeredCorrupt, SinglePointIsTheRawPoint) {
 TEST_F(LazLayeredCorrupt, RandomDamageNeverCrashes) {
   tinopt::Rng rng(7);
   const std::size_t header = size_field(9);
-  for (int trial = 0; trial < 200; ++trial) {
+  for (int trial = 0; trial < 300; ++trial) {
     Bytes damaged = chunk;
+    // One trial in three also hits the raw point, the point count or the layer sizes.
+    const std::size_t from = trial % 3 == 0 ? 0 : header;
     const int flips = 1 + static_cast<int>(rng.uniform(0, 8));
     for (int k = 0; k < flips; ++k) {
-      const std::size_t at = header + static_cast<std::size_t>(rng.uniform(0, static_cast<double>(damaged.size() - header)));
+      const std::size_t at = from + static_cast<std::size_t>(rng.uniform(0, static_cast<double>(damaged.size() - from)));
       damaged.at(std::min(at, damaged.size() - 1)) ^= static_cast<std::uint8_t>(1 + rng.uniform(0, 255));
     }
     Bytes out(std::size_t{c.points} * s.info.record_length);
