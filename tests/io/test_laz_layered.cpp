@@ -594,6 +594,13 @@ TEST_F(LazLayeredCorrupt, DecoderRunsPastItsLayer) {
   EXPECT_THAT(e, HasSubstr(std::to_string(c.offset + size_field(9) + 8)));
 }
 
+TEST_F(LazLayeredCorrupt, EmptyFirstLayer) {
+  put32(chunk, size_field(0), 0);
+  EXPECT_THAT(decode_copy(c.points), HasSubstr("LAZ chunk at byte " + std::to_string(c.offset) +
+                                               ": the channel/returns/XY layer is empty (size at byte " +
+                                               std::to_string(c.offset + size_field(0)) + ") but the chunk has 1000 points"));
+}
+
 TEST_F(LazLayeredCorrupt, ChunkShorterThanItsHeader) {
   chunk.resize(s.info.record_length + 10);
   EXPECT_THAT(decode_copy(c.points), HasSubstr("it has 40 bytes, less than the 70 of its first point, point count and 9 layer sizes"));

@@ -740,6 +740,10 @@ void decode_layered_chunk(const std::string& path, const LazVlr& vlr, const std:
     pos += size;
   }
   if (points == 1) return;
+  // Every point after the first needs this layer: it says which fields changed.
+  if (layers[kLayerReturnsXY].size == 0)
+    throw Error(where + "the " + kPoint14LayerNames[kLayerReturnsXY] + " layer is empty (size at byte " +
+                num(chunk_file_offset + record_length + 4) + ") but the chunk has " + num(points) + " points");
 
   Point14Decoder point(path, layers.data());
   point.start(chunk);
