@@ -14,6 +14,7 @@ add_executable(tinopt_tests
   crs/test_crs.cpp
   io/test_landxml.cpp
   io/test_las_reader.cpp
+  io/test_laz.cpp
   io/test_laz_layered.cpp
   io/test_ogr_reader.cpp
   io/test_output_dir.cpp

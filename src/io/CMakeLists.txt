@@ -8,3 +8,4 @@ tinopt_layer(io
 
 # The LAZ decoder (io/laz/): a library of its own that needs only the standard library and core/error.h.
 add_subdirectory(laz)
+target_link_libraries(tinopt_io PRIVATE tinopt_laz)  # las_reader.cpp decodes LAZ

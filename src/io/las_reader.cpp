@@ -9,14 +9,18 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <memory>
+#include <thread>
 
 #include <sys/mman.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "core/error.h"
 #include "core/number_list.h"
-#include "io/path_util.h"
+#include "io/laz/laz_decoder.h"
+#include "io/laz/laz_vlr.h"
 #include "crs/las_crs.h"
 
 namespace tinopt {
@@ -41,11 +45,6 @@ T get(const unsigned char* p) {
 std::string fixed_string(const unsigned char* p, std::size_t n) {
   const auto* c = reinterpret_cast<const char*>(p);
   return std::string(c, std::find(c, c + n, '\0'));
-}
-
-[[noreturn]] void refuse_laz(const std::string& path) {
-  throw Error(path + ": LAZ (compressed LAS) is not supported; decompress it first, e.g. with `laszip -i " + path +
-              " -o out.las` or `pdal translate " + path + " out.las`");
 }
 
 std::string num(std::uint64_t v) { return std::to_string(v); }
@@ -80,6 +79,7 @@ class LasFile {
   }
   std::uint64_t size() const { return size_; }
   const std::string& path() const { return path_; }
+  int fd() const { return ::fileno(file_.get()); }
 
   void seek(std::uint64_t offset) {
     if (::fseeko(file_.get(), static_cast<off_t>(offset), SEEK_SET) != 0)
@@ -102,6 +102,45 @@ class LasFile {
   std::unique_ptr<std::FILE, FileCloser> file_;
   std::uint64_t size_ = 0;
 };
+
+// The LAZ decoder's view of the file: positioned reads (pread), safe from its second thread.
+class LazSource final : public laz::ByteSource {
+ public:
+  explicit LazSource(const LasFile& file) : file_(file) {}
+  std::uint64_t size() const override { return file_.size(); }
+  void read_at(std::uint64_t offset, void* buffer, std::size_t n, const std::string& what) const override {
+    auto* out = static_cast<char*>(buffer);
+    for (std::size_t got = 0; got < n;) {
+      const ssize_t r = ::pread(file_.fd(), out + got, n - got, static_cast<off_t>(offset + got));
+      if (r < 0 && errno == EINTR) continue;
+      if (r < 0) throw Error(file_.path() + ": cannot read at byte " + num(offset + got) + ": " + std::strerror(errno));
+      if (r == 0) throw Error(file_.path() + ": truncated file: it ends at byte " + num(offset + got) + " inside " + what);
+      got += static_cast<std::size_t>(r);
+    }
+  }
+
+ private:
+  const LasFile& file_;
+};
+
+// Decodes the LAZ point records chunk by chunk; `sink` sees them exactly as uncompressed records.
+void read_laz_records(const LasFile& file, const LasHeader& h,
+                      const std::function<void(std::uint64_t, const std::uint8_t*, std::size_t)>& sink) {
+  const std::string& path = file.path();
+  const LasVlrInfo* info = nullptr;
+  for (const LasVlrInfo& v : h.vlrs)
+    if (!v.extended && v.user_id == laz::kLazVlrUserId && v.record_id == laz::kLazVlrRecordId) info = &v;
+  if (!info)
+    throw Error(path + ": the point format byte (byte 104) says LAZ (compressed) but there is no 'laszip encoded'/22204 VLR "
+                "describing the compression");
+  std::vector<std::uint8_t> payload(static_cast<std::size_t>(info->data_length));
+  const LazSource source(file);
+  source.read_at(info->data_offset, payload.data(), payload.size(), "the laszip VLR");
+  const laz::LazVlr vlr = laz::parse_laz_vlr(path, payload.data(), payload.size(), info->data_offset, h.record_length);
+  const std::uint64_t points_end = h.version_minor >= 4 && h.evlr_count > 0 ? h.evlr_start : h.file_size;
+  const int threads = std::thread::hardware_concurrency() >= 2 ? 2 : 1;
+  laz::decode_laz_points(path, source, vlr, h.point_data_offset, points_end, h.point_count, h.record_length, threads, sink);
+}
 
 LasHeader parse_header(LasFile& file) {
   const std::string& path = file.path();
@@ -370,10 +409,8 @@ LasHeader read_las_header(const std::string& path) {
 
 PointCloud read_las_points(const std::string& path, const LasReadOptions& options, LasReadStats* stats,
                            const ProgressFn& progress) {
-  if (lower_extension(path) == ".laz") refuse_laz(path);
   LasFile file(path);
   const LasHeader h = parse_header(file);
-  if (h.compressed) refuse_laz(path);
 
   std::vector<std::string> warnings;
   const LasCrs crs = las_crs(crs_records(file, h, warnings), (h.global_encoding & 16u) != 0);
@@ -386,11 +423,21 @@ PointCloud read_las_points(const std::string& path, const LasReadOptions& option
   const Filter filter = make_filter(options);
   Counts counts;
   const std::size_t length = h.record_length;
-  const std::size_t block_records = std::max<std::size_t>(1, kBlockBytes / length);
-  std::vector<unsigned char> buffer(block_records * length);
-  file.seek(h.point_data_offset);
   const bool extended = h.point_format >= 6;
-  for (std::uint64_t done = 0; done < h.point_count;) {
+  if (h.compressed) {
+    read_laz_records(file, h, [&](std::uint64_t first, const std::uint8_t* records, std::size_t n) {
+      if (extended)
+        decode<true>(records, n, length, h, filter, cloud.points, counts);
+      else
+        decode<false>(records, n, length, h, filter, cloud.points, counts);
+      if (progress) progress(static_cast<double>(first + n) / static_cast<double>(h.point_count));
+    });
+  }
+  const std::size_t block_records = std::max<std::size_t>(1, kBlockBytes / length);
+  // LAZ records are all decoded above, so the loop over uncompressed blocks starts past the end.
+  std::vector<unsigned char> buffer(h.compressed ? 0 : block_records * length);
+  if (!h.compressed) file.seek(h.point_data_offset);
+  for (std::uint64_t done = h.compressed ? h.point_count : 0; done < h.point_count;) {
     const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(block_records, h.point_count - done));
     const std::uint64_t at = h.point_data_offset + done * length;
     file.read(buffer.data(), n * length, at, "point record " + num(done + 1) + " of " + num(h.point_count));

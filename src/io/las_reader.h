@@ -1,4 +1,4 @@
-// Reader for ASPRS LAS 1.0–1.4 point clouds (uncompressed; LAZ is detected and refused).
+// Reader for ASPRS LAS 1.0–1.4 point clouds, uncompressed or LAZ (LASzip-compressed, decoded by io/laz/).
 //
 // Point data record formats 0–10 are read; records longer than the format's minimum (extra bytes) are
 // skipped over. Coordinates are X*scale + offset in double precision. The header's bounds are reported
@@ -77,8 +77,9 @@ int las_min_record_length(int point_format);
 // Point count: LAS 1.4 files use the 64-bit count unless it is 0 and the legacy 32-bit one is not.
 LasHeader read_las_header(const std::string& path);
 
-// Reads the points that pass the filters, streaming the file in blocks of a few MiB.
-// Throws Error for LAZ input (by extension, format byte or VLR) with a hint how to decompress it.
+// Reads the points that pass the filters, streaming the file in blocks of a few MiB (LAZ: chunk by chunk,
+// two chunks at a time on two threads, each decoded chunk going through the same record parsing).
+// Throws Error for corrupt or unsupported LAZ (naming the byte offset and the problem).
 PointCloud read_las_points(const std::string& path, const LasReadOptions& options = {},
                            LasReadStats* stats = nullptr, const ProgressFn& progress = {});
 

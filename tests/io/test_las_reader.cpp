@@ -1,5 +1,5 @@
 // Tests of the LAS reader: hand-built files of every version and point format, filters, CRS records,
-// one test per corruption, LAZ refusal, the shared sample files and the CLI.
+// one test per corruption, LAZ without its VLR, the shared sample files and the CLI.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -583,7 +583,7 @@ TEST(LasReader, MissingFile) {
 
 // ---- LAZ ----
 
-TEST(LasReader, LazIsRefusedWithAHint) {
+TEST(LasReader, LazWithoutAUsableVlrIsAnError) {
   TempDir tmp;
   TestLas las = valid_las();
   las.format_byte_bits = 0x80;
@@ -595,11 +595,16 @@ TEST(LasReader, LazIsRefusedWithAHint) {
   const std::string vlr = write_las(tmp, "vlr.las", las);
   las.vlrs.clear();
   const std::string ext = write_las(tmp, "plain.laz", las);
-  for (const std::string& path : {bit7, bit6, vlr, ext}) {
+  const std::string plain = write_las(tmp, "plain.las", las);
+  for (const std::string& path : {bit7, bit6}) {
     SCOPED_TRACE(path);
-    EXPECT_EQ(error_of(path), path + ": LAZ (compressed LAS) is not supported; decompress it first, e.g. with `laszip -i " +
-                                  path + " -o out.las` or `pdal translate " + path + " out.las`");
+    EXPECT_EQ(error_of(path), path + ": the point format byte (byte 104) says LAZ (compressed) but there is no "
+                                     "'laszip encoded'/22204 VLR describing the compression");
   }
+  EXPECT_THAT(error_of(vlr), HasSubstr(vlr + ": LAZ compressor 0 (none) in the laszip VLR at byte "));
+  // An uncompressed file named .laz is read as the LAS it is: the extension alone decides nothing.
+  EXPECT_EQ(tinopt::read_las_points(ext).points.size(), tinopt::read_las_points(plain).points.size());
+  EXPECT_GT(tinopt::read_las_points(ext).points.size(), 0u);
   EXPECT_TRUE(tinopt::read_las_header(bit7).compressed);
   EXPECT_TRUE(tinopt::read_las_header(vlr).compressed);
   EXPECT_EQ(tinopt::read_las_header(bit7).point_format, 1);
@@ -646,11 +651,13 @@ TEST(LasSamples, Simple) {
   EXPECT_EQ(stats.dropped_class, 789u);
 }
 
-TEST(LasSamples, SimpleLazRefused) {
+TEST(LasSamples, SimpleLazIsRead) {
   const std::string path = sample("simple.laz");
   REQUIRE_SAMPLE(path);
-  EXPECT_THAT(error_of(path), HasSubstr("LAZ (compressed LAS) is not supported; decompress it first"));
   EXPECT_TRUE(tinopt::read_las_header(path).compressed);
+  const PointCloud c = tinopt::read_las_points(path);
+  EXPECT_EQ(c.points.size(), 1065u);
+  expect_bounds(c, {635619.85, 848899.70, 406.59}, {638982.55, 853535.43, 586.38}, 0.0051);
 }
 
 TEST(LasSamples, Simple14) {

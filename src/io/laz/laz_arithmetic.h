@@ -10,6 +10,8 @@
 
 namespace tinopt::laz {
 
+class ArithmeticEncoder;
+
 // Adaptive probability of a 0 bit, kept as a 13-bit fixed-point fraction.
 class BitModel {
  public:
@@ -18,6 +20,7 @@ class BitModel {
 
  private:
   friend class ArithmeticDecoder;
+  friend class ArithmeticEncoder;  // test-only encoder (tests/io/laz_test_encoder.h), shares the adaptation
   void adapt();
   std::uint32_t p0_ = 0;        // P(bit = 0) * 2^13
   std::uint32_t zeros_ = 0;     // zeros seen (halved with total_ when total_ grows too large)
@@ -36,6 +39,7 @@ class SymbolModel {
 
  private:
   friend class ArithmeticDecoder;
+  friend class ArithmeticEncoder;  // test-only encoder (tests/io/laz_test_encoder.h), shares the adaptation
   void adapt();
   std::uint32_t symbols_ = 0;
   std::uint32_t total_ = 0;

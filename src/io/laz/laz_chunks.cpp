@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cstring>
 
-#include "error.h"
+#include "core/error.h"
 #include "io/laz/laz_arithmetic.h"
 #include "io/laz/laz_integer.h"
 

@@ -6,7 +6,7 @@
 #include <thread>
 #include <vector>
 
-#include "error.h"
+#include "core/error.h"
 #include "io/laz/laz_chunks.h"
 #include "io/laz/laz_items_v2.h"
 #include "io/laz/laz_items_v3.h"

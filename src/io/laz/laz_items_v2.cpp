@@ -3,7 +3,7 @@
 
 #include <cstring>
 
-#include "error.h"
+#include "core/error.h"
 
 namespace tinopt::laz {
 namespace {

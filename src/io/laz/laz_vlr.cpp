@@ -98,8 +98,9 @@ LazVlr parse_laz_vlr(const std::string& path, const std::uint8_t* data, std::siz
     const std::string name = laz_item_name(item.type);
     const std::string at = " (item " + num(i + 1u) + " of " + num(count) + " at byte " + num(file_offset + kFixedBytes + kItemBytes * i) + ")";
     if (!supported(v.compressor, item))
-      throw Error(path + ": LAZ item " + name + " version " + num(item.version) + " (item type " + num(item.type) +
-                  " version " + num(item.version) + ") is not supported with compressor " + num(v.compressor) + at);
+      throw Error(path + ": LAZ item " + (item.type <= kItemByte14 ? name + " (" : std::string("(unknown ")) + "item type " +
+                  num(item.type) + " version " + num(item.version) + ") is not supported with compressor " +
+                  num(v.compressor) + at);
     const std::uint16_t fixed = fixed_item_size(item.type);
     if (fixed != 0 ? item.size != fixed : item.size == 0)
       throw Error(where + ": item " + name + " has size " + num(item.size) +
