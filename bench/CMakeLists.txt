@@ -2,6 +2,7 @@
 add_executable(tinopt_bench
   bench_contour.cpp
   bench_las_reader.cpp
+  bench_laz.cpp
   bench_optimize.cpp
   bench_point_inputs.cpp
   bench_rasterize.cpp
@@ -11,6 +12,10 @@ add_executable(tinopt_bench
 )
 target_link_libraries(tinopt_bench PRIVATE tinopt_lib tinopt_terrains CGAL::CGAL benchmark::benchmark_main)
 target_link_libraries(tinopt_bench PRIVATE GDAL::GDAL)  # bench_point_inputs.cpp writes its GeoTIFF
+# bench_laz.cpp drives the LAZ decoder directly on the shared samples, with the tests' sample and encoder helpers.
+target_link_libraries(tinopt_bench PRIVATE tinopt_laz)
+target_include_directories(tinopt_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(tinopt_bench PRIVATE TINOPT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 
 # Not a Google Benchmark: a table of vertical RMSE against analytic ground truth (docs/optimizer.md).
 add_executable(tinopt_quality quality.cpp)
