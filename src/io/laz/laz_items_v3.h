@@ -1,4 +1,4 @@
-// Layered chunks (compressor 3, LAS point formats 6-10: point14, rgb14, rgbnir14, byte14 items, version 3).
+// Layered chunks (compressor 3): point formats 6-8, items point14, rgb14, rgbnir14, byte14 v3 (wave packets refused).
 #pragma once
 #include <cstddef>
 #include <cstdint>
