@@ -9,9 +9,9 @@
 #include <string>
 
 #include "io/laz/laz_decoder.h"
-#include "las_reader.h"
-#include "laz_test_encoder.h"
-#include "laz_test_files.h"
+#include "io/las_reader.h"
+#include "io/laz_test_encoder.h"
+#include "io/laz_test_files.h"
 
 namespace {
 
