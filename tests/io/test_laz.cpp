@@ -115,7 +115,9 @@ TEST_P(LazTwin, ReadLasPointsOnLazEqualsLas) {
     const tinopt::PointCloud z = tinopt::read_las_points(sample(name + ".laz"), options, &zs);
     const tinopt::PointCloud l = tinopt::read_las_points(sample(name + ".las"), options, &ls);
     ASSERT_EQ(z.points.size(), l.points.size());
-    if (classes.empty()) EXPECT_EQ(z.points.size() + zs.dropped_noise + zs.dropped_withheld, zs.records);
+    if (classes.empty()) {
+      EXPECT_EQ(z.points.size() + zs.dropped_noise + zs.dropped_withheld, zs.records);
+    }
     for (std::size_t i = 0; i < z.points.size(); ++i)
       ASSERT_TRUE(z.points[i].x == l.points[i].x && z.points[i].y == l.points[i].y && z.points[i].z == l.points[i].z)
           << "point " << i;

@@ -31,12 +31,17 @@ IntegerDecompressor::IntegerDecompressor(std::uint32_t bits, std::uint32_t conte
   k_models_.assign(contexts, SymbolModel(corr_bits_ + 1));
   correctors_.reserve(corr_bits_);
   for (std::uint32_t i = 1; i <= corr_bits_; ++i) correctors_.emplace_back(1u << (i <= bits_high_ ? i : bits_high_));
+  corrector_epoch_.assign(corr_bits_, epoch_);  // freshly constructed models are already reset
 }
 
 void IntegerDecompressor::init() {
   for (SymbolModel& m : k_models_) m.reset();
   zero_one_.reset();
-  for (SymbolModel& m : correctors_) m.reset();
+  if (++epoch_ == 0) {  // wrapped after 2^32 chunks: reset eagerly once so no stale epoch can match
+    for (SymbolModel& m : correctors_) m.reset();
+    epoch_ = 1;
+    corrector_epoch_.assign(corr_bits_, epoch_);
+  }
   k_ = 0;
 }
 
@@ -54,12 +59,17 @@ std::int32_t IntegerDecompressor::read_corrector(ArithmeticDecoder& dec, SymbolM
   k_ = dec.decode_symbol(k_model);
   if (k_ == 0) return static_cast<std::int32_t>(dec.decode_bit(zero_one_));
   if (k_ >= 32) return corr_min_;
+  SymbolModel& corrector = correctors_[k_ - 1];
+  if (corrector_epoch_[k_ - 1] != epoch_) {
+    corrector.reset();
+    corrector_epoch_[k_ - 1] = epoch_;
+  }
   std::uint32_t c;
   if (k_ <= bits_high_) {
-    c = dec.decode_symbol(correctors_[k_ - 1]);
+    c = dec.decode_symbol(corrector);
   } else {
     const std::uint32_t low_bits = k_ - bits_high_;
-    c = dec.decode_symbol(correctors_[k_ - 1]);
+    c = dec.decode_symbol(corrector);
     c = (c << low_bits) | dec.read_bits(low_bits);
   }
   // c in [0, 2^k) maps to the corrections -(2^k - 1)..-2^(k-1) and 2^(k-1)..2^k.

@@ -30,6 +30,10 @@ class IntegerDecompressor {
   std::vector<SymbolModel> k_models_;    // one per context, corr_bits_ + 1 symbols
   BitModel zero_one_;                    // k == 0: the corrector is 0 or 1
   std::vector<SymbolModel> correctors_;  // correctors_[k - 1] for k = 1..corr_bits_
+  // Resetting all 32 correctors costs more than decoding a small chunk, and most are never used: each is
+  // reset on its first use after init(), when its epoch differs from the current one.
+  std::vector<std::uint32_t> corrector_epoch_;
+  std::uint32_t epoch_ = 1;
 };
 
 }  // namespace tinopt::laz
