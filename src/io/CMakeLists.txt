@@ -5,3 +5,7 @@ tinopt_layer(io
         vector_writer.cpp
   PUBLIC tinopt_core tinopt_contour tinopt_crs
   PRIVATE GDAL::GDAL)
+
+# The LAZ decoder (io/laz/): a library of its own that needs only the standard library and core/error.h.
+add_subdirectory(laz)
+target_link_libraries(tinopt_io PRIVATE tinopt_laz)  # las_reader.cpp decodes LAZ
