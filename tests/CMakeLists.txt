@@ -55,4 +55,4 @@ add_test(NAME Layers.SourceTreeKeepsTheRules
 add_test(NAME Layers.PlantedViolationsFailTheCheck
          COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layers/bad -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
 set_tests_properties(Layers.PlantedViolationsFailTheCheck PROPERTIES
-  PASS_REGULAR_EXPRESSION "layer rules broken \\(7\\).*core/uses_cairo.cpp: #include <cairo.h>.*core/uses_cairo.cpp: #include \"io/tin_io.h\".*core/uses_cgal.h.*core/uses_gdal.cpp.*io/uses_srs.cpp.*optimize/unqualified.cpp: #include \"swap.h\".*optimize/unqualified.cpp: #include <ogrsf_frmts.h>")
+  PASS_REGULAR_EXPRESSION "layer rules broken \\(8\\).*core/uses_cairo.cpp: #include <cairo.h>.*core/uses_cairo.cpp: #include \"io/tin_io.h\".*core/uses_cgal.h.*core/uses_gdal.cpp.*io/laz/uses_vsi.cpp: #include <cpl_vsi.h>: this folder may not use GDAL.*io/uses_srs.cpp.*optimize/unqualified.cpp: #include \"swap.h\".*optimize/unqualified.cpp: #include <ogrsf_frmts.h>")

@@ -134,6 +134,20 @@ TEST_P(LazTwin, ReadLasPointsOnLazEqualsLas) {
   }
 }
 
+// What a user sees: `tinopt triangulate X.laz` writes the same TIN, byte for byte, as on the twin X.las.
+TEST_P(LazTwin, TriangulateCommandGivesTheTwinsTin) {
+  const std::string name = GetParam();
+  REQUIRE_SAMPLE(sample(name + ".laz"));
+  tinopt::test::TempDir tmp;
+  for (const char* ext : {".laz", ".las"}) {
+    const auto r = tinopt::test::run_tinopt("triangulate -q '" + sample(name + ext) + "' -o '" + (tmp / (std::string("tin") + ext + ".ply")) + "'", tmp);
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  const std::string laz = tinopt::test::read_file(tmp / "tin.laz.ply"), las = tinopt::test::read_file(tmp / "tin.las.ply");
+  EXPECT_GT(laz.size(), 1000u);
+  EXPECT_TRUE(laz == las) << name << ": the TINs differ";
+}
+
 INSTANTIATE_TEST_SUITE_P(Samples, LazTwin,
                          ::testing::Values("simple", "plane", "extra", "1_4_w_evlr", "simple.copc", "append-bug"),
                          [](const auto& info) {

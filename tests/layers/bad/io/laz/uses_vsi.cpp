@@ -1,0 +1,2 @@
+// Planted violation: the LAZ decoder is plain C++, without GDAL.
+#include <cpl_vsi.h>
