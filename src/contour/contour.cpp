@@ -10,16 +10,11 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/number_list.h"
 #include "core/fork_join.h"
 
 namespace tinopt {
 namespace {
-
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
 
 // Which triangles cross which levels: triangle t crosses levels first[t] .. first[t] + count[t] - 1
 // (those with zmin < level <= zmax), and their segments are numbered start[t] + (k - first[t]).
@@ -205,7 +200,7 @@ std::vector<double> contour_levels(double zmin, double zmax, const ContourLevels
     return out;
   }
   if (!(spec.interval > 0) || !std::isfinite(spec.interval))
-    throw Error("contour interval must be a positive number, got " + num(spec.interval));
+    throw Error("contour interval must be a positive number, got " + format_number(spec.interval));
   if (!std::isfinite(spec.offset)) throw Error("contour offset must be finite");
   if (!(zmin <= zmax)) return out;
   double k0 = std::ceil((zmin - spec.offset) / spec.interval), k1 = std::floor((zmax - spec.offset) / spec.interval);
@@ -216,8 +211,8 @@ std::vector<double> contour_levels(double zmin, double zmax, const ContourLevels
   while (spec.offset + (k1 + 1) * spec.interval <= zmax) ++k1;
   if (k1 < k0) return out;
   if (k1 - k0 + 1 > static_cast<double>(max_levels))
-    throw Error("contour interval " + num(spec.interval) + " gives " + num(k1 - k0 + 1) + " levels over z " +
-                num(zmin) + " .. " + num(zmax) + " (at most " + std::to_string(max_levels) + ")");
+    throw Error("contour interval " + format_number(spec.interval) + " gives " + format_number(k1 - k0 + 1) + " levels over z " +
+                format_number(zmin) + " .. " + format_number(zmax) + " (at most " + std::to_string(max_levels) + ")");
   for (double k = k0; k <= k1; ++k) out.push_back(spec.offset + k * spec.interval);
   return out;
 }

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 #include "core/error.h"
 
@@ -55,6 +56,12 @@ std::vector<long long> parse_integer_list(std::string_view text, const std::stri
     const auto [ptr, ec] = std::from_chars(item.data(), item.data() + item.size(), v);
     return ec == std::errc() && ptr == item.data() + item.size() && v >= lo && v <= hi;
   });
+}
+
+std::string format_number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.10g", v);
+  return text;
 }
 
 std::string printable(std::string_view text) {

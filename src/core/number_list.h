@@ -19,6 +19,9 @@ std::vector<double> parse_number_list(std::string_view text, const std::string& 
 std::vector<long long> parse_integer_list(std::string_view text, const std::string& option, long long lo, long long hi,
                                           std::size_t count = 0, const std::string& want = "");
 
+// A number as messages show it: up to 10 significant digits, no trailing zeros ("%.10g").
+std::string format_number(double v);
+
 // Control characters and bytes outside ASCII replaced by '?', so that text from a file or an option keeps an
 // error message on one readable line.
 std::string printable(std::string_view text);

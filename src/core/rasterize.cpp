@@ -7,17 +7,12 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/number_list.h"
 #include "core/tin_sample.h"
 
 namespace tinopt {
 
 namespace {
-
-std::string number(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.10g", v);
-  return text;
-}
 
 // Pixels across `extent`: a whole number when the extent is one up to rounding, else the next one up.
 double pixels_across(double extent, double res) {
@@ -29,19 +24,19 @@ double pixels_across(double extent, double res) {
 }  // namespace
 
 RasterGrid raster_grid(double xmin, double ymin, double xmax, double ymax, double res, std::uint64_t max_pixels) {
-  if (!(res > 0) || !std::isfinite(res)) throw Error("raster resolution must be a positive number, not " + number(res));
+  if (!(res > 0) || !std::isfinite(res)) throw Error("raster resolution must be a positive number, not " + format_number(res));
   if (!std::isfinite(xmin) || !std::isfinite(ymin) || !std::isfinite(xmax) || !std::isfinite(ymax) || !(xmax > xmin) ||
       !(ymax > ymin))
-    throw Error("raster bounds " + number(xmin) + "," + number(ymin) + "," + number(xmax) + "," + number(ymax) +
+    throw Error("raster bounds " + format_number(xmin) + "," + format_number(ymin) + "," + format_number(xmax) + "," + format_number(ymax) +
                 " are empty (need xmin < xmax and ymin < ymax)");
   const double w = pixels_across(xmax - xmin, res), h = pixels_across(ymax - ymin, res);
   if (w * h > static_cast<double>(max_pixels)) {
     // The smallest resolution whose raster fits, rounded up to two significant digits.
     const double need = std::sqrt((xmax - xmin) * (ymax - ymin) / static_cast<double>(max_pixels));
     const double scale = std::pow(10.0, std::floor(std::log10(need)) - 1);
-    throw Error("a raster of " + number(w) + " x " + number(h) + " pixels at resolution " + number(res) +
+    throw Error("a raster of " + format_number(w) + " x " + format_number(h) + " pixels at resolution " + format_number(res) +
                 " is too large (limit " + std::to_string(max_pixels) + " pixels); use a resolution of " +
-                number(std::ceil(need / scale * 1.0001) * scale) + " or more");
+                format_number(std::ceil(need / scale * 1.0001) * scale) + " or more");
   }
   RasterGrid g;
   g.xmin = xmin;
@@ -54,7 +49,7 @@ RasterGrid raster_grid(double xmin, double ymin, double xmax, double ymax, doubl
 
 RasterGrid raster_grid_for(const Tin& tin, double res, std::uint64_t max_pixels) {
   if (tin.vertices.empty()) throw Error("cannot rasterise an empty TIN");
-  if (!(res > 0) || !std::isfinite(res)) throw Error("raster resolution must be a positive number, not " + number(res));
+  if (!(res > 0) || !std::isfinite(res)) throw Error("raster resolution must be a positive number, not " + format_number(res));
   double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
   for (const Vec3& v : tin.vertices) {
     x0 = std::min(x0, v.x);

@@ -5,19 +5,10 @@
 
 #include "crs/crs.h"
 #include "core/error.h"
+#include "core/number_list.h"
 #include "crs/geodesic.h"
 
 namespace tinopt {
-namespace {
-
-std::string metres(double u) {
-  char s[48];
-  std::snprintf(s, sizeof s, "%.10g m", u);
-  return s;
-}
-
-}  // namespace
-
 GeometryFrame prepare_for_geometry(std::vector<Vec3>& points, const std::string& crs, const FrameOptions& options) {
   GeometryFrame f;
   f.crs = crs;
@@ -28,17 +19,15 @@ GeometryFrame prepare_for_geometry(std::vector<Vec3>& points, const std::string&
     f.metric = metric_frame_for(points, crs_ellipsoid(crs));
     f.z_scale = v_unit;
     f.note = "lon/lat: " + options.verb + " in " + describe(f.metric);
-    if (v_unit != 1) f.units_note = "vertical unit " + metres(v_unit) + ", horizontal metres (the metric frame)";
+    if (v_unit != 1) f.units_note = "vertical unit " + format_number(v_unit) + " m, horizontal metres (the metric frame)";
   } else {
     const double h_unit = crs_linear_unit_metres(crs);
     f.z_scale = v_unit / h_unit;
     if (f.z_scale != 1)
-      f.units_note = "vertical unit " + metres(v_unit) + ", horizontal unit " + metres(h_unit);
+      f.units_note = "vertical unit " + format_number(v_unit) + " m, horizontal unit " + format_number(h_unit) + " m";
   }
   if (!f.units_note.empty()) {
-    char scale[64];
-    std::snprintf(scale, sizeof scale, ": z scaled by %.10g for geometry", f.z_scale);
-    f.units_note += options.scale_z ? scale : ": heights kept in their unit";
+    f.units_note += options.scale_z ? ": z scaled by " + format_number(f.z_scale) + " for geometry" : ": heights kept in their unit";
   }
   if (!options.scale_z) f.z_scale = 1;
   f.metric.z_scale = f.z_scale;
@@ -111,7 +100,7 @@ MetreAreas metre_areas(const Tin& tin) {
     area += norm(n) / 2;
   }
   m.xy_area = static_cast<double>(xy), m.surface_area = static_cast<double>(area);
-  m.method = "projected units of " + metres(h) + (v_unit != h ? ", vertical units of " + metres(v_unit) : "");
+  m.method = "projected units of " + format_number(h) + " m" + (v_unit != h ? ", vertical units of " + format_number(v_unit) + " m" : "");
   return m;
 }
 
