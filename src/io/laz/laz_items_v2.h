@@ -12,18 +12,10 @@
 
 #include "io/laz/laz_arithmetic.h"
 #include "io/laz/laz_integer.h"
+#include "io/laz/laz_median.h"
 #include "io/laz/laz_vlr.h"
 
 namespace tinopt::laz {
-
-// Running median of the last five values (the coordinate differences of point10 are predicted by it).
-struct Median5 {
-  std::int32_t v[5] = {0, 0, 0, 0, 0};
-  bool high = true;  // whether the next insertion replaces from the high end
-  void reset() { *this = Median5{}; }
-  std::int32_t get() const { return v[2]; }
-  void add(std::int32_t x);
-};
 
 class Point10Decoder {
  public:

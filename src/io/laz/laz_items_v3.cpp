@@ -17,6 +17,7 @@
 #include "core/error.h"
 #include "io/laz/laz_arithmetic.h"
 #include "io/laz/laz_integer.h"
+#include "io/laz/laz_median.h"
 
 namespace tinopt::laz {
 namespace {
@@ -88,70 +89,6 @@ unsigned return_depth(unsigned n, unsigned r) {
   const unsigned d = n > r ? n - r : r - n;
   return d < 7 ? d : 7;
 }
-
-// Median of the last five values, kept sorted incrementally; `high_` remembers on which side the previous
-// value went so that old values leave in roughly first-in first-out order.
-class Median5 {
- public:
-  void reset() {
-    v_.fill(0);
-    high_ = true;
-  }
-  std::int32_t get() const { return v_[2]; }
-  void add(std::int32_t x) {
-    if (high_) {
-      if (x < v_[2]) {
-        v_[4] = v_[3];
-        v_[3] = v_[2];
-        if (x < v_[0]) {
-          v_[2] = v_[1];
-          v_[1] = v_[0];
-          v_[0] = x;
-        } else if (x < v_[1]) {
-          v_[2] = v_[1];
-          v_[1] = x;
-        } else {
-          v_[2] = x;
-        }
-      } else {
-        if (x < v_[3]) {
-          v_[4] = v_[3];
-          v_[3] = x;
-        } else {
-          v_[4] = x;
-        }
-        high_ = false;
-      }
-    } else {
-      if (v_[2] < x) {
-        v_[0] = v_[1];
-        v_[1] = v_[2];
-        if (v_[4] < x) {
-          v_[2] = v_[3];
-          v_[3] = v_[4];
-          v_[4] = x;
-        } else if (v_[3] < x) {
-          v_[2] = v_[3];
-          v_[3] = x;
-        } else {
-          v_[2] = x;
-        }
-      } else {
-        if (v_[1] < x) {
-          v_[0] = v_[1];
-          v_[1] = x;
-        } else {
-          v_[0] = x;
-        }
-        high_ = true;
-      }
-    }
-  }
-
- private:
-  std::array<std::int32_t, 5> v_{};
-  bool high_ = true;
-};
 
 // The point14 fields as the predictor sees them; GPS time is kept as its raw 64 bits because the time
 // deltas are integer differences of those bits.
