@@ -1,9 +1,12 @@
 // tinopt optimize IN_TIN -o OUT_TIN: swap edges so the TIN follows the sharp features.
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 
-#include "io/atomic_file.h"
+#include "io/output_dir.h"
 #include "commands.h"
 #include "crs/crs.h"
 #include "core/error.h"
@@ -24,22 +27,20 @@ struct OptimizeCommandArgs {
   bool ascii = false, overwrite = false, quiet = false;
 };
 
-void write_report(const OptimizeReport& r, const std::string& path, bool overwrite) {
-  AtomicFile file(path, overwrite);
-  {
-    std::ofstream out(file.temp_path());
-    out << to_json(r).dump(2) << "\n";
-    if (!out.flush()) throw Error(path + ": cannot write report");
-  }
-  file.commit();
+void write_report(const OptimizeReport& r, const std::string& staged, const std::string& path) {
+  std::ofstream out(staged);
+  out << to_json(r).dump(2) << "\n";
+  if (!out.flush()) throw Error(path + ": cannot write report: " + std::strerror(errno));
 }
 
 void run_optimize(const OptimizeCommandArgs& a) {
   const OptimizeOptions options = to_optimize_options(a.optimize);
   const std::string target = a.t_srs.empty() ? std::string() : crs_from_user_input(a.t_srs);  // fails early
   tin_format_from_path(a.output);  // a bad extension fails before the work
-  check_output_path(a.output, a.overwrite);
-  if (!a.report.empty()) check_output_path(a.report, a.overwrite);
+  // Both outputs are checked (and their folders written to) now, and appear together at the end.
+  OutputFiles outputs(a.overwrite);
+  const std::string staged_tin = outputs.add(a.output);
+  const std::string staged_report = a.report.empty() ? std::string() : outputs.add(a.report);
 
   Tin tin = read_tin(a.input);
   if (!target.empty() && tin.crs.empty()) throw Error(a.input + ": --t_srs needs the TIN's CRS, and it has none");
@@ -58,8 +59,9 @@ void run_optimize(const OptimizeCommandArgs& a) {
   const OptimizeReport r = optimize(framed.tin, options, on_level);
   if (on_level && !r.log.empty()) std::fputc('\n', stderr);
   tin = tin_for_output(framed, std::move(framed.tin), target);
-  write_tin(tin, a.output, {.ascii = a.ascii, .overwrite = a.overwrite});
-  if (!a.report.empty()) write_report(r, a.report, a.overwrite);
+  write_tin(tin, staged_tin, {.ascii = a.ascii, .overwrite = true});
+  if (!a.report.empty()) write_report(r, staged_report, a.report);
+  outputs.commit();
   if (!a.quiet) {
     const double change = r.energy_before != 0 ? 100 * (r.energy_after - r.energy_before) / r.energy_before : 0;
     std::fprintf(stderr, "tinopt: %s, F^%s (gamma %g) %.6g -> %.6g (%+.1f %%), %d levels, %zu swaps in %.2f s",

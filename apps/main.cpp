@@ -6,12 +6,14 @@
 
 #include "commands.h"
 #include "core/error.h"
+#include "io/cleanup.h"
 
 int main(int argc, char** argv) {
   // Keep freed memory for reuse: the stages allocate and free arrays of hundreds of MB, and on a VM
   // the page faults of fresh memory cost about a tenth of a greedy optimisation.
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, -1);
+  tinopt::install_signal_cleanup();  // Ctrl-C and kill remove the temporary outputs
   CLI::App app{"tinopt - terrain TINs whose edges follow the sharp features of the ground"};
   app.set_version_flag("--version", "tinopt " TINOPT_VERSION);
   app.require_subcommand(1);

@@ -3,6 +3,7 @@ include(GoogleTest)
 # One executable for the whole suite keeps link time low; ctest still lists every test case.
 # Its folders mirror src/ (and apps/, tools/).
 add_executable(tinopt_tests
+  apps/test_all_or_nothing.cpp
   apps/test_cli.cpp
   apps/test_options.cpp
   contour/test_contour.cpp

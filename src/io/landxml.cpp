@@ -16,6 +16,7 @@
 
 #include "crs/crs.h"
 #include "core/error.h"
+#include "io/output_time.h"
 #include "crs/gdal_util.h"
 #include "io/landxml.h"
 #include "io/tin_formats.h"
@@ -71,16 +72,8 @@ void put_escaped(OutputBuffer& out, std::string_view s) {
     }
 }
 
-// LandXML's required date and time attributes; SOURCE_DATE_EPOCH makes builds of the same TIN byte-identical.
-std::string timestamp(const char* format) {
-  std::time_t now = std::time(nullptr);
-  if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH")) now = static_cast<std::time_t>(std::strtoll(epoch, nullptr, 10));
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char text[32];
-  std::strftime(text, sizeof text, format, &tm);
-  return text;
-}
+// LandXML's required date and time attributes, from output_time(): the same TIN gives the same bytes.
+std::string timestamp(const char* format) { return output_time_text(format); }
 
 // ---- reading ----
 

@@ -3,52 +3,22 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
 #include <system_error>
 
 #include "core/error.h"
+#include "io/cleanup.h"
+#include "io/output_dir.h"
+#include "io/output_time.h"
 
 namespace fs = std::filesystem;
 
 namespace tinopt {
 namespace {
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-const char* const kShapeSidecars[] = {".shp", ".shx", ".dbf", ".prj", ".cpg", ".qix", ".sbn", ".sbx", ".shp.xml", ".qpj"};
 constexpr long long kBatch = 100000;  // features per GeoPackage transaction
 
 }  // namespace
-
-std::vector<std::string> existing_dataset_files(const std::string& path, const std::string& driver) {
-  std::vector<std::string> out;
-  std::error_code ec;
-  const fs::path p(path);
-  if (driver == "ESRI Shapefile") {
-    // The same stem with any sidecar extension in any case: GDAL would pick up a stray STEM.PRJ too.
-    const fs::path dir = p.parent_path().empty() ? fs::path(".") : p.parent_path();
-    const std::string stem = p.stem().string();
-    for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-      const std::string name = it->path().filename().string();
-      if (name.size() <= stem.size() || name.compare(0, stem.size(), stem) != 0) continue;
-      const std::string rest = lower(name.substr(stem.size()));
-      if (std::find(std::begin(kShapeSidecars), std::end(kShapeSidecars), rest) != std::end(kShapeSidecars))
-        out.push_back((p.parent_path() / name).string());
-    }
-    std::sort(out.begin(), out.end());
-    return out;
-  }
-  std::vector<std::string> candidates{path};
-  if (driver == "GPKG")
-    for (const char* s : {"-wal", "-shm", "-journal"}) candidates.push_back(path + s);
-  for (const std::string& c : candidates)
-    if (fs::exists(c, ec)) out.push_back(c);
-  return out;
-}
 
 void check_dataset_path(const std::string& path, const std::string& driver, bool overwrite) {
   std::error_code ec;
@@ -66,6 +36,7 @@ void check_dataset_path(const std::string& path, const std::string& driver, bool
 OgrDataset::OgrDataset(std::string path, std::string driver, bool overwrite)
     : path_(std::move(path)), driver_(std::move(driver)), overwrite_(overwrite) {
   check_dataset_path(path_, driver_, overwrite_);
+  recover_interrupted_swaps(fs::path(path_).parent_path().string());
   gdal_register_once();
   GDALDriver* drv = GetGDALDriverManager()->GetDriverByName(driver_.c_str());
   if (!drv) throw Error(path_ + ": GDAL has no " + driver_ + " driver");
@@ -79,20 +50,28 @@ OgrDataset::OgrDataset(std::string path, std::string driver, bool overwrite)
   fs::remove_all(temp_dir_, ec);
   if (!fs::create_directory(temp_dir_, ec))
     throw Error(path_ + ": cannot create temporary folder " + temp_dir_ + ": " + ec.message());
+  cleanup_ = std::make_unique<CleanupOnSignal>(temp_dir_, true);
   const std::string inner = (fs::path(temp_dir_) / p.filename()).string();
   // A fresh file nobody else reads: no fsync per transaction, and a page cache big enough for the R-tree.
   CPLSetThreadLocalConfigOption("OGR_SQLITE_SYNCHRONOUS", "OFF");
   CPLSetThreadLocalConfigOption("OGR_SQLITE_CACHE", "512");
+  // GeoPackage's last_change: output_time(), not the clock, so the same job writes the same bytes.
+  if (!CPLGetConfigOption("OGR_CURRENT_DATE", nullptr)) {
+    CPLSetThreadLocalConfigOption("OGR_CURRENT_DATE", output_time_text("%Y-%m-%dT%H:%M:%S.000Z").c_str());
+    current_date_set_ = true;
+  }
   ds_ = drv->Create(inner.c_str(), 0, 0, 0, GDT_Unknown, nullptr);
   CPLSetThreadLocalConfigOption("OGR_SQLITE_SYNCHRONOUS", nullptr);
   CPLSetThreadLocalConfigOption("OGR_SQLITE_CACHE", nullptr);
   if (!ds_) {
+    if (current_date_set_) CPLSetThreadLocalConfigOption("OGR_CURRENT_DATE", nullptr);
     fs::remove_all(temp_dir_, ec);
     throw Error(path_ + ": cannot create the " + driver_ + " dataset" + GdalQuiet::last_message());
   }
 }
 
 OgrDataset::~OgrDataset() {
+  if (current_date_set_) CPLSetThreadLocalConfigOption("OGR_CURRENT_DATE", nullptr);
   if (committed_) return;
   if (ds_) GDALClose(ds_);
   std::error_code ec;
@@ -114,6 +93,9 @@ OGRLayer* OgrDataset::create_layer(OGRwkbGeometryType type, const std::string& c
   }
   CPLStringList opts;
   for (const std::string& o : options) opts.AddString(o.c_str());
+  if (driver_ == "ESRI Shapefile") {  // the .dbf header's date: output_time() too
+    opts.SetNameValue("DBF_DATE_LAST_UPDATE", output_time_text("%Y-%m-%d").c_str());
+  }
   OGRLayer* layer = ds_->CreateLayer(fs::path(path_).stem().string().c_str(), srs, type, opts.List());
   if (srs) srs->Release();
   if (!layer) fail("cannot create the layer");
@@ -154,17 +136,14 @@ void OgrDataset::commit() {
   if (ec) fail("cannot list the temporary folder " + temp_dir_ + ": " + ec.message());
   if (std::find(produced.begin(), produced.end(), main_name) == produced.end())
     fail("the " + driver_ + " driver did not produce " + main_name);
-  // Sidecars of the old dataset that the new one lacks would be read with it (a stale .prj, a -wal).
-  for (const std::string& old : existing_dataset_files(path_, driver_)) {
-    const std::string name = fs::path(old).filename().string();
-    if (std::find(produced.begin(), produced.end(), name) == produced.end() && !fs::remove(old, ec))
-      fail("cannot remove the old " + old + ": " + ec.message());
-  }
+  // The old dataset's files, stale sidecars included (a .prj, a -wal the new one lacks), are swapped out
+  // as one set: a failure midway puts them all back (io/output_dir.h).
+  std::vector<std::string> old;
+  for (const std::string& f : existing_dataset_files(path_, driver_)) old.push_back(fs::path(f).filename().string());
   std::stable_partition(produced.begin(), produced.end(), [&](const std::string& n) { return n != main_name; });
-  for (const std::string& name : produced) {
-    fs::rename(fs::path(temp_dir_) / name, p.parent_path() / name, ec);
-    if (ec) fail("cannot move " + name + " into place: " + ec.message());
-  }
+  FileSwap swap(p.parent_path().string(), temp_dir_, produced, old, main_name);
+  swap.apply();  // its errors name the file
+  swap.finish();
   committed_ = true;
   fs::remove_all(temp_dir_, ec);
 }

@@ -4,17 +4,15 @@
 #pragma once
 #include <ogrsf_frmts.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "crs/gdal_util.h"
+#include "io/cleanup.h"
+#include "io/output_dir.h"  // existing_dataset_files
 
 namespace tinopt {
-
-// The files that hold (or would hold) the dataset at `path` for an OGR driver: the path itself and its
-// sidecars (for a shapefile: the same stem with .shp .shx .dbf .prj .cpg .qix .sbn .sbx .shp.xml, any case;
-// for a GeoPackage: -wal -shm -journal). Only those that exist.
-std::vector<std::string> existing_dataset_files(const std::string& path, const std::string& driver);
 
 // Throws Error when any file of the dataset exists and overwrite is false, or the folder is missing.
 void check_dataset_path(const std::string& path, const std::string& driver, bool overwrite);
@@ -49,6 +47,8 @@ class OgrDataset {
   GDALDataset* ds_ = nullptr;
   bool in_transaction_ = false;
   bool committed_ = false;
+  bool current_date_set_ = false;  // OGR_CURRENT_DATE set by us, for this thread
+  std::unique_ptr<CleanupOnSignal> cleanup_;  // Ctrl-C removes temp_dir_
 };
 
 }  // namespace tinopt

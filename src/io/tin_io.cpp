@@ -264,6 +264,7 @@ TinFormat tin_format_from_path(const std::string& path) { return tin_file_format
 
 void write_tin(const Tin& tin, std::ostream& out, TinFormat format, const TinWriteOptions& options) {
   write_stream(tin, out, format, options, "TIN output");
+  out.flush();  // a full disk shows on the last buffer, not before
   if (!out) throw Error("TIN output: write failed");
 }
 

@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "crs/gdal_util.h"
 #include "test_util.h"
+#include "io/output_dir.h"
 #include "io/vector_writer.h"
 
 namespace fs = std::filesystem;
@@ -185,6 +186,37 @@ TEST(VectorWriter, ShapefileSidecarsAndOverwrite) {
   EXPECT_EQ(ds->GetLayer(0)->GetFeatureCount(), 3);
   EXPECT_EQ(ds->GetLayer(0)->GetSpatialRef(), nullptr);
   for (const std::string& name : files_in(tmp.path)) EXPECT_NE(name[0], '.') << name;
+}
+
+// --overwrite of a shapefile: a rename failing at any step leaves the whole old set (with its .prj), never a mix.
+TEST(VectorWriter, ShapefileOverwriteFailingMidwayKeepsTheOldSet) {
+  const std::vector<ContourLine> lines = hill_contours();
+  bool replaced = false;
+  for (int fail_at = 1; fail_at <= 12 && !replaced; ++fail_at) {
+    test::TempDir tmp;
+    const std::string path = tmp / "c.shp";
+    ContourWriteOptions o;
+    o.vector.crs = crs_from_user_input(kCrs);
+    write_contours(lines, path, o);
+    std::map<std::string, std::string> old;
+    for (const std::string& name : files_in(tmp.path)) old[name] = test::read_file(tmp / name);
+    o.vector.overwrite = true;
+    o.vector.crs = "";
+    fail_swap_rename_for_testing(fail_at);
+    try {
+      write_contours(std::vector<ContourLine>(lines.begin(), lines.begin() + 3), path, o);
+      replaced = true;
+      EXPECT_FALSE(fs::exists(tmp / "c.prj"));
+      EXPECT_EQ(open_vector(path)->GetLayer(0)->GetFeatureCount(), 3);
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("c."), std::string::npos) << e.what();
+      std::map<std::string, std::string> now;
+      for (const std::string& name : files_in(tmp.path)) now[name] = test::read_file(tmp / name);
+      EXPECT_TRUE(now == old) << "a mix after failing at rename " << fail_at;
+    }
+    fail_swap_rename_for_testing(0);
+  }
+  EXPECT_TRUE(replaced);
 }
 
 TEST(VectorWriter, ErrorLeavesNothingBehind) {

@@ -5,6 +5,7 @@
 #include <GeographicLib/UTMUPS.hpp>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -161,22 +162,53 @@ TEST_F(RunOnRoad, PageEmbedsThePicturesAndTheTables) {
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);  // self-contained
 }
 
-TEST(Run, SameSeedSameBytes) {
-  test::TempDir tmp;
-  // LandXML records the time of writing unless SOURCE_DATE_EPOCH fixes it (reproducible builds' convention).
-  setenv("SOURCE_DATE_EPOCH", "1700000000", 1);
-  for (const char* dir : {"a", "b"}) {
-    const test::RunResult r = test::run_tinopt(
-        "run '" + kRoad + "' -o '" + (tmp / dir) + "' --no-html --tin-format xml --contour-format gpkg -q", tmp);
-    ASSERT_EQ(r.status, 0) << r.err;
+// What may differ between two runs with the same seed: report.json's "timings", "peak_memory_bytes" and
+// optimize "seconds" and "stage_seconds", the same figures in report.html, and the command line (here: the output folder).
+std::string without_run_specifics(const std::string& dir, const std::string& name) {
+  std::string text = test::read_file(dir + "/" + name);
+  for (std::size_t at; (at = text.find(dir)) != std::string::npos;) text.replace(at, dir.size(), "OUT");
+  if (name == "report.json") {
+    json j = json::parse(text);
+    j.erase("timings");
+    j.erase("peak_memory_bytes");
+    j["optimize"].erase("seconds");
+    j["optimize"].erase("stage_seconds");
+    return j.dump();
   }
+  if (name == "report.html") {
+    char cell[64];  // the optimiser table's seconds cell
+    std::snprintf(cell, sizeof cell, ">%.2f<", read_json(dir + "/report.json")["optimize"]["seconds"].get<double>());
+    if (const std::size_t at = text.find(cell); at != std::string::npos) text.replace(at, std::strlen(cell), "><");
+    const std::size_t t = text.find("<h2>Timings</h2>"), end = text.find("MiB.</p>", t);
+    if (t != std::string::npos && end != std::string::npos) text.erase(t, end - t);
+  }
+  return text;
+}
+
+// Every file of every format, byte for byte, without SOURCE_DATE_EPOCH: outputs are reproducible by default.
+TEST(Run, SameSeedSameBytes) {
   unsetenv("SOURCE_DATE_EPOCH");
-  EXPECT_TRUE(test::read_file(tmp / "a/optimized.xml") == test::read_file(tmp / "b/optimized.xml"));
-  EXPECT_TRUE(test::read_file(tmp / "a/delaunay.xml") == test::read_file(tmp / "b/delaunay.xml"));
-  EXPECT_FALSE(fs::exists(tmp / "a/report.html"));
-  const Tin a = read_tin(tmp / "a/optimized.xml");
-  EXPECT_EQ(a.vertices.size(), read_text_points(kRoad, {}).points.size());
-  EXPECT_GT(read_layer(tmp / "a/contours-optimized.gpkg").features, 0u);
+  const std::vector<std::string> variants{"--tin-format ply --contour-format shp",
+                                          "--tin-format xml --contour-format gpkg --no-html",
+                                          "--tin-format obj --contour-format geojson --no-html --strategy greedy",
+                                          "--tin-format off --contour-format fgb --no-html --strategy greedy",
+                                          "--tin-format shp --contour-format dxf --no-html --strategy greedy",
+                                          "--tin-format gpkg --contour-format csv --no-html --strategy greedy"};
+  for (const std::string& v : variants) {
+    test::TempDir tmp;
+    for (const char* dir : {"a", "b"}) {
+      const test::RunResult r = test::run_tinopt("run '" + kRoad + "' -o '" + (tmp / dir) + "' --seed 3 " + v + " -q", tmp);
+      ASSERT_EQ(r.status, 0) << v << ": " << r.err;
+    }
+    std::size_t files = 0;
+    for (const auto& e : fs::directory_iterator(tmp.path / "a")) {
+      const std::string name = e.path().filename().string();
+      ASSERT_TRUE(fs::exists(tmp.path / "b" / name)) << v << ": " << name;
+      EXPECT_TRUE(without_run_specifics(tmp / "a", name) == without_run_specifics(tmp / "b", name)) << v << ": " << name << " differs";
+      ++files;
+    }
+    EXPECT_GE(files, 5u) << v;
+  }
 }
 
 // The formats only the tables' rows gave `run` (shapefile TINs, CSV contours) are written too.
