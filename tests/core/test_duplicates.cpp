@@ -8,9 +8,10 @@
 namespace tinopt {
 namespace {
 
-// Five points with a square's corners; corner (0,0) appears three times, (1,1) twice.
+// Five points with a square's corners; corner (0,0) appears three times, (1,1) twice. The first height of
+// each is neither the smallest nor the largest, so first, min and max all give different heights.
 std::vector<Vec3> points_with_duplicates() {
-  return {{0, 0, 1}, {1, 0, 0}, {1, 1, 5}, {0, 0, 4}, {0, 1, 0}, {1, 1, 7}, {0, 0, 2}, {0.5, 0.4, 3}};
+  return {{0, 0, 2}, {1, 0, 0}, {1, 1, 6}, {0, 0, 4}, {0, 1, 0}, {1, 1, 7}, {0, 0, 1}, {0.5, 0.4, 3}, {1, 1, 5}};
 }
 
 double z_at(const Tin& tin, double x, double y) {
@@ -32,10 +33,10 @@ TEST(Duplicates, EachPolicyChoosesTheHeight) {
     DuplicatePolicy policy;
     double z00, z11;
   };
-  for (const Case& c : {Case{DuplicatePolicy::First, 1, 5}, Case{DuplicatePolicy::Min, 1, 5},
+  for (const Case& c : {Case{DuplicatePolicy::First, 2, 6}, Case{DuplicatePolicy::Min, 1, 5},
                         Case{DuplicatePolicy::Max, 4, 7}, Case{DuplicatePolicy::Mean, 7.0 / 3, 6}}) {
     const TriangulateResult r = triangulate(pts, {.duplicates = c.policy});
-    EXPECT_EQ(r.duplicates_merged, 3u) << to_string(c.policy);
+    EXPECT_EQ(r.duplicates_merged, 4u) << to_string(c.policy);
     ASSERT_EQ(r.tin.vertices.size(), 5u);
     EXPECT_DOUBLE_EQ(z_at(r.tin, 0, 0), c.z00) << to_string(c.policy);
     EXPECT_DOUBLE_EQ(z_at(r.tin, 1, 1), c.z11) << to_string(c.policy);
@@ -63,7 +64,7 @@ TEST(Duplicates, ErrorPolicyNamesThePair) {
   } catch (const Error& e) {
     const std::string msg = e.what();
     EXPECT_NE(msg.find("points 1 and 4"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("3 duplicates"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("4 duplicates"), std::string::npos) << msg;
   }
 }
 

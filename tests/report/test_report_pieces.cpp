@@ -63,11 +63,24 @@ TEST(TinDifference, SwappedSquareMatchesTheIntegrals) {
 
 TEST(TinDifference, GridOverCoversTheBox) {
   const Tin tin = test::random_terrain(500, 3);
+  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  for (const Vec3& v : tin.vertices) {
+    x0 = std::min(x0, v.x), x1 = std::max(x1, v.x);
+    y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+  }
   const Grid g = grid_over(tin, 10000);
   EXPECT_NEAR(static_cast<double>(g.nx * g.ny), 10000, 1500);
-  EXPECT_GE(g.x0, 0);
-  EXPECT_LE(g.x0 + static_cast<double>(g.nx - 1) * g.dx, 100);
   EXPECT_DOUBLE_EQ(g.dx, g.dy);
+  // In x and in y: the first and last nodes inside the box, and less than one cell from its edges.
+  const double gx1 = g.x0 + static_cast<double>(g.nx - 1) * g.dx, gy1 = g.y0 + static_cast<double>(g.ny - 1) * g.dy;
+  EXPECT_GE(g.x0, x0);
+  EXPECT_LT(g.x0 - x0, g.dx);
+  EXPECT_LE(gx1, x1);
+  EXPECT_LT(x1 - gx1, g.dx);
+  EXPECT_GE(g.y0, y0);
+  EXPECT_LT(g.y0 - y0, g.dy);
+  EXPECT_LE(gy1, y1);
+  EXPECT_LT(y1 - gy1, g.dy);
 }
 
 TEST(ReportHtml, TablesFromTheJsonAndImagesEmbedded) {
