@@ -44,7 +44,7 @@ void print_text(const std::string& path, const TinStats& s, const MetreAreas& m,
     std::printf("xy area m2       %.10g (%s)\n", m.xy_area, m.method.c_str());
     std::printf("surface area m2  %.10g\n", m.surface_area);
   }
-  std::printf("boundary loops   %zu\n", v.boundary_loops);
+  std::printf("boundary loops   %zu (%zu component(s), %zu hole(s))\n", v.boundary_loops, v.components, v.holes);
   std::printf("valid            %s\n", v.ok ? "yes" : ("no (" + std::to_string(v.problem_count) + " problems)").c_str());
   for (const std::string& p : v.problems) std::printf("  - %s\n", p.c_str());
 }

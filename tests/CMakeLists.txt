@@ -9,6 +9,7 @@ add_executable(tinopt_tests
   contour/test_contour.cpp
   core/test_duplicates.cpp
   core/test_enum_table.cpp
+  core/test_holes.cpp
   core/test_energy.cpp
   core/test_fork_join.cpp
   core/test_rasterize.cpp

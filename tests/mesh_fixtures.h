@@ -72,6 +72,42 @@ inline Tin make_tin(std::vector<Vec3> vertices, std::vector<Triangle> triangles)
   return tin;
 }
 
+// Appends to `tin` a grid of n x n square cells of side `cell` from (x0, y0), two triangles per cell,
+// z = x / 10 + y / 20; cells where skip(i, j) holds are left out (holes). Call build_neighbours after.
+template <class Skip>
+void add_grid(Tin& tin, double x0, double y0, int n, double cell, Skip skip) {
+  const Index base = static_cast<Index>(tin.vertices.size());
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) {
+      const double x = x0 + i * cell, y = y0 + j * cell;
+      tin.vertices.push_back({x, y, (x - x0) / 10 + (y - y0) / 20});
+    }
+  auto id = [&](int i, int j) { return base + Index(j * (n + 1) + i); };
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      if (skip(i, j)) continue;
+      tin.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      tin.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+}
+inline void add_grid(Tin& tin, double x0, double y0, int n, double cell) {
+  add_grid(tin, x0, y0, n, cell, [](int, int) { return false; });
+}
+
+// Vertices no triangle uses, removed (grids with holes leave some): indices renumbered, neighbours rebuilt.
+inline void drop_unused_vertices(Tin& tin) {
+  std::vector<Index> id(tin.vertices.size(), kNone);
+  for (const Triangle& t : tin.triangles)
+    for (Index v : t) id[v] = 0;
+  std::vector<Vec3> kept;
+  for (std::size_t v = 0; v < id.size(); ++v)
+    if (id[v] == 0) id[v] = static_cast<Index>(kept.size()), kept.push_back(tin.vertices[v]);
+  for (Triangle& t : tin.triangles)
+    for (Index& v : t) v = id[v];
+  tin.vertices = std::move(kept);
+  build_neighbours(tin, "fixture");
+}
+
 using EdgeKey = std::pair<Index, Index>;  // unordered vertex pair, smaller first
 inline EdgeKey edge_key(Index a, Index b) { return a < b ? EdgeKey{a, b} : EdgeKey{b, a}; }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 
 #include "core/predicates.h"
@@ -22,7 +23,7 @@ class Checker {
     check_edges();
     if (v_.problem_count == 0) check_vertices_and_boundary();
     if (opt_.terrain) check_orientation();
-    if (opt_.terrain && v_.problem_count == 0) check_planar_area();
+    if (opt_.terrain && v_.problem_count == 0) check_plan_overlap();
     v_.ok = v_.problem_count == 0;
     return std::move(v_);
   }
@@ -147,6 +148,7 @@ class Checker {
       for (Index w = static_cast<Index>(v); w != kNone && !visited[w]; w = boundary_out[w]) visited[w] = 1;
     }
     v_.components = count_components();
+    if (opt_.terrain && v_.boundary_loops > v_.components) v_.holes = v_.boundary_loops - v_.components;
     const long long edges = (3 * static_cast<long long>(nt) + static_cast<long long>(v_.boundary_edges)) / 2;
     v_.euler = static_cast<long long>(used) - edges + static_cast<long long>(nt);
     if (opt_.require_single_boundary && v_.boundary_loops != 1)
@@ -223,49 +225,140 @@ class Checker {
     if (flat > 1) problem(std::to_string(flat) + " triangles have zero XY area in all");
   }
 
-  // With every triangle upward and manifold, the plan view covers the boundary's interior a whole
-  // number of times; it is once exactly when the areas match and no interior vertex winds twice.
-  void check_planar_area() {
-    long double tri_area = 0, loop_area = 0;
-    const Vec3 o = tin_.vertices[tin_.triangles.empty() ? 0 : tin_.triangles[0][0]];
-    auto cross_z = [&](const Vec3& a, const Vec3& b) {
-      return static_cast<long double>(a.x - o.x) * (b.y - o.y) - static_cast<long double>(a.y - o.y) * (b.x - o.x);
-    };
-    std::vector<double> angle(tin_.vertices.size(), 0.0);
-    std::vector<char> on_boundary(tin_.vertices.size(), 0);
+  // Interior half-edges cancel in pairs, so comparing the triangles' area with the boundary's proves nothing;
+  // what does: an upward, vertex-manifold TIN covers a point as often as its boundary loops wind around it.
+  // With no interior vertex wrapped twice, loops that neither cross nor touch, and winding exactly 1 just
+  // inside every loop, each point of the plane is covered at most once, whatever the holes and components.
+  void check_plan_overlap() {
+    const std::size_t nv = tin_.vertices.size();
+    std::vector<double> angle(nv, 0.0);
+    std::vector<char> on_boundary(nv, 0);
     for (std::size_t t = 0; t < tin_.triangles.size(); ++t) {
       const Triangle& tri = tin_.triangles[t];
       for (Index i = 0; i < 3; ++i) {
-        const Vec3& a = tin_.vertices[tri[next3(i)]];
-        const Vec3& b = tin_.vertices[tri[prev3(i)]];
-        const long double c = cross_z(a, b);
-        tri_area += c;
         if (tin_.neighbours[t][i] == kNone) {
-          loop_area += c;
+          edges_.push_back({tri[next3(i)], tri[prev3(i)], static_cast<Index>(t)});
           on_boundary[tri[next3(i)]] = on_boundary[tri[prev3(i)]] = 1;
         }
         const Vec3& p = tin_.vertices[tri[i]];
-        const Vec3 u = a - p, w = b - p;
+        const Vec3 u = tin_.vertices[tri[next3(i)]] - p, w = tin_.vertices[tri[prev3(i)]] - p;
         angle[tri[i]] += std::atan2(u.x * w.y - u.y * w.x, u.x * w.x + u.y * w.y);
       }
     }
-    const long double scale = std::max(std::fabs(tri_area), std::fabs(loop_area));
-    if (std::fabs(tri_area - loop_area) > 1e-9L * scale)
-      problem("triangles cover " + std::to_string(static_cast<double>(tri_area / 2)) +
-              " in XY but the boundary encloses " + std::to_string(static_cast<double>(loop_area / 2)) +
-              ": triangles overlap in plan");
-    for (std::size_t v = 0; v < angle.size(); ++v)
+    for (std::size_t v = 0; v < nv; ++v)
       if (!on_boundary[v] && angle[v] > 3 * std::numbers::pi) {
         problem("interior vertex " + std::to_string(v) + " is wrapped " +
                 std::to_string(std::lround(angle[v] / (2 * std::numbers::pi))) + " times: triangles overlap in plan");
-        break;
+        return;
       }
+    if (check_boundary_crossings()) check_loop_winding();
+  }
+
+  struct BoundaryEdge {
+    Index a, b, t;  // directed a -> b with triangle t on its left
+  };
+
+  // Sweep over x: every pair of boundary edges whose x ranges overlap is tested exactly. False on a crossing.
+  bool check_boundary_crossings() {
+    const auto& V = tin_.vertices;
+    std::vector<std::size_t> order(edges_.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    auto xmin = [&](std::size_t k) { return std::min(V[edges_[k].a].x, V[edges_[k].b].x); };
+    std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return xmin(i) < xmin(j); });
+    for (std::size_t oi = 0; oi < order.size(); ++oi) {
+      const BoundaryEdge& e = edges_[order[oi]];
+      const double xmax = std::max(V[e.a].x, V[e.b].x);
+      const double ylo = std::min(V[e.a].y, V[e.b].y), yhi = std::max(V[e.a].y, V[e.b].y);
+      for (std::size_t oj = oi + 1; oj < order.size() && xmin(order[oj]) <= xmax; ++oj) {
+        const BoundaryEdge& f = edges_[order[oj]];
+        if (std::max(V[f.a].y, V[f.b].y) < ylo || std::min(V[f.a].y, V[f.b].y) > yhi) continue;
+        if (!segments_meet(e, f)) continue;
+        problem("boundary edges (" + std::to_string(e.a) + ", " + std::to_string(e.b) + ") and (" +
+                std::to_string(f.a) + ", " + std::to_string(f.b) + ") cross or touch: triangles overlap in plan");
+        return false;
+      }
+    }
+    return true;
+  }
+
+  // Whether two boundary edges share more than the one vertex consecutive edges of a loop share.
+  bool segments_meet(const BoundaryEdge& e, const BoundaryEdge& f) const {
+    const auto& V = tin_.vertices;
+    const Index shared = e.a == f.a || e.a == f.b ? e.a : e.b == f.a || e.b == f.b ? e.b : kNone;
+    if (shared != kNone) {  // they overlap only when collinear and leaving the shared vertex the same way
+      const Vec3& q = V[shared];
+      const Vec3& p = V[e.a == shared ? e.b : e.a];
+      const Vec3& s = V[f.a == shared ? f.b : f.a];
+      auto sgn = [](double d) { return (d > 0) - (d < 0); };
+      return orient2d(p, q, s) == 0 && sgn(p.x - q.x) == sgn(s.x - q.x) && sgn(p.y - q.y) == sgn(s.y - q.y);
+    }
+    const Vec3 &p = V[e.a], &q = V[e.b], &r = V[f.a], &s = V[f.b];
+    const int o1 = orient2d(p, q, r), o2 = orient2d(p, q, s), o3 = orient2d(r, s, p), o4 = orient2d(r, s, q);
+    if (o1 * o2 > 0 || o3 * o4 > 0) return false;
+    if (o1 != 0 || o2 != 0) return true;
+    // Collinear: they meet when their bounding boxes do (the sweep already saw the x ranges overlap).
+    return std::max(std::min(p.x, q.x), std::min(r.x, s.x)) <= std::min(std::max(p.x, q.x), std::max(r.x, s.x)) &&
+           std::max(std::min(p.y, q.y), std::min(r.y, s.y)) <= std::min(std::max(p.y, q.y), std::max(r.y, s.y));
+  }
+
+  // The winding number of all loops at the centroid of one boundary triangle of each loop must be 1: a
+  // component lying on another (or inside none of its loops' interiors) winds 2 (or 0) there.
+  void check_loop_winding() {
+    const auto& V = tin_.vertices;
+    // Horizontal strips of edges, so each query looks only at the edges its ray can cross.
+    double ylo = std::numeric_limits<double>::infinity(), yhi = -ylo;
+    for (const BoundaryEdge& e : edges_) ylo = std::min({ylo, V[e.a].y, V[e.b].y}), yhi = std::max({yhi, V[e.a].y, V[e.b].y});
+    const std::size_t strips = std::clamp<std::size_t>(
+        static_cast<std::size_t>(2 * std::sqrt(static_cast<double>(edges_.size()))), 1, 4096);
+    const double h = (yhi - ylo) / static_cast<double>(strips);
+    auto strip_of = [&](double y) {
+      if (!(h > 0)) return std::size_t{0};
+      return std::min(strips - 1, static_cast<std::size_t>(std::max(0.0, (y - ylo) / h)));
+    };
+    std::vector<std::vector<std::uint32_t>> in_strip(strips);
+    for (std::size_t k = 0; k < edges_.size(); ++k) {
+      const double a = V[edges_[k].a].y, b = V[edges_[k].b].y;
+      for (std::size_t s = strip_of(std::min(a, b)); s <= strip_of(std::max(a, b)); ++s)
+        in_strip[s].push_back(static_cast<std::uint32_t>(k));
+    }
+    std::vector<Index> next(V.size(), kNone);
+    for (const BoundaryEdge& e : edges_) next[e.a] = static_cast<Index>(&e - edges_.data());
+    std::vector<char> visited(edges_.size(), 0);
+    for (std::size_t k = 0; k < edges_.size(); ++k) {
+      if (visited[k]) continue;
+      // The centroid of the first triangle along the loop whose rounded centroid is strictly inside it
+      // (a sliver's may not be); a loop of slivers only is not tested.
+      Vec3 c{};
+      Index t = kNone;
+      for (Index j = static_cast<Index>(k); j != kNone && !visited[j]; j = next[edges_[j].b]) {
+        visited[j] = 1;
+        if (t != kNone) continue;
+        const Triangle& tri = tin_.triangles[edges_[j].t];
+        const Vec3 m{(V[tri[0]].x + V[tri[1]].x + V[tri[2]].x) / 3, (V[tri[0]].y + V[tri[1]].y + V[tri[2]].y) / 3, 0};
+        if (orient2d(V[tri[0]], V[tri[1]], m) > 0 && orient2d(V[tri[1]], V[tri[2]], m) > 0 &&
+            orient2d(V[tri[2]], V[tri[0]], m) > 0)
+          c = m, t = edges_[j].t;
+      }
+      if (t == kNone) continue;
+      int winding = 0;  // Sunday's crossing rule with exact orientation
+      for (std::uint32_t m : in_strip[strip_of(c.y)]) {
+        const Vec3 &a = V[edges_[m].a], &b = V[edges_[m].b];
+        if (a.y <= c.y && b.y > c.y && orient2d(a, b, c) > 0) ++winding;
+        if (a.y > c.y && b.y <= c.y && orient2d(a, b, c) < 0) --winding;
+      }
+      if (winding != 1) {
+        problem("the boundary winds " + std::to_string(winding) + " times around " + tri_name(t) +
+                ": triangles overlap in plan or a hole lies outside its component");
+        return;
+      }
+    }
   }
 
   const Tin& tin_;
   const ValidateOptions& opt_;
   Validation v_;
   std::vector<std::uint64_t> half_;
+  std::vector<BoundaryEdge> edges_;
 };
 
 }  // namespace

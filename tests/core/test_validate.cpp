@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "triangulate/delaunay.h"
+#include "mesh_fixtures.h"
 #include "test_util.h"
 #include "core/validate.h"
 
@@ -85,23 +86,81 @@ TEST(Validate, CatchesAVertexWrappedTwice) {
 TEST(Validate, CountsBoundaryLoopsOfATinWithAHole) {
   // A 4x4 grid of squares with two inner cells removed: one outer loop, one hole.
   Tin tin;
-  for (int j = 0; j <= 4; ++j)
-    for (int i = 0; i <= 4; ++i) tin.vertices.push_back({double(i), double(j), 0});
-  auto id = [](int i, int j) { return Index(j * 5 + i); };
-  for (int j = 0; j < 4; ++j)
-    for (int i = 0; i < 4; ++i) {
-      if (j == 1 && (i == 1 || i == 2)) continue;
-      tin.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-      tin.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-    }
+  test::add_grid(tin, 0, 0, 4, 1, [](int i, int j) { return j == 1 && (i == 1 || i == 2); });
   build_neighbours(tin);
-  Validation v = validate(tin, {.terrain = true, .require_single_boundary = false});
+  Validation v = validate(tin);
   EXPECT_TRUE(v.ok) << (v.problems.empty() ? "" : v.problems.front());
   EXPECT_EQ(v.boundary_loops, 2u);
+  EXPECT_EQ(v.components, 1u);
+  EXPECT_EQ(v.holes, 1u);
   EXPECT_EQ(v.euler, 0);
-  v = validate(tin);
+  v = validate(tin, {.require_single_boundary = true});
   EXPECT_FALSE(v.ok);
   EXPECT_TRUE(mentions(v, "2 loops"));
+}
+
+// Coordinates far from the origin, as real data are: the checks must be exact there too.
+constexpr double kX0 = 512345.25, kY0 = 5401234.75;
+
+TEST(Validate, TwoComponentsApartAreValid) {
+  Tin tin;
+  test::add_grid(tin, kX0, kY0, 3, 2.5);
+  test::add_grid(tin, kX0 + 20, kY0 + 3, 2, 2.5);
+  build_neighbours(tin);
+  const Validation v = validate(tin);
+  EXPECT_TRUE(v.ok) << (v.problems.empty() ? "" : v.problems.front());
+  EXPECT_EQ(v.components, 2u);
+  EXPECT_EQ(v.boundary_loops, 2u);
+  EXPECT_EQ(v.holes, 0u);
+  EXPECT_EQ(v.euler, 2);
+}
+
+TEST(Validate, AnIslandInALakeIsValid) {
+  // A 6x6 grid whose middle 4x4 cells are a lake, with a 2x2 island inside it that touches no shore.
+  Tin tin;
+  test::add_grid(tin, kX0, kY0, 6, 1, [](int i, int j) { return i >= 1 && i <= 4 && j >= 1 && j <= 4; });
+  test::drop_unused_vertices(tin);
+  test::add_grid(tin, kX0 + 2, kY0 + 2, 2, 0.5);
+  build_neighbours(tin);
+  const Validation v = validate(tin);
+  EXPECT_TRUE(v.ok) << (v.problems.empty() ? "" : v.problems.front());
+  EXPECT_EQ(v.components, 2u);
+  EXPECT_EQ(v.boundary_loops, 3u);
+  EXPECT_EQ(v.holes, 1u);
+  EXPECT_EQ(v.unused_vertices, 0u);
+}
+
+TEST(Validate, CatchesComponentsThatOverlapInPlan) {
+  // Each component alone is valid and their loops are consistent, so only a plan-view test sees this.
+  Tin tin;
+  test::add_grid(tin, kX0, kY0, 4, 1);
+  test::add_grid(tin, kX0 + 2.5, kY0 + 1.5, 4, 1);
+  build_neighbours(tin);
+  const Validation v = validate(tin);
+  EXPECT_FALSE(v.ok);
+  EXPECT_TRUE(mentions(v, "cross or touch")) << (v.problems.empty() ? "" : v.problems.front());
+}
+
+TEST(Validate, CatchesAComponentLyingOnAnother) {
+  // No boundary edges cross: the small grid lies wholly on the large one, where the loops wind twice.
+  Tin tin;
+  test::add_grid(tin, kX0, kY0, 6, 1);
+  test::add_grid(tin, kX0 + 2.25, kY0 + 2.25, 2, 0.5);
+  build_neighbours(tin);
+  const Validation v = validate(tin);
+  EXPECT_FALSE(v.ok);
+  EXPECT_TRUE(mentions(v, "winds 2 times")) << (v.problems.empty() ? "" : v.problems.front());
+}
+
+TEST(Validate, CatchesComponentsTouchingAtOnePoint) {
+  // Two grids whose corners meet at the same XY through two different vertices: not vertex-manifold in plan.
+  Tin tin;
+  test::add_grid(tin, kX0, kY0, 2, 1);
+  test::add_grid(tin, kX0 + 2, kY0 + 2, 2, 1);
+  build_neighbours(tin);
+  const Validation v = validate(tin);
+  EXPECT_FALSE(v.ok);
+  EXPECT_TRUE(mentions(v, "cross or touch"));
 }
 
 TEST(Validate, CatchesUnusedVerticesAndBadIndices) {
