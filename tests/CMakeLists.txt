@@ -35,6 +35,7 @@ add_executable(tinopt_tests
   render/test_render.cpp
   report/test_report_pieces.cpp
   tools/test_terrains.cpp
+  triangulate/test_constrained.cpp
   triangulate/test_delaunay.cpp
 )
 target_link_libraries(tinopt_tests PRIVATE tinopt_lib tinopt_cli tinopt_terrains GTest::gtest_main)

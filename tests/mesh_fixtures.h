@@ -183,3 +183,37 @@ inline double ref_energy(const Tin& tin, EnergyKind kind, double gamma) {
 }
 
 }  // namespace tinopt::test
+
+namespace tinopt::test {
+
+// "" when every segment of `line` is a chain of constrained edges of r.tin: the TIN vertices within
+// 1 micrometre of the segment, in order along it, joined by constrained edges from one end to the other
+// (crossings are rounded to doubles, so they lie within rounding of both lines). Else what is wrong.
+inline std::string chain_problem(const TriangulateResult& r, const std::vector<Vec3>& line) {
+  const std::set<EdgeKey> edges = all_edges(r.tin);
+  std::set<EdgeKey> constrained;
+  for (const auto& e : r.constrained_edges) constrained.insert(edge_key(e[0], e[1]));
+  for (std::size_t k = 0; k + 1 < line.size(); ++k) {
+    const Vec3 a = line[k], b = line[k + 1];
+    const double len = std::hypot(b.x - a.x, b.y - a.y);
+    std::vector<std::pair<double, Index>> on;
+    for (std::size_t v = 0; v < r.tin.vertices.size(); ++v) {
+      const Vec3& p = r.tin.vertices[v];
+      const double t = ((p.x - a.x) * (b.x - a.x) + (p.y - a.y) * (b.y - a.y)) / (len * len);
+      const double d = std::fabs((p.x - a.x) * (b.y - a.y) - (p.y - a.y) * (b.x - a.x)) / len;
+      if (t > -1e-9 && t < 1 + 1e-9 && d < 1e-6) on.push_back({t, static_cast<Index>(v)});
+    }
+    std::sort(on.begin(), on.end());
+    const std::string seg = "segment " + std::to_string(k) + ": ";
+    if (on.size() < 2 || on.front().first > 1e-9 || on.back().first < 1 - 1e-9) return seg + "no vertex at an end";
+    for (std::size_t i = 0; i + 1 < on.size(); ++i) {
+      const EdgeKey e = edge_key(on[i].second, on[i + 1].second);
+      const std::string name = std::to_string(e.first) + "-" + std::to_string(e.second);
+      if (!edges.count(e)) return seg + "no TIN edge " + name;
+      if (!constrained.count(e)) return seg + "edge " + name + " not reported constrained";
+    }
+  }
+  return "";
+}
+
+}  // namespace tinopt::test

@@ -31,12 +31,16 @@ GeometryFrame prepare_for_geometry(std::vector<Vec3>& points, const std::string&
   }
   if (!options.scale_z) f.z_scale = 1;
   f.metric.z_scale = f.z_scale;
-  if (f.geographic) {
-    to_metric(f.metric, points);
-  } else if (f.z_scale != 1) {
-    for (Vec3& p : points) p.z *= f.z_scale;
-  }
+  to_frame(f, points);
   return f;
+}
+
+void to_frame(const GeometryFrame& frame, std::vector<Vec3>& points) {
+  if (frame.geographic) {
+    to_metric(frame.metric, points);
+  } else if (frame.z_scale != 1) {
+    for (Vec3& p : points) p.z *= frame.z_scale;
+  }
 }
 
 namespace {
@@ -66,11 +70,22 @@ void restore_exact(const GeometryFrame& frame, Tin& tin, const std::vector<Vec3>
   const std::size_t n = vertex_of_input.empty() ? tin.vertices.size() : vertex_of_input.size();
   if (n > original.size()) throw Error("restore_exact: fewer original points than TIN vertices");
   for (std::size_t i = 0; i < n; ++i) {
+    if (!vertex_of_input.empty() && vertex_of_input[i] < 0) continue;  // dropped (outside a boundary)
     const std::size_t v = vertex_of_input.empty() ? i : static_cast<std::size_t>(vertex_of_input[i]);
     if (done[v]) continue;
     done[v] = true;
     Vec3& p = tin.vertices[v];
     p = {original[i].x, original[i].y, frame.z_scale == 1 ? p.z : p.z / frame.z_scale};
+  }
+  // Vertices no input point gave (breakline crossings, say) go back the inexact way.
+  std::vector<Vec3> added;
+  for (std::size_t v = 0; v < done.size(); ++v)
+    if (!done[v]) added.push_back(tin.vertices[v]);
+  if (!added.empty()) {
+    if (frame.geographic) from_metric(frame.metric, added);
+    else for (Vec3& p : added) p.z /= frame.z_scale;
+    for (std::size_t v = 0, k = 0; v < done.size(); ++v)
+      if (!done[v]) tin.vertices[v] = added[k++];
   }
   to_target(frame, tin, target_crs);
 }

@@ -32,12 +32,16 @@ struct FrameOptions {
 // Projects `points` (in CRS `crs`) into the frame geometry should run in, in place.
 GeometryFrame prepare_for_geometry(std::vector<Vec3>& points, const std::string& crs, const FrameOptions& options = {});
 
+// Other points in the input CRS (breaklines, boundaries) moved into the same frame, in place.
+void to_frame(const GeometryFrame& frame, std::vector<Vec3>& points);
+
 // Back to the input CRS (inverse projection and z scale), then to target_crs when it is not empty; sets tin.crs.
 void restore(const GeometryFrame& frame, Tin& tin, const std::string& target_crs = "");
 
 // As restore, but the vertices' x, y are copied bit for bit from the original points (the TIN's vertex v
-// came from the first input point i with vertex_of_input[i] == v; empty vertex_of_input: i == v), so a
-// lon/lat input comes back exactly. z is the TIN's, unscaled.
+// came from the first input point i with vertex_of_input[i] == v; empty vertex_of_input: i == v; < 0: point i
+// was dropped), so a lon/lat input comes back exactly. z is the TIN's, unscaled. Vertices that no input point
+// gave (added by breaklines) are restored as restore() does.
 void restore_exact(const GeometryFrame& frame, Tin& tin, const std::vector<Vec3>& original,
                    const std::vector<std::int32_t>& vertex_of_input, const std::string& target_crs = "");
 

@@ -1,8 +1,11 @@
-// Points -> 2D Delaunay TIN (CGAL), converted into the compact Tin.
+// Points -> 2D Delaunay TIN (CGAL), converted into the compact Tin; with breaklines and boundaries, the
+// constrained Delaunay TIN (triangulate/constrained.cpp), clipped to the boundary and trimmed by max_edge.
 #pragma once
+#include <array>
 #include <cstddef>
 #include <vector>
 
+#include "core/constraints.h"
 #include "core/duplicates.h"
 #include "core/progress.h"
 #include "core/tin.h"
@@ -11,15 +14,32 @@ namespace tinopt {
 
 struct TriangulateOptions {
   DuplicatePolicy duplicates = DuplicatePolicy::Mean;
+  // Triangles with an edge longer than this are removed (0: none), so that bays and voids open up;
+  // triangulate/trim.h says which ones stay.
+  double max_edge = 0;
 };
 
 struct TriangulateResult {
   Tin tin;                                    // vertices: the distinct points, in input order
   std::size_t input_points = 0;
   std::size_t duplicates_merged = 0;          // input points folded into another with the same XY
-  std::vector<std::int32_t> vertex_of_input;  // input point i became tin.vertices[vertex_of_input[i]]; empty: i
+  std::vector<std::int32_t> vertex_of_input;  // input point i became tin.vertices[vertex_of_input[i]] (kNone:
+                                              // dropped outside the boundary); empty: i
   double seconds_insert = 0;                  // CGAL spatial sort + insertion
   double seconds_convert = 0;                 // duplicates merged + conversion to the compact Tin
+
+  // With constraints (all zero or empty without). tin.vertices holds the kept data points first, in
+  // input order, then the vertices the constraints added.
+  std::vector<std::array<Index, 2>> constrained_edges;  // TIN edges on a breakline or ring (vertex pairs, a < b)
+  std::size_t constraint_vertices = 0;      // vertices added by breakline and ring points
+  std::size_t constraint_on_points = 0;     // breakline/ring points at the XY of a data point (a 3D one sets its z)
+  std::size_t draped_vertices = 0;          // of the 2D lines' points, heights taken from the TIN of the points
+  std::size_t intersection_vertices = 0;    // where constraints cross: z is the mean of the crossing 3D lines' z
+                                            // there (of the draped 2D lines' where no 3D line crosses)
+  double intersection_z_spread = 0;         // the largest difference between those lines' z at a crossing
+  std::size_t points_outside = 0;           // input points outside the boundary: dropped (vertex_of_input kNone)
+  std::size_t max_edge_removed = 0;         // triangles removed by max_edge
+  std::size_t max_edge_kept = 0;            // longer than max_edge but kept (triangulate/trim.h)
 };
 
 // Delaunay triangulation of the XY projection. Throws Error when fewer than 3 distinct points remain,
@@ -27,5 +47,11 @@ struct TriangulateResult {
 // The points are taken by value: move them in when they are no longer needed, to save a copy.
 TriangulateResult triangulate(std::vector<Vec3> points, const TriangulateOptions& options = {},
                               const ProgressFn& progress = {});
+
+// As above, with the constraints: without any (and max_edge 0) exactly the Delaunay TIN above. Crossing
+// constraints meet at a new vertex. Throws Error naming the line (`where`) for a 2D line point outside the
+// points' hull (no height to drape), and for a boundary that leaves no triangle.
+TriangulateResult triangulate(std::vector<Vec3> points, const Constraints& constraints,
+                              const TriangulateOptions& options = {}, const ProgressFn& progress = {});
 
 }  // namespace tinopt

@@ -1,0 +1,26 @@
+// What a TIN must follow besides its points: breaklines and boundary rings (value types; read by
+// io/constraint_reader.h, honoured by triangulate/constrained.cpp).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "core/vec3.h"
+
+namespace tinopt {
+
+// A polyline the TIN must follow: each segment becomes a chain of TIN edges (a constrained edge).
+struct ConstraintLine {
+  std::vector<Vec3> points;  // in the frame of the points; at least 2
+  bool has_z = true;         // false: the heights are taken from the TIN of the points (draped)
+  std::string where;         // "roads.gpkg: layer kerbs, feature 12", for messages
+};
+
+// What the TIN must follow besides its points. Rings are closed implicitly (last point != first); the
+// TIN is clipped to the inside of the rings by the even-odd rule, so a ring inside another is a hole.
+struct Constraints {
+  std::vector<ConstraintLine> breaklines;
+  std::vector<ConstraintLine> boundary;  // rings
+  bool empty() const { return breaklines.empty() && boundary.empty(); }
+};
+
+}  // namespace tinopt

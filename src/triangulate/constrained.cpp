@@ -1,0 +1,287 @@
+// The constrained Delaunay TIN (CGAL Constrained_triangulation_plus_2): breaklines and boundary rings as
+// constraints, the TIN clipped to the rings. Without constraints, triangulate() of delaunay.cpp.
+//
+// Kernel and intersections: Exact_predicates_inexact_constructions_kernel with Exact_predicates_tag. Every
+// predicate is exact; where two constraints cross, CGAL computes the intersection point in doubles and, when
+// that point falls outside the two triangles beside the crossing, again with the exact kernel, rounded. The
+// TIN stores doubles, so this gives the exact crossing rounded to a double, and a triangulation that is valid
+// (every triangle strictly counter-clockwise) for the doubles it holds; exact rational vertices
+// (Exact_intersections_tag with an exact-constructions kernel) would lose that when rounded on the way out.
+#include <CGAL/Constrained_Delaunay_triangulation_2.h>
+#include <CGAL/Constrained_triangulation_plus_2.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+#include <utility>
+
+#include "core/error.h"
+#include "triangulate/cgal_points.h"
+#include "triangulate/delaunay.h"
+#include "triangulate/trim.h"
+
+namespace tinopt {
+namespace {
+
+using cgal_points::Id;
+using cgal_points::K;
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<Id, K>;
+using Fb = CGAL::Constrained_triangulation_face_base_2<K, CGAL::Triangulation_face_base_with_info_2<Id, K>>;
+using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
+using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::Exact_predicates_tag>;
+using Cdtp = CGAL::Constrained_triangulation_plus_2<Cdt>;
+using Vertex = Cdtp::Vertex_handle;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::uint64_t pair_key(Index a, Index b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+
+// The z of (x, y) on the triangulation of the points, or NaN outside it.
+double drape(const Cdtp& t, const std::vector<Vec3>& points, double x, double y) {
+  const K::Point_2 p(x, y);
+  const Cdtp::Face_handle f = t.locate(p);
+  if (t.is_infinite(f)) return std::nan("");
+  Vec3 c[3];
+  for (int i = 0; i < 3; ++i) c[i] = points[f->vertex(i)->info().id];
+  const double d = (c[1].x - c[0].x) * (c[2].y - c[0].y) - (c[2].x - c[0].x) * (c[1].y - c[0].y);
+  const double l1 = ((x - c[0].x) * (c[2].y - c[0].y) - (c[2].x - c[0].x) * (y - c[0].y)) / d;
+  const double l2 = ((c[1].x - c[0].x) * (y - c[0].y) - (x - c[0].x) * (c[1].y - c[0].y)) / d;
+  return c[0].z + l1 * (c[1].z - c[0].z) + l2 * (c[2].z - c[0].z);
+}
+
+// Builds the constrained triangulation and converts it; the points keep their input numbering until merged.
+class Builder {
+ public:
+  Builder(std::vector<Vec3>& points, const Constraints& c, const TriangulateOptions& o, TriangulateResult& r)
+      : points_(points), c_(c), o_(o), r_(r) {}
+
+  void run(const ProgressFn& progress) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<DuplicatePair> duplicates = cgal_points::insert_points(t_, points_, progress, 0.8);
+    cgal_points::check_dimension(t_, duplicates.size());
+    const std::size_t n = points_.size();
+    // Heights of the 2D lines from the points alone, before any constraint changes the triangulation.
+    std::vector<std::vector<double>> z_lines = line_heights(c_.breaklines), z_rings = line_heights(c_.boundary);
+    MergeResult merged = merge_duplicates(std::move(points_), std::move(duplicates), o_.duplicates);
+    r_.duplicates_merged = merged.merged;
+    vertices_ = std::move(merged.points);
+    if (!merged.vertex_of_input.empty())
+      for (auto v = t_.finite_vertices_begin(); v != t_.finite_vertices_end(); ++v)
+        v->info().id = merged.vertex_of_input[v->info().id];
+    vertex_of_input_ = std::move(merged.vertex_of_input);
+    data_vertices_ = vertices_.size();
+
+    for (std::size_t k = 0; k < c_.breaklines.size(); ++k) insert_line(c_.breaklines[k], z_lines[k], false);
+    for (std::size_t k = 0; k < c_.boundary.size(); ++k) insert_line(c_.boundary[k], z_rings[k], true);
+    if (progress) progress(0.9);
+    interpolate_crossings();
+    r_.input_points = n;
+    r_.seconds_insert = seconds_since(t0);
+    const auto t1 = std::chrono::steady_clock::now();
+    convert();
+    r_.seconds_convert = seconds_since(t1);
+  }
+
+ private:
+  std::vector<std::vector<double>> line_heights(const std::vector<ConstraintLine>& lines) {
+    std::vector<std::vector<double>> z(lines.size());
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      const ConstraintLine& l = lines[k];
+      if (l.points.size() < 2) throw Error(l.where + ": a line needs at least 2 points, it has " + std::to_string(l.points.size()));
+      for (std::size_t i = 0; i < l.points.size(); ++i) {
+        if (l.has_z) {
+          z[k].push_back(l.points[i].z);
+          continue;
+        }
+        const double h = drape(t_, points_, l.points[i].x, l.points[i].y);
+        if (std::isnan(h))
+          throw Error(l.where + ": point " + std::to_string(i + 1) +
+                      " lies outside the points, so a 2D line has no height there (give it z, or keep it inside)");
+        z[k].push_back(h);
+      }
+    }
+    return z;
+  }
+
+  Vertex vertex_at(const Vec3& p, double z, bool has_z) {
+    // A face kept as hint may be gone after a constraint went in; a vertex stays, so ask it for one.
+    const Vertex v = t_.insert(K::Point_2(p.x, p.y), last_ == Vertex{} ? Cdtp::Face_handle{} : last_->face());
+    last_ = v;
+    if (v->info().id == kNone) {
+      v->info().id = static_cast<Index>(vertices_.size());
+      vertices_.push_back({p.x, p.y, z});
+      ++r_.constraint_vertices;
+      if (!has_z) ++r_.draped_vertices;
+    } else {
+      ++r_.constraint_on_points;
+      if (has_z) vertices_[v->info().id].z = z;  // the surveyed line wins over the point it lands on
+    }
+    return v;
+  }
+
+  void insert_line(const ConstraintLine& l, const std::vector<double>& z, bool ring) {
+    std::vector<Vertex> vs;
+    for (std::size_t i = 0; i < l.points.size(); ++i) vs.push_back(vertex_at(l.points[i], z[i], l.has_z));
+    const std::size_t segments = ring ? vs.size() : vs.size() - 1;
+    for (std::size_t i = 0; i < segments; ++i) {
+      const Vertex a = vs[i], b = vs[(i + 1) % vs.size()];
+      if (a == b) continue;  // repeated point
+      segments_.push_back({t_.insert_constraint(a, b), a, b, ring, l.has_z});
+    }
+  }
+
+  // Vertices CGAL created where constraints cross: z linear along each segment through it, the mean over
+  // the 3D lines through it (draped 2D lines only where no 3D line passes: surveyed heights win).
+  void interpolate_crossings() {
+    const Index first = static_cast<Index>(vertices_.size());
+    std::unordered_map<Index, std::array<double, 4>> acc[2];  // [has_z]: sum, count, min, max of the lines' z
+    for (const Segment& s : segments_) {
+      const Vec3 a = vertices_[s.a->info().id], b = vertices_[s.b->info().id];
+      const double len = std::hypot(b.x - a.x, b.y - a.y);
+      for (Vertex v : t_.vertices_in_constraint(s.cid)) {
+        if (v->info().id == kNone) {
+          v->info().id = static_cast<Index>(vertices_.size());
+          vertices_.push_back({v->point().x(), v->point().y(), 0});
+          ++r_.intersection_vertices;
+        }
+        if (v->info().id < first) continue;  // a point of the data or of a line: it has its height
+        const Vec3& p = vertices_[v->info().id];
+        const double z = a.z + (len > 0 ? std::hypot(p.x - a.x, p.y - a.y) / len : 0) * (b.z - a.z);
+        auto [it, fresh] = acc[s.has_z].try_emplace(v->info().id, std::array<double, 4>{0, 0, z, z});
+        std::array<double, 4>& q = it->second;
+        q[0] += z, q[1] += 1, q[2] = std::min(q[2], z), q[3] = std::max(q[3], z);
+      }
+    }
+    for (int has_z : {0, 1})
+      for (const auto& [id, q] : acc[has_z]) {
+        if (!has_z && acc[1].count(id)) continue;
+        vertices_[id].z = q[0] / q[1];
+        r_.intersection_z_spread = std::max(r_.intersection_z_spread, q[3] - q[2]);
+      }
+  }
+
+  // Faces inside the rings by the even-odd rule: a flood fill from outside that changes side across every
+  // ring segment (twice across an edge two rings share).
+  std::vector<char> inside_faces() {
+    std::unordered_map<std::uint64_t, int> ring_edges;
+    for (const Segment& s : segments_) {
+      if (!s.ring) continue;
+      Vertex prev{};
+      for (Vertex v : t_.vertices_in_constraint(s.cid)) {
+        if (prev != Vertex{}) ++ring_edges[pair_key(prev->info().id, v->info().id)];
+        prev = v;
+      }
+    }
+    Index nf = 0;
+    for (auto f = t_.all_faces_begin(); f != t_.all_faces_end(); ++f) f->info().id = nf++;
+    std::vector<char> side(static_cast<std::size_t>(nf), -1);
+    std::vector<Cdtp::Face_handle> stack{t_.infinite_face()};
+    side[t_.infinite_face()->info().id] = 0;
+    while (!stack.empty()) {
+      const Cdtp::Face_handle f = stack.back();
+      stack.pop_back();
+      for (int i = 0; i < 3; ++i) {
+        const Cdtp::Face_handle g = f->neighbor(i);
+        if (side[g->info().id] >= 0) continue;
+        int flips = 0;
+        if (f->is_constrained(i) && !t_.is_infinite(f->vertex(t_.cw(i))) && !t_.is_infinite(f->vertex(t_.ccw(i)))) {
+          const auto it = ring_edges.find(pair_key(f->vertex(t_.cw(i))->info().id, f->vertex(t_.ccw(i))->info().id));
+          if (it != ring_edges.end()) flips = it->second;
+        }
+        side[g->info().id] = static_cast<char>(side[f->info().id] ^ (flips & 1));
+        stack.push_back(g);
+      }
+    }
+    return side;
+  }
+
+  void convert() {
+    std::vector<char> side;
+    const bool clip = !c_.boundary.empty();
+    if (clip) side = inside_faces();
+    std::vector<Cdtp::Face_handle> faces;
+    for (auto f = t_.finite_faces_begin(); f != t_.finite_faces_end(); ++f)
+      if (!clip || side[f->info().id] == 1) faces.push_back(f);
+    for (auto f = t_.all_faces_begin(); f != t_.all_faces_end(); ++f) f->info().id = kNone;
+    // Vertices of kept faces only: points outside the rings are dropped.
+    std::vector<Index> new_id(vertices_.size(), kNone);
+    for (std::size_t k = 0; k < faces.size(); ++k) {
+      faces[k]->info().id = static_cast<Index>(k);
+      for (int i = 0; i < 3; ++i) new_id[faces[k]->vertex(i)->info().id] = 0;
+    }
+    Tin& tin = r_.tin;
+    for (std::size_t v = 0; v < vertices_.size(); ++v)
+      if (new_id[v] == 0) new_id[v] = static_cast<Index>(tin.vertices.size()), tin.vertices.push_back(vertices_[v]);
+    if (faces.empty()) throw Error("the boundary encloses none of the points' triangles: the TIN would be empty");
+    tin.triangles.resize(faces.size());
+    tin.neighbours.resize(faces.size());
+    for (std::size_t k = 0; k < faces.size(); ++k) {
+      const Cdtp::Face_handle f = faces[k];
+      const Index id = static_cast<Index>(k);
+      for (int i = 0; i < 3; ++i) {
+        tin.triangles[k][i] = new_id[f->vertex(i)->info().id];
+        const Index n = f->neighbor(i)->info().id;  // kNone for infinite and clipped faces
+        tin.neighbours[k][i] = n;
+        if (f->is_constrained(i) && (n == kNone || n > id)) {
+          const Index a = new_id[f->vertex(t_.cw(i))->info().id], b = new_id[f->vertex(t_.ccw(i))->info().id];
+          r_.constrained_edges.push_back({std::min(a, b), std::max(a, b)});
+        }
+      }
+    }
+    // The input points' vertices, renumbered; those outside the rings dropped.
+    const std::size_t n = r_.input_points;
+    std::vector<std::int32_t> of_input(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      of_input[i] = new_id[vertex_of_input_.empty() ? i : static_cast<std::size_t>(vertex_of_input_[i])];
+      r_.points_outside += of_input[i] == kNone;
+    }
+    const bool identity = r_.points_outside == 0 && r_.duplicates_merged == 0 && r_.tin.vertices.size() == n;
+    if (!identity) r_.vertex_of_input = std::move(of_input);
+  }
+
+  struct Segment {
+    Cdtp::Constraint_id cid;
+    Vertex a, b;
+    bool ring, has_z;
+  };
+
+  std::vector<Vec3>& points_;
+  const Constraints& c_;
+  const TriangulateOptions& o_;
+  TriangulateResult& r_;
+  Cdtp t_;
+  std::vector<Vec3> vertices_;  // merged data points, then constraint vertices, then crossings
+  std::vector<std::int32_t> vertex_of_input_;
+  std::size_t data_vertices_ = 0;
+  std::vector<Segment> segments_;
+  Vertex last_{};  // the last vertex a line point gave: the start of the next one's search
+};
+
+}  // namespace
+
+TriangulateResult triangulate(std::vector<Vec3> points, const Constraints& constraints,
+                              const TriangulateOptions& options, const ProgressFn& progress) {
+  TriangulateResult r;
+  if (constraints.empty()) {
+    r = triangulate(std::move(points), options, progress);
+  } else {
+    cgal_points::check_count(points.size());
+    Builder(points, constraints, options, r).run(progress);
+    if (progress) progress(1.0);
+  }
+  const TrimResult trim = trim_long_triangles(r.tin, options.max_edge, &r.constrained_edges);
+  r.max_edge_removed = trim.removed;
+  r.max_edge_kept = trim.kept;
+  return r;
+}
+
+}  // namespace tinopt

@@ -1,0 +1,104 @@
+#include "triangulate/trim.h"
+
+#include <algorithm>
+#include <cstdint>
+
+namespace tinopt {
+namespace {
+
+std::uint64_t edge_key(Index a, Index b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+
+// The longest edge of t in XY, squared, leaving out the constrained ones (sorted keys).
+double longest_edge_squared(const Tin& tin, const Triangle& t, const std::vector<std::uint64_t>& constrained) {
+  double m = 0;
+  for (Index i = 0; i < 3; ++i) {
+    if (!constrained.empty() && std::binary_search(constrained.begin(), constrained.end(), edge_key(t[i], t[next3(i)])))
+      continue;
+    const Vec3& a = tin.vertices[t[i]];
+    const Vec3& b = tin.vertices[t[next3(i)]];
+    m = std::max(m, (a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y));
+  }
+  return m;
+}
+
+}  // namespace
+
+TrimResult trim_long_triangles(Tin& tin, double max_edge, std::vector<std::array<Index, 2>>* constrained) {
+  TrimResult r;
+  if (!(max_edge > 0)) return r;
+  const std::size_t nt = tin.triangles.size();
+  const double limit = max_edge * max_edge;
+  std::vector<std::uint64_t> keys;
+  if (constrained)
+    for (const auto& e : *constrained) keys.push_back(edge_key(e[0], e[1]));
+  std::sort(keys.begin(), keys.end());
+  std::vector<char> is_long(nt, 0), removed(nt, 0), boundary(tin.vertices.size(), 0);
+  for (std::size_t t = 0; t < nt; ++t) {
+    is_long[t] = longest_edge_squared(tin, tin.triangles[t], keys) > limit;
+    for (Index i = 0; i < 3; ++i)
+      if (tin.neighbours[t][i] == kNone) boundary[tin.triangles[t][next3(i)]] = boundary[tin.triangles[t][prev3(i)]] = 1;
+  }
+  // Corner i of t may go when its fan stays one fan with t gone: t is one end of it (exactly one of
+  // t's two edges at the corner is on the boundary), or the corner is interior (its fan is closed).
+  auto removable = [&](std::size_t t) {
+    for (Index i = 0; i < 3; ++i) {
+      const bool before = tin.neighbours[t][prev3(i)] == kNone, after = tin.neighbours[t][next3(i)] == kNone;
+      if (before && after) return false;                                   // its last triangle
+      if (!before && !after && boundary[tin.triangles[t][i]]) return false;  // would pinch
+    }
+    return true;
+  };
+  std::vector<Index> work;
+  for (std::size_t t = nt; t-- > 0;)
+    if (is_long[t]) work.push_back(static_cast<Index>(t));
+  while (!work.empty()) {
+    const Index t = work.back();
+    work.pop_back();
+    if (removed[t] || !removable(t)) continue;
+    removed[t] = 1;
+    ++r.removed;
+    for (Index i = 0; i < 3; ++i) {
+      boundary[tin.triangles[t][i]] = 1;
+      const Index n = tin.neighbours[t][i];
+      if (n == kNone) continue;
+      tin.neighbours[n][neighbour_slot(tin.neighbours[n], t)] = kNone;
+      // Refused before only for a pinch, which an edge gone at the corner can lift: look again.
+      if (is_long[n]) work.push_back(n);
+    }
+  }
+  if (r.removed == 0) {
+    r.kept = static_cast<std::size_t>(std::count(is_long.begin(), is_long.end(), 1));
+    return r;
+  }
+  std::vector<Index> id(nt, kNone);
+  Index m = 0;
+  for (std::size_t t = 0; t < nt; ++t)
+    if (!removed[t]) id[t] = m++, r.kept += is_long[t];
+  std::size_t out = 0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (removed[t]) continue;
+    Triangle nb = tin.neighbours[t];
+    for (Index& n : nb) n = n == kNone ? kNone : id[n];
+    tin.triangles[out] = tin.triangles[t];
+    tin.neighbours[out] = nb;
+    ++out;
+  }
+  tin.triangles.resize(out);
+  tin.neighbours.resize(out);
+  if (constrained) {
+    std::vector<std::uint64_t> present;
+    present.reserve(3 * out);
+    for (const Triangle& t : tin.triangles)
+      for (Index i = 0; i < 3; ++i) present.push_back(edge_key(t[i], t[next3(i)]));
+    std::sort(present.begin(), present.end());
+    std::erase_if(*constrained, [&](const std::array<Index, 2>& e) {
+      return !std::binary_search(present.begin(), present.end(), edge_key(e[0], e[1]));
+    });
+  }
+  return r;
+}
+
+}  // namespace tinopt
