@@ -17,6 +17,7 @@ add_executable(tinopt_tests
   core/test_tin.cpp
   core/test_validate.cpp
   crs/test_crs.cpp
+  io/test_constraint_reader.cpp
   io/test_landxml.cpp
   io/test_las_reader.cpp
   io/test_laz.cpp

@@ -4,20 +4,13 @@
 #include <memory>
 #include <vector>
 
-#include <gdal_priv.h>
-#include <ogrsf_frmts.h>
-
 #include "crs/crs.h"
 #include "core/error.h"
 #include "crs/gdal_util.h"
+#include "io/ogr_layer.h"
 
 namespace tinopt {
 namespace {
-
-struct DatasetCloser {
-  void operator()(GDALDataset* d) const { GDALClose(d); }
-};
-using DatasetPtr = std::unique_ptr<GDALDataset, DatasetCloser>;
 
 bool is_point_type(OGRwkbGeometryType t) {
   const OGRwkbGeometryType f = wkbFlatten(t);
@@ -25,15 +18,6 @@ bool is_point_type(OGRwkbGeometryType t) {
 }
 
 std::string type_name(OGRwkbGeometryType t) { return OGRGeometryTypeToName(t); }
-
-std::string layer_list(GDALDataset& ds) {
-  std::string s;
-  for (OGRLayer* l : ds.GetLayers()) {
-    if (!s.empty()) s += ", ";
-    s += std::string(l->GetName()) + " (" + type_name(l->GetGeomType()) + ")";
-  }
-  return s.empty() ? "none" : s;
-}
 
 OGRLayer* choose_layer(GDALDataset& ds, const std::string& path, const std::string& wanted) {
   if (!wanted.empty()) {
@@ -54,23 +38,12 @@ OGRLayer* choose_layer(GDALDataset& ds, const std::string& path, const std::stri
   throw Error(path + ": no point layer (layers: " + layer_list(ds) + ")");
 }
 
-// True when the layer's x is the CRS's northing/latitude axis (data stored in the CRS's lat/lon order).
-bool stored_north_first(const OGRSpatialReference& srs) {
-  const std::vector<int>& mapping = srs.GetDataAxisToSRSAxisMapping();
-  if (mapping.empty()) return false;
-  OGRAxisOrientation o = OAO_Other;
-  srs.GetAxis(srs.IsProjected() ? "PROJCS" : "GEOGCS", std::abs(mapping[0]) - 1, &o);
-  return o == OAO_North || o == OAO_South;
-}
-
 }  // namespace
 
 PointCloud read_vector_points(const std::string& path, const VectorPointReadOptions& options, VectorReadStats* stats,
                               const ProgressFn& progress) {
-  gdal_register_once();
   GdalQuiet quiet;
-  DatasetPtr ds(GDALDataset::Open(path.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY));
-  if (!ds) throw Error(path + ": cannot open as a vector dataset" + GdalQuiet::last_message());
+  DatasetPtr ds = open_vector_dataset(path);
   OGRLayer* layer = choose_layer(*ds, path, options.layer);
   const std::string lname = layer->GetName();
   const OGRwkbGeometryType ltype = layer->GetGeomType();
@@ -95,16 +68,9 @@ PointCloud read_vector_points(const std::string& path, const VectorPointReadOpti
   }
 
   PointCloud cloud;
-  bool swap_xy = false;
-  const OGRSpatialReference* srs = layer->GetSpatialRef();
-  // GeoPackage writes srs_id 0 / -1 for "no CRS" and GDAL reads them back as these placeholders.
-  if (srs && srs->GetName() && std::string(srs->GetName()).starts_with("Undefined ")) srs = nullptr;
-  if (srs) {
-    char* wkt = nullptr;
-    if (srs->exportToWkt(&wkt) == OGRERR_NONE && wkt) cloud.crs = crs_normalize(wkt);
-    CPLFree(wkt);
-    swap_xy = stored_north_first(*srs);
-  }
+  const LayerCrs lcrs = layer_crs(*layer);
+  cloud.crs = lcrs.wkt;
+  const bool swap_xy = lcrs.swap_xy;
   const GIntBig total = layer->GetFeatureCount(FALSE);
   if (total > 0) cloud.points.reserve(static_cast<std::size_t>(total));
 
