@@ -21,6 +21,7 @@ void run_run(const RunArgs& a) {
   RunOptions o = a.run;
   o.read = to_read_options(a.points);
   o.triangulate = to_triangulate_options(a.points);
+  o.constraints = a.points.constraints;
   o.optimize = to_optimize_options(a.optimize);
   o.levels = to_contour_levels(a.contours, false);
   o.simplify = a.contours.simplify;

@@ -37,6 +37,20 @@ void add_point_options(CLI::App* cmd, PointArgs& a) {
       ->capture_default_str();
   cmd->add_option("--z-field", a.read.vector.z_field, "Vector layers: numeric attribute holding the height");
   cmd->add_option("--layer", a.read.vector.layer, "Vector datasets: the layer to read (default: the first point layer)");
+  cmd->add_option("--breaklines", a.constraints.breaklines,
+                  "Line layer whose segments become TIN edges (3D: with their heights; 2D: draped); repeatable")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_option("--boundary", a.constraints.boundary,
+                  "Polygon layer: the TIN is clipped to it, its holes are voids; points outside are dropped")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_option("--max-edge", a.triangulate.max_edge,
+                  "Remove triangles with an edge longer than this (XY units; 0: none), so bays and voids open up")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
 }
 
 PointReadOptions to_read_options(const PointArgs& a) {

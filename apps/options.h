@@ -37,6 +37,7 @@ struct PointArgs {
   TriangulateOptions triangulate;
   std::string duplicates = to_string(triangulate.duplicates), returns = to_string(read.las.returns);
   std::string columns, classes;  // lists, parsed into read.text.columns and read.las.classes
+  ConstraintFiles constraints;   // --breaklines, --boundary: bound in place
 };
 void add_point_options(CLI::App* cmd, PointArgs& a);
 PointReadOptions to_read_options(const PointArgs& a);

@@ -103,6 +103,45 @@ json input_json(const PointReadReport& read, const TriangulateResult& tri, const
           {"units_note", frame.units_note}};
 }
 
+json constraint_files_json(const std::vector<ConstraintFileReport>& files) {
+  json a = json::array();
+  for (const ConstraintFileReport& f : files)
+    a.push_back({{"path", f.path},
+                 {"layer", f.layer},
+                 {"features", f.features},
+                 {"lines", f.lines},
+                 {"lines_2d", f.lines_2d},
+                 {"points", f.points},
+                 {"dropped", f.dropped},
+                 {"crs_note", f.crs_note},
+                 {"warnings", f.warnings}});
+  return a;
+}
+
+// What the breaklines, boundaries and --max-edge did (docs/report.md); only when one was given.
+json constraints_json(const PointsTin& points, const TriangulateOptions& options) {
+  const TriangulateResult& t = points.triangulation;
+  std::size_t lines = 0;
+  for (const ConstraintFileReport& f : points.breaklines) lines += f.lines;
+  std::size_t draped_lines = 0;
+  for (const ConstraintFileReport& f : points.breaklines) draped_lines += f.lines_2d;
+  for (const ConstraintFileReport& f : points.boundary) draped_lines += f.lines_2d;
+  return {{"breakline_files", constraint_files_json(points.breaklines)},
+          {"boundary_files", constraint_files_json(points.boundary)},
+          {"breaklines", lines},
+          {"lines_2d_draped", draped_lines},
+          {"constrained_edges", t.constrained_edges.size()},
+          {"vertices_inserted", t.constraint_vertices},
+          {"vertices_draped", t.draped_vertices},
+          {"vertices_on_points", t.constraint_on_points},
+          {"crossings", t.intersection_vertices},
+          {"crossing_z_spread", t.intersection_z_spread},
+          {"points_outside_boundary", t.points_outside},
+          {"max_edge", options.max_edge > 0 ? json(options.max_edge) : json()},
+          {"max_edge_removed", t.max_edge_removed},
+          {"max_edge_kept", t.max_edge_kept}};
+}
+
 struct Pictures {
   ReportImages images;
   json info;
@@ -237,14 +276,18 @@ RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   OutputDir out(o.outdir, o.overwrite);
   Stages stages(hooks);
 
-  const PointsTin points = points_to_tin(o.inputs, o.read, o.triangulate, {.verb = "triangulated and optimised"}, hooks);
+  const PointsTin points =
+      points_to_tin(o.inputs, o.read, o.triangulate, {.verb = "triangulated and optimised"}, hooks, o.constraints);
   stages.add("read", points.read_seconds);
   stages.add("triangulate", points.triangulate_seconds);
   const Tin& delaunay = points.triangulation.tin;  // in the geometry frame, like `optimized`
 
   Tin optimized = delaunay;
+  OptimizeOptions optimize_options = o.optimize;
+  const auto& constrained = points.triangulation.constrained_edges;
+  optimize_options.locked_edges.insert(optimize_options.locked_edges.end(), constrained.begin(), constrained.end());
   stages.begin("optimize", "");  // the optimiser shows its temperature levels instead of a bar
-  const OptimizeReport opt_report = optimize(optimized, o.optimize, hooks.on_level);
+  const OptimizeReport opt_report = optimize(optimized, optimize_options, hooks.on_level);
   stages.end();
 
   stages.begin("write_tins", "Writing TINs");
@@ -266,6 +309,7 @@ RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   r["tinopt_version"] = TINOPT_VERSION;
   r["command_line"] = o.command_line;
   r["input"] = input_json(points.read, points.triangulation, o.triangulate, points.crs, points.frame);
+  if (!o.constraints.empty() || o.triangulate.max_edge > 0) r["constraints"] = constraints_json(points, o.triangulate);
   stages.begin("stats", "Checking");
   r["tins"] = {{"delaunay", tin_json(tins.delaunay, tins.delaunay_name, o.optimize.energy.gamma)},
                {"optimized", tin_json(tins.optimized, tins.optimized_name, o.optimize.energy.gamma)}};

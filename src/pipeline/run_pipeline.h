@@ -23,6 +23,7 @@ struct RunOptions {
   bool overwrite = false;                 // an existing, non-empty outdir needs it
   PointReadOptions read;
   TriangulateOptions triangulate;
+  ConstraintFiles constraints;            // breaklines and boundaries; their edges are locked in the optimiser
   OptimizeOptions optimize;
   std::string t_srs;                      // output CRS (any SetFromUserInput text); empty: the input's
   ContourLevels levels;                   // interval 0 and no fixed levels: automatic (20-40 levels)

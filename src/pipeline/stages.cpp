@@ -1,6 +1,7 @@
 #include "pipeline/stages.h"
 
 #include <chrono>
+#include <iterator>
 
 #include "core/error.h"
 #include "crs/crs.h"
@@ -44,11 +45,50 @@ std::string inputs_named(const PointReadReport& read) {
   return text;
 }
 
+// The constraint files, in the points' CRS, moved into their frame; what each gave goes to the hooks.
+Constraints read_constraints(const ConstraintFiles& files, PointsTin& out, const StageHooks& hooks) {
+  Constraints c;
+  auto read = [&](const std::string& path, bool boundary) {
+    ConstraintFileReport report;
+    std::vector<ConstraintLine> lines = boundary ? read_boundary(path, out.crs, &report) : read_breaklines(path, out.crs, &report);
+    for (ConstraintLine& l : lines) to_frame(out.frame, l.points);
+    std::vector<ConstraintLine>& to = boundary ? c.boundary : c.breaklines;
+    to.insert(to.end(), std::make_move_iterator(lines.begin()), std::make_move_iterator(lines.end()));
+    if (hooks.warning)
+      for (const std::string& w : report.warnings) hooks.warning(w);
+    if (hooks.message)
+      hooks.message(path + ": " + std::to_string(report.lines) + (boundary ? " rings" : " lines") + " of " +
+                    std::to_string(report.points) + " points from layer " + report.layer +
+                    (report.lines_2d ? " (" + std::to_string(report.lines_2d) + " 2D: heights from the TIN)" : "") +
+                    (report.crs_note.empty() ? "" : "; " + report.crs_note));
+    (boundary ? out.boundary : out.breaklines).push_back(std::move(report));
+  };
+  for (const std::string& f : files.breaklines) read(f, false);
+  for (const std::string& f : files.boundary) read(f, true);
+  return c;
+}
+
+// One line for what the constraints and --max-edge changed, or nothing.
+void tell_constraints(const TriangulateResult& r, const std::function<void(const std::string&)>& message) {
+  std::string s;
+  auto add = [&](std::size_t n, const std::string& what) {
+    if (n > 0) s += (s.empty() ? "" : ", ") + std::to_string(n) + " " + what;
+  };
+  add(r.constrained_edges.size(), "constrained edges");
+  add(r.constraint_vertices, "vertices added by the lines");
+  add(r.draped_vertices, "of them draped on the TIN");
+  add(r.intersection_vertices, "crossings of lines (height: the mean of the lines')");
+  add(r.points_outside, "points outside the boundary dropped");
+  add(r.max_edge_removed, "triangles removed by --max-edge");
+  add(r.max_edge_kept, "longer ones kept to keep every point in a manifold TIN");
+  if (!s.empty()) message(s);
+}
+
 }  // namespace
 
 PointsTin points_to_tin(const std::vector<std::string>& inputs, const PointReadOptions& read,
                         const TriangulateOptions& triangulate_options, const FrameOptions& frame_options,
-                        const StageHooks& hooks) {
+                        const StageHooks& hooks, const ConstraintFiles& constraint_files) {
   PointsTin out;
   auto t = std::chrono::steady_clock::now();
   PointCloud cloud = step(hooks, "Reading points", [&](const ProgressFn& bar) {
@@ -70,15 +110,18 @@ PointsTin points_to_tin(const std::vector<std::string>& inputs, const PointReadO
   if (hooks.message && !out.frame.note.empty()) hooks.message(out.frame.note);
   if (hooks.message && !out.frame.units_note.empty()) hooks.message("note: " + out.frame.units_note);
 
+  const Constraints constraints = read_constraints(constraint_files, out, hooks);
+
   t = std::chrono::steady_clock::now();
   try {
     out.triangulation = step(hooks, "Triangulating", [&](const ProgressFn& bar) {
-      return triangulate(std::move(cloud.points), triangulate_options, bar);
+      return triangulate(std::move(cloud.points), constraints, triangulate_options, bar);
     });
   } catch (const Error& e) {
     throw Error(inputs_named(out.read) + ": " + e.what());
   }
   out.triangulate_seconds = seconds_since(t);
+  if (hooks.message) tell_constraints(out.triangulation, hooks.message);
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include "core/progress.h"
 #include "core/tin.h"
 #include "crs/frame.h"
+#include "io/constraint_reader.h"
 #include "io/point_reader.h"
 #include "triangulate/delaunay.h"
 
@@ -21,8 +22,16 @@ struct StageHooks {
   std::function<void()> step_done;                               // closes the bar of the last step
 };
 
+// Files of lines and polygons the TIN must follow (io/constraint_reader.h).
+struct ConstraintFiles {
+  std::vector<std::string> breaklines;  // each a line layer; 3D lines keep their heights, 2D ones are draped
+  std::vector<std::string> boundary;    // each a polygon layer; the TIN is clipped to it, holes are voids
+  bool empty() const { return breaklines.empty() && boundary.empty(); }
+};
+
 // Points read and triangulated in the geometry frame, with what it takes to write the TIN back out.
 struct PointsTin {
+  std::vector<ConstraintFileReport> breaklines, boundary;  // what each constraint file gave
   PointReadReport read;
   std::string crs;                  // the points' CRS (WKT; "" when unknown)
   GeometryFrame frame;
@@ -31,12 +40,13 @@ struct PointsTin {
   double read_seconds = 0, triangulate_seconds = 0;
 };
 
-// read_points, then prepare_for_geometry, then triangulate. Reader warnings, what each filter dropped and
-// the frame's notes go to the hooks. A triangulation that fails (too few or collinear points) is an Error
+// read_points, then prepare_for_geometry, then the constraint files read in the points' CRS and moved into
+// the same frame, then triangulate. Reader warnings, what each filter dropped, the frame's notes and what
+// the constraints did go to the hooks. A triangulation that fails (too few or collinear points) is an Error
 // that names the input files and what their filters dropped.
 PointsTin points_to_tin(const std::vector<std::string>& inputs, const PointReadOptions& read,
                         const TriangulateOptions& triangulate, const FrameOptions& frame,
-                        const StageHooks& hooks = {});
+                        const StageHooks& hooks = {}, const ConstraintFiles& constraints = {});
 
 // `tin` (the vertices of points.triangulation.tin, any connectivity) in the input CRS, or in target_crs
 // when it is not empty.

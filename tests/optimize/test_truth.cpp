@@ -14,6 +14,7 @@
 #include "io/text_reader.h"
 #include "core/tin_sample.h"
 #include "core/validate.h"
+#include "mesh_fixtures.h"
 
 namespace tinopt {
 namespace {
@@ -129,6 +130,38 @@ TEST(TruthRoad, OnTheGentleRoadGammaFourIsNeeded) {
   EXPECT_GT(g1.near, 0.3 * d.near);
   EXPECT_LT(g4.near, 0.15 * d.near);
   EXPECT_LT(g4.near, 0.3 * g1.near);
+}
+
+TEST(TruthRoad, TheTrueCreasesAsBreaklinesBeatTheOptimiserAlone) {
+  // Lidar-like: random points only, none on a crease (the sampled crease points are taken out); the four
+  // crease lines, with their exact heights every 3 m, are given as 3D breaklines.
+  const terrains::RoadParams p;
+  terrains::SampleParams s = terrains::kRoadSampling;
+  s.n_random = 6000;
+  std::vector<Vec3> points = terrains::sample_road(p, s);
+  std::erase_if(points, [&](const Vec3& q) { return terrains::distance_to_crease(p, q.x, q.y) < 0.05; });
+  Constraints c;
+  for (const terrains::RoadCreaseLine& l : terrains::road_crease_lines(p, 3.0)) c.breaklines.push_back({l.points, true, "crease"});
+  const TriangulateResult plain = triangulate(points), constrained = triangulate(points, c);
+  Validation v = validate(constrained.tin);
+  ASSERT_TRUE(v.ok) << (v.problems.empty() ? "" : v.problems.front());
+  for (const ConstraintLine& l : c.breaklines) EXPECT_EQ(test::chain_problem(constrained, l.points), "");
+
+  OptimizeOptions o;
+  o.locked_edges = constrained.constrained_edges;
+  TriangulateResult optimised_constrained = constrained;
+  const OptimizeReport report = optimize(optimised_constrained.tin, o);
+  v = validate(optimised_constrained.tin);
+  ASSERT_TRUE(v.ok) << (v.problems.empty() ? "" : v.problems.front());
+  EXPECT_GT(report.rejected[static_cast<std::size_t>(Rejection::Locked)], 0u);  // the optimiser wanted some
+  for (const ConstraintLine& l : c.breaklines) EXPECT_EQ(test::chain_problem(optimised_constrained, l.points), "");
+
+  const Rmse unconstrained = road_rmse(optimised(plain.tin, Strategy::Anneal, 4), p);
+  const Rmse with_lines = road_rmse(optimised_constrained.tin, p);
+  // Measured: optimised alone 99 mm near the creases (27 mm overall), it has no point on them to join;
+  // with the breaklines 1.8 mm (3.6 mm), as the constrained TIN before optimisation.
+  EXPECT_LT(with_lines.near, 0.05 * unconstrained.near) << unconstrained.near << " " << with_lines.near;
+  EXPECT_LT(with_lines.all, 0.3 * unconstrained.all);
 }
 
 TEST(TruthRoof, PiecewisePlanarRoofIsRecoveredExactly) {

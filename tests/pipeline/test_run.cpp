@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "crs/gdal_util.h"
+#include "terrains.h"
 #include "test_util.h"
 #include "io/text_reader.h"
 #include "io/tin_io.h"
@@ -359,6 +360,72 @@ TEST(LonLatRoundTrip, OptimizeAndContourTransformToTSrs) {
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("--t_srs needs the TIN's CRS"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp / "x.gpkg"));
+}
+
+// The road without crease points, its four creases as 3D breaklines (GeoJSON), clipped to a polygon with
+// a hole, through the command line: the report says what the constraints did and the optimiser kept them.
+TEST(RunWithConstraints, BreaklinesAndBoundaryFromTheCommandLine) {
+  test::TempDir tmp;
+  const terrains::RoadParams p;
+  std::vector<Vec3> points = terrains::sample_road(p, terrains::kRoadSampling);
+  std::erase_if(points, [&](const Vec3& q) { return terrains::distance_to_crease(p, q.x, q.y) < 0.05; });
+  std::string xyz;
+  char line[128];
+  for (const Vec3& q : points) {
+    std::snprintf(line, sizeof line, "%.17g %.17g %.17g\n", q.x, q.y, q.z);
+    xyz += line;
+  }
+  test::write_file(tmp / "road.xyz", xyz);
+  std::string features;
+  for (const terrains::RoadCreaseLine& l : terrains::road_crease_lines(p, 3.0)) {
+    std::string coords;
+    for (const Vec3& q : l.points) {
+      std::snprintf(line, sizeof line, "%s[%.17g, %.17g, %.17g]", coords.empty() ? "" : ", ", q.x, q.y, q.z);
+      coords += line;
+    }
+    features += std::string(features.empty() ? "" : ",") +
+                R"({"type": "Feature", "properties": {}, "geometry": {"type": "LineString", "coordinates": [)" + coords + "]}}";
+  }
+  test::write_file(tmp / "creases.geojson", R"({"type": "FeatureCollection", "features": [)" + features + "]}");
+  const double x0 = p.origin_x, y0 = p.origin_y;
+  auto pt = [&](double u, double v) {
+    std::snprintf(line, sizeof line, "[%.17g, %.17g]", x0 + u, y0 + v);
+    return std::string(line);
+  };
+  test::write_file(tmp / "area.geojson",
+                   R"({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {}, "geometry":
+                   {"type": "Polygon", "coordinates": [[)" + pt(10, 10) + "," + pt(190, 10) + "," + pt(190, 190) + "," +
+                       pt(10, 190) + "],[" + pt(140, 30) + "," + pt(140, 60) + "," + pt(170, 60) + "," + pt(170, 30) +
+                       "]]}}]}");
+  const test::RunResult r = test::run_tinopt(
+      "run '" + (tmp / "road.xyz") + "' --breaklines '" + (tmp / "creases.geojson") + "' --boundary '" +
+          (tmp / "area.geojson") + "' -o '" + (tmp / "out") + "' --no-html --chains 1",
+      tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = read_json(tmp / "out/report.json");
+  const json& c = j["constraints"];
+  EXPECT_EQ(c["breaklines"].get<int>(), 4);
+  EXPECT_GT(c["constrained_edges"].get<int>(), 4 * 60);  // 200 m of crease each, every 3 m, plus the rings
+  EXPECT_GT(c["points_outside_boundary"].get<int>(), 500);
+  EXPECT_EQ(c["lines_2d_draped"].get<int>(), 2);  // the boundary's two rings are 2D
+  EXPECT_GT(j["optimize"]["rejected"]["locked"].get<int>(), 0);
+  for (const char* tin : {"delaunay", "optimized"}) {
+    const json& v = j["tins"][tin]["validation"];
+    EXPECT_TRUE(v["ok"].get<bool>()) << tin << " " << v.dump();
+    EXPECT_EQ(v["boundary_loops"].get<int>(), 2) << tin;  // the outer ring and the hole
+  }
+  EXPECT_NE(r.err.find("creases.geojson: 4 lines"), std::string::npos) << r.err;
+  EXPECT_TRUE(c["max_edge"].is_null());
+
+  // --max-edge alone: triangles removed and counted, every TIN still valid.
+  const test::RunResult m = test::run_tinopt(
+      "run '" + (tmp / "road.xyz") + "' --max-edge 6 -o '" + (tmp / "trim") + "' --no-html --chains 1", tmp);
+  ASSERT_EQ(m.status, 0) << m.err;
+  const json k = read_json(tmp / "trim/report.json");
+  EXPECT_EQ(k["constraints"]["max_edge"].get<double>(), 6);
+  EXPECT_GT(k["constraints"]["max_edge_removed"].get<int>(), 0);
+  EXPECT_EQ(k["tins"]["delaunay"]["validation"]["unused_vertices"].get<int>(), 0);  // no point left out
+  for (const char* tin : {"delaunay", "optimized"}) EXPECT_TRUE(k["tins"][tin]["validation"]["ok"].get<bool>()) << tin;
 }
 
 }  // namespace
