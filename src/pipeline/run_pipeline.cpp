@@ -132,6 +132,7 @@ json constraints_json(const PointsTin& points, const TriangulateOptions& options
           {"lines_2d_draped", draped_lines},
           {"constrained_edges", t.constrained_edges.size()},
           {"vertices_inserted", t.constraint_vertices},
+          {"vertices_splitting_long_segments", t.split_vertices},
           {"vertices_draped", t.draped_vertices},
           {"vertices_on_points", t.constraint_on_points},
           {"crossings", t.intersection_vertices},

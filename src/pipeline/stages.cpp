@@ -76,7 +76,8 @@ void tell_constraints(const TriangulateResult& r, const std::function<void(const
   };
   add(r.constrained_edges.size(), "constrained edges");
   add(r.constraint_vertices, "vertices added by the lines");
-  add(r.draped_vertices, "of them draped on the TIN");
+  add(r.split_vertices, "of them splitting segments longer than --max-edge");
+  add(r.draped_vertices, "draped on the TIN");
   add(r.intersection_vertices, "crossings of lines (height: the mean of the lines')");
   add(r.points_outside, "points outside the boundary dropped");
   add(r.max_edge_removed, "triangles removed by --max-edge");

@@ -130,12 +130,36 @@ class Builder {
 
   void insert_line(const ConstraintLine& l, const std::vector<double>& z, bool ring) {
     std::vector<Vertex> vs;
-    for (std::size_t i = 0; i < l.points.size(); ++i) vs.push_back(vertex_at(l.points[i], z[i], l.has_z));
-    const std::size_t segments = ring ? vs.size() : vs.size() - 1;
-    for (std::size_t i = 0; i < segments; ++i) {
-      const Vertex a = vs[i], b = vs[(i + 1) % vs.size()];
+    const std::size_t n = l.points.size(), segments = ring ? n : n - 1;
+    for (std::size_t i = 0; i < segments + 1; ++i) {
+      const std::size_t j = i % n;
+      if (i > 0) split_segment(l.points[i - 1], z[i - 1], l.points[j], z[j], vs);
+      if (i < n) vs.push_back(vertex_at(l.points[i], z[i], l.has_z));
+    }
+    if (ring) vs.push_back(vs.front());
+    for (std::size_t i = 0; i + 1 < vs.size(); ++i) {
+      const Vertex a = vs[i], b = vs[i + 1];
       if (a == b) continue;  // repeated point
       segments_.push_back({t_.insert_constraint(a, b), a, b, ring, l.has_z});
+    }
+  }
+
+  // With max_edge, a segment longer than it gets evenly spaced vertices (z linear along it): the triangles
+  // beside a long constrained edge would have long free edges, and trimming them would cut the line away.
+  void split_segment(const Vec3& a, double za, const Vec3& b, double zb, std::vector<Vertex>& vs) {
+    if (!(o_.max_edge > 0)) return;
+    const double pieces = std::ceil(std::hypot(b.x - a.x, b.y - a.y) / o_.max_edge);
+    for (double k = 1; k < pieces; ++k) {
+      const double f = k / pieces;
+      const Vertex v = t_.insert(K::Point_2(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)), last_->face());
+      last_ = v;
+      if (v->info().id == kNone) {
+        v->info().id = static_cast<Index>(vertices_.size());
+        vertices_.push_back({v->point().x(), v->point().y(), za + f * (zb - za)});
+        ++r_.constraint_vertices;
+        ++r_.split_vertices;
+      }
+      vs.push_back(v);
     }
   }
 

@@ -15,7 +15,7 @@ namespace tinopt {
 struct TriangulateOptions {
   DuplicatePolicy duplicates = DuplicatePolicy::Mean;
   // Triangles with an edge longer than this are removed (0: none), so that bays and voids open up;
-  // triangulate/trim.h says which ones stay.
+  // triangulate/trim.h says which ones stay. Constraint segments longer than this are split first.
   double max_edge = 0;
 };
 
@@ -32,6 +32,7 @@ struct TriangulateResult {
   // input order, then the vertices the constraints added.
   std::vector<std::array<Index, 2>> constrained_edges;  // TIN edges on a breakline or ring (vertex pairs, a < b)
   std::size_t constraint_vertices = 0;      // vertices added by breakline and ring points
+  std::size_t split_vertices = 0;           // of them, added to split segments longer than max_edge
   std::size_t constraint_on_points = 0;     // breakline/ring points at the XY of a data point (a 3D one sets its z)
   std::size_t draped_vertices = 0;          // of the 2D lines' points, heights taken from the TIN of the points
   std::size_t intersection_vertices = 0;    // where constraints cross: z is the mean of the crossing 3D lines' z

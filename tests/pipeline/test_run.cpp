@@ -364,7 +364,7 @@ TEST(LonLatRoundTrip, OptimizeAndContourTransformToTSrs) {
 
 // The road without crease points, its four creases as 3D breaklines (GeoJSON), clipped to a polygon with
 // a hole, through the command line: the report says what the constraints did and the optimiser kept them.
-TEST(RunWithConstraints, BreaklinesAndBoundaryFromTheCommandLine) {
+TEST(RunWithConstraints, BreaklinesBoundaryAndMaxEdgeFromTheCommandLine) {
   test::TempDir tmp;
   const terrains::RoadParams p;
   std::vector<Vec3> points = terrains::sample_road(p, terrains::kRoadSampling);
@@ -399,7 +399,7 @@ TEST(RunWithConstraints, BreaklinesAndBoundaryFromTheCommandLine) {
                        "]]}}]}");
   const test::RunResult r = test::run_tinopt(
       "run '" + (tmp / "road.xyz") + "' --breaklines '" + (tmp / "creases.geojson") + "' --boundary '" +
-          (tmp / "area.geojson") + "' -o '" + (tmp / "out") + "' --no-html --chains 1",
+          (tmp / "area.geojson") + "' --max-edge 12 -o '" + (tmp / "out") + "' --no-html --chains 1",
       tmp);
   ASSERT_EQ(r.status, 0) << r.err;
   const json j = read_json(tmp / "out/report.json");
@@ -415,7 +415,8 @@ TEST(RunWithConstraints, BreaklinesAndBoundaryFromTheCommandLine) {
     EXPECT_EQ(v["boundary_loops"].get<int>(), 2) << tin;  // the outer ring and the hole
   }
   EXPECT_NE(r.err.find("creases.geojson: 4 lines"), std::string::npos) << r.err;
-  EXPECT_TRUE(c["max_edge"].is_null());
+  EXPECT_EQ(c["max_edge"].get<double>(), 12);
+  EXPECT_GT(c["vertices_splitting_long_segments"].get<int>(), 4 * 14);  // the rings' 180 m and 30 m sides
 
   // --max-edge alone: triangles removed and counted, every TIN still valid.
   const test::RunResult m = test::run_tinopt(

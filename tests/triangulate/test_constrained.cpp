@@ -219,6 +219,32 @@ TEST(Constrained, MaxEdgeOpensALake) {
   EXPECT_EQ(validate(triangulate(pts).tin).holes, 0u);
 }
 
+TEST(Constrained, MaxEdgeSplitsLongSegmentsInsteadOfCuttingTheLineAway) {
+  const std::vector<Vec3> pts = field(8000, 9);
+  Constraints c;
+  c.breaklines.push_back({{at(5.5, 7.25, 101), at(93.5, 91.75, 109)}, true, "long"});  // 122 m in one segment
+  TriangulateOptions o;
+  o.max_edge = 6;  // points about 1.1 m apart: only the line's own long edges and the outline exceed it
+  const TriangulateResult r = triangulate(pts, c, o);
+  const Validation v = validate(r.tin);
+  ASSERT_TRUE(v.ok) << first_problem(v);
+  EXPECT_EQ(r.split_vertices, 20u);  // ceil(122 / 6) = 21 pieces
+  EXPECT_EQ(test::chain_problem(r, c.breaklines[0].points), "");
+  // Nothing opened along the line (the random outline may open small bays: not tested here).
+  std::size_t gaps = 0;
+  for (int k = 5; k <= 95; ++k)
+    for (double side : {-0.5, 0.5}) {
+      const double u = 5.5 + 88 * k / 100.0 + side, w = 7.25 + 84.5 * k / 100.0 - side;
+      gaps += std::isnan(sample_grid(r.tin, Grid{kX0 + u, kY0 + w, 1, 1, 1, 1})[0]);
+    }
+  EXPECT_EQ(gaps, 0u);
+  // The added vertices lie on the 3D line.
+  for (std::size_t i = r.tin.vertices.size() - r.split_vertices; i < r.tin.vertices.size(); ++i) {
+    const Vec3& q = r.tin.vertices[i];
+    EXPECT_NEAR(q.z, 101 + 8 * (q.x - kX0 - 5.5) / 88, 1e-9);
+  }
+}
+
 TEST(Constrained, MaxEdgeNeverLeavesAPointOutOrPinchesTheTin) {
   // Sparse random points: many long triangles, some of which must stay.
   const std::vector<Vec3> pts = field(300, 8);
