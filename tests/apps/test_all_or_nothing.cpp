@@ -240,7 +240,7 @@ TEST(FullDisk, TinStreamsReportTheFailedWrite) {
   for (TinFormat f : {TinFormat::Ply, TinFormat::Obj, TinFormat::Off, TinFormat::LandXml}) {
     std::ofstream out("/dev/full", std::ios::binary);
     ASSERT_TRUE(out.is_open());
-    Tin t = triangulate(pts, {}).tin;
+    Tin t = triangulate(pts).tin;
     EXPECT_THROW(write_tin(t, out, f), Error) << static_cast<int>(f);
   }
 }
