@@ -7,7 +7,8 @@ export CCACHE_BASEDIR="$ROOT"  # cache hits across clones in different folders
 DEPS=(cmake g++ ninja-build ccache pkg-config
       libcgal-dev libgmp-dev libmpfr-dev libboost-dev
       libgdal-dev libgeographiclib-dev libcli11-dev nlohmann-json3-dev
-      libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev)
+      libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev
+      clang libclang-rt-14-dev)  # clang and its libFuzzer + sanitizer runtimes, for scripts/fuzz.sh
 
 install_deps() {
   local missing=()
@@ -22,10 +23,10 @@ install_deps() {
   DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -q --no-install-recommends "${missing[@]}"
 }
 
-# build DIR [cmake options...]
+# build DIR [cmake options...]; TARGET=name builds only that target (and what it needs).
 build() {
   local dir=$1
   shift
   cmake -S "$ROOT" -B "$ROOT/$dir" -G Ninja "$@" >/dev/null
-  cmake --build "$ROOT/$dir" -j "$(nproc)"
+  cmake --build "$ROOT/$dir" -j "$(nproc)" ${TARGET:+--target "$TARGET"}
 }

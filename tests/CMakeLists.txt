@@ -15,6 +15,7 @@ add_executable(tinopt_tests
   core/test_tin.cpp
   core/test_validate.cpp
   crs/test_crs.cpp
+  io/test_corpus.cpp
   io/test_landxml.cpp
   io/test_las_reader.cpp
   io/test_laz.cpp
@@ -35,7 +36,7 @@ add_executable(tinopt_tests
   tools/test_terrains.cpp
   triangulate/test_delaunay.cpp
 )
-target_link_libraries(tinopt_tests PRIVATE tinopt_lib tinopt_cli tinopt_terrains GTest::gtest_main)
+target_link_libraries(tinopt_tests PRIVATE tinopt_lib tinopt_cli tinopt_terrains tinopt_fuzz_targets GTest::gtest_main)
 target_link_libraries(tinopt_tests PRIVATE tinopt_laz)  # test_laz_*.cpp call the LAZ decoder directly
 target_include_directories(tinopt_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tinopt_tests PRIVATE PkgConfig::CAIRO)  # test_render.cpp reads PNGs back
@@ -56,3 +57,11 @@ add_test(NAME Layers.PlantedViolationsFailTheCheck
          COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layers/bad -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
 set_tests_properties(Layers.PlantedViolationsFailTheCheck PROPERTIES
   PASS_REGULAR_EXPRESSION "layer rules broken \\(8\\).*core/uses_cairo.cpp: #include <cairo.h>.*core/uses_cairo.cpp: #include \"io/tin_io.h\".*core/uses_cgal.h.*core/uses_gdal.cpp.*io/laz/uses_vsi.cpp: #include <cpl_vsi.h>: this folder may not use GDAL.*io/uses_srs.cpp.*optimize/unqualified.cpp: #include \"swap.h\".*optimize/unqualified.cpp: #include <ogrsf_frmts.h>")
+
+# scripts/fuzz.sh end to end (clang build of fuzz/, 5 s per target), so the fuzz harness cannot rot. Skipped
+# (exit 77) where clang or libFuzzer is missing; only in the plain build, the fuzz targets carry their own ASan.
+if(NOT TINOPT_SANITIZE)
+  add_test(NAME Fuzz.ScriptRunsEveryTarget COMMAND ${CMAKE_COMMAND} -E env FUZZ_NO_INSTALL=1 FUZZ_SEED=1
+           bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh 5)
+  set_tests_properties(Fuzz.ScriptRunsEveryTarget PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800)
+endif()

@@ -1,0 +1,6 @@
+// libFuzzer target: Wavefront OBJ (the reader call is tinopt::fuzz::obj in fuzz_targets.cpp).
+#include "fuzz_targets.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return tinopt::fuzz::one_input(tinopt::fuzz::obj, data, size);
+}

@@ -1,0 +1,80 @@
+#include "fuzz_targets.h"
+
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+#include <string>
+
+#include "core/error.h"
+#include "core/number_list.h"
+#include "crs/crs.h"
+#include "io/las_reader.h"
+#include "io/text_reader.h"
+#include "io/tin_io.h"
+
+namespace tinopt::fuzz {
+namespace {
+
+// The LAS reader opens, stats and seeks a path: the bytes go to one reused memory file, named through /proc.
+std::string memory_file(std::string_view bytes) {
+  static const int fd = ::memfd_create("fuzz.las", 0);
+  if (fd < 0 || ::ftruncate(fd, 0) != 0) {
+    std::fprintf(stderr, "fuzz: memory file: %s\n", std::strerror(errno));
+    std::abort();
+  }
+  for (std::size_t done = 0; done < bytes.size();) {
+    const ssize_t n = ::pwrite(fd, bytes.data() + done, bytes.size() - done, static_cast<off_t>(done));
+    if (n <= 0) {
+      std::fprintf(stderr, "fuzz: memory file: %s\n", std::strerror(errno));
+      std::abort();
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  return "/proc/self/fd/" + std::to_string(fd);
+}
+
+void tin(std::string_view bytes, TinFormat format, const char* name) {
+  std::istringstream in{std::string(bytes)};
+  read_tin(in, format, name);
+}
+
+}  // namespace
+
+void text(std::string_view bytes) { parse_text_points(bytes, "fuzz.xyz", {}); }
+
+void las(std::string_view bytes) {
+  LasReadStats stats;
+  read_las_points(memory_file(bytes), {}, &stats);
+}
+
+void ply(std::string_view bytes) { tin(bytes, TinFormat::Ply, "fuzz.ply"); }
+void obj(std::string_view bytes) { tin(bytes, TinFormat::Obj, "fuzz.obj"); }
+void off(std::string_view bytes) { tin(bytes, TinFormat::Off, "fuzz.off"); }
+void landxml(std::string_view bytes) { tin(bytes, TinFormat::LandXml, "fuzz.xml"); }
+
+// The same calls apps/options.cpp makes for these options.
+void levels(std::string_view bytes) { parse_number_list(bytes, "--levels", 0, "z1,z2,..."); }
+void classes(std::string_view bytes) { parse_class_list(std::string(bytes)); }
+void crs(std::string_view bytes) { crs_from_user_input(std::string(bytes)); }
+
+const std::vector<Target>& targets() {
+  static const std::vector<Target> all = {{"text", text},       {"las", las},          {"ply", ply},
+                                          {"obj", obj},         {"off", off},          {"landxml", landxml},
+                                          {"levels", levels},   {"classes", classes},  {"crs", crs}};
+  return all;
+}
+
+int one_input(void (*run)(std::string_view), const std::uint8_t* data, std::size_t size) {
+  try {
+    run(std::string_view(reinterpret_cast<const char*>(data), size));
+  } catch (const Error&) {
+  }
+  return 0;
+}
+
+}  // namespace tinopt::fuzz

@@ -1,0 +1,33 @@
+// The byte-level entry of every fuzz target: the real reader called on a buffer. Shared by the libFuzzer
+// programs (fuzz_<name>.cpp) and the corpus replay test (tests/io/test_corpus.cpp), so CI replays
+// tests/corpus/<name>/ through exactly the calls the fuzzer made.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+namespace tinopt::fuzz {
+
+// Each throws tinopt::Error for bad input; anything else (another exception, a crash, a sanitizer report,
+// a hang, a huge allocation) is a finding.
+void text(std::string_view bytes);     // text points (XYZ/CSV/PTS), parse_text_points
+void las(std::string_view bytes);      // LAS header, VLRs, EVLRs, CRS records and point records, read_las_points
+void ply(std::string_view bytes);      // read_tin(istream, Ply): ASCII and binary PLY
+void obj(std::string_view bytes);      // read_tin(istream, Obj)
+void off(std::string_view bytes);      // read_tin(istream, Off)
+void landxml(std::string_view bytes);  // read_tin(istream, LandXml)
+void levels(std::string_view bytes);   // the --levels option text
+void classes(std::string_view bytes);  // the --classes option text
+void crs(std::string_view bytes);      // the --crs option text (crs_from_user_input)
+
+struct Target {
+  std::string_view name;  // the program fuzz_<name>, the folder tests/corpus/<name>/
+  void (*run)(std::string_view bytes);
+};
+const std::vector<Target>& targets();
+
+// libFuzzer's callback: runs `run` on the bytes; tinopt::Error is the expected outcome for bad input.
+int one_input(void (*run)(std::string_view), const std::uint8_t* data, std::size_t size);
+
+}  // namespace tinopt::fuzz
