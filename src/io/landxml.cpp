@@ -84,6 +84,14 @@ std::string timestamp(const char* format) {
 
 // ---- reading ----
 
+// Ceiling: one tag, or the text of one element, at most 1 MiB (a <P> holds < 100 bytes, a WKT a few KiB), so
+// an unterminated tag or a giant element fails instead of growing a string as large as the file.
+constexpr std::size_t kMaxMarkup = std::size_t{1} << 20;
+
+[[noreturn]] void markup_too_long(const InputBuffer& in, const char* what) {
+  in.fail_line(std::string(what) + " longer than " + std::to_string(kMaxMarkup) + " bytes");
+}
+
 // The input as one stream of characters, line ends read as blanks (XML treats them as white space in
 // everything this reader keeps), with the line number for messages.
 class Chars {
@@ -111,9 +119,11 @@ class Chars {
         const std::size_t k = static_cast<std::size_t>(static_cast<const char*>(lt) - begin);
         if (text) text->append(begin, k);
         pos_ += k + 1;
+        if (text && text->size() > kMaxMarkup) markup_too_long(in_, "XML element text");
         return true;
       }
       if (text) text->append(begin, n).push_back(' ');
+      if (text && text->size() > kMaxMarkup) markup_too_long(in_, "XML element text");
       if (!in_.next_line(line_)) return false;
       pos_ = 0;
     }
@@ -127,9 +137,11 @@ class Chars {
       if (const std::size_t at = rest.find(end); at != std::string_view::npos) {
         if (text) text->append(rest.substr(0, at));
         pos_ += at + end.size();
+        if (text && text->size() > kMaxMarkup) markup_too_long(in_, "XML CDATA section");
         return true;
       }
       if (text) text->append(rest).push_back(' ');
+      if (text && text->size() > kMaxMarkup) markup_too_long(in_, "XML CDATA section");
       if (!in_.next_line(line_)) return false;
       pos_ = 0;
     }
@@ -285,6 +297,7 @@ Markup read_markup(Chars& chars, const InputBuffer& in, Tag& tag, std::string& t
       break;
     }
     tag.text += c;
+    if (tag.text.size() > kMaxMarkup) markup_too_long(in, "XML tag");
   }
   if (end_tag) {
     while (!tag.text.empty() && is_space(tag.text.back())) tag.text.pop_back();
@@ -614,6 +627,7 @@ void read_landxml(InputBuffer& in, Tin& tin, LandXmlInfo* info) {
   std::string text;
   SurfaceReader surface(in, tin, inf);
   while (!surface.done()) {
+    if (!surface.keeps_text()) text.clear();  // CDATA outside <P> and <F> is not kept either
     if (!chars.to_markup(surface.keeps_text() ? &text : nullptr)) break;
     const std::uint64_t line = chars.line();
     const Markup kind = read_markup(chars, in, tag, text);

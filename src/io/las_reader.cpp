@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -213,8 +214,14 @@ LasHeader parse_header(LasFile& file) {
     }
     for (int i = 0; i < 15; ++i) h.points_by_return[i] = get<std::uint64_t>(b + 255 + 8 * i);
   }
-  if (!(h.scale.x != 0 && h.scale.y != 0 && h.scale.z != 0))
-    throw Error(path + ": scale factor of zero or NaN (fields at bytes 131-154)");
+  // X * scale + offset must be a finite number for every int32 X, so no point comes out NaN or infinite.
+  const auto finite_coordinates = [](double scale, double offset) {
+    return scale != 0 && std::isfinite(std::abs(scale) * 2147483648.0 + std::abs(offset));
+  };
+  if (!finite_coordinates(h.scale.x, h.offset.x) || !finite_coordinates(h.scale.y, h.offset.y) ||
+      !finite_coordinates(h.scale.z, h.offset.z))
+    throw Error(path + ": scale factor of zero, or scale and offset not finite or too large for finite coordinates "
+                       "(fields at bytes 131-178)");
 
   // VLRs: packed from the end of the header up to (at most) the start of the point data.
   std::uint64_t pos = h.header_size;
@@ -433,7 +440,9 @@ PointCloud read_las_points(const std::string& path, const LasReadOptions& option
       if (progress) progress(static_cast<double>(first + n) / static_cast<double>(h.point_count));
     });
   }
-  const std::size_t block_records = std::max<std::size_t>(1, kBlockBytes / length);
+  // A block of a few MiB, or less when the file has fewer records (small files, and every fuzz input).
+  const std::size_t block_records = static_cast<std::size_t>(
+      std::clamp<std::uint64_t>(h.point_count, 1, std::max<std::size_t>(1, kBlockBytes / length)));
   // LAZ records are all decoded above, so the loop over uncompressed blocks starts past the end.
   std::vector<unsigned char> buffer(h.compressed ? 0 : block_records * length);
   if (!h.compressed) file.seek(h.point_data_offset);

@@ -21,6 +21,10 @@ struct TypeInfo {
   std::string_view old_name, new_name;
   std::size_t size;
 };
+// Ceiling: a PLY header of at most 1 MiB (real ones are a few hundred bytes), so a header of a million
+// element lines is refused before it costs memory.
+constexpr std::uint64_t kMaxHeaderBytes = std::uint64_t{1} << 20;
+
 constexpr TypeInfo kTypes[] = {  // in the order of Type
     {"char", "int8", 1},   {"uchar", "uint8", 1},  {"short", "int16", 2},   {"ushort", "uint16", 2},
     {"int", "int32", 4},   {"uint", "uint32", 4},  {"float", "float32", 4}, {"double", "float64", 8}};
@@ -101,6 +105,8 @@ Header read_header(InputBuffer& in) {
   bool have_format = false;
   for (;;) {
     if (!in.next_line(line)) in.fail_line("unexpected end of file in the PLY header (no end_header line)");
+    if (in.offset() > kMaxHeaderBytes)
+      in.fail_line("PLY header longer than " + std::to_string(kMaxHeaderBytes) + " bytes (no end_header line?)");
     std::string_view rest = line;
     const std::string_view key = next_token(rest);
     if (key.empty() || key == "obj_info") continue;

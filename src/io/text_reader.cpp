@@ -20,7 +20,9 @@ namespace tinopt {
 namespace {
 
 constexpr std::size_t kBlockSize = std::size_t{4} << 20;  // large reads amortise syscalls; a few MiB keeps memory flat
-constexpr std::size_t kMaxLine = std::size_t{1} << 20;    // a longer "line" means binary or broken input
+// Ceiling: one line at most 1 MiB (point lines are < 200 bytes); a longer one is refused without buffering it.
+constexpr std::size_t kMaxLine = std::size_t{1} << 20;
+constexpr std::size_t kMinPointLine = 6;                  // "1 2 3\n": no file holds more points than bytes / 6
 constexpr char kBlanks = ' ';                             // separator value meaning "runs of spaces/tabs"
 constexpr const char* kRoleNames[3] = {"x", "y", "z"};
 
@@ -158,7 +160,8 @@ class LineParser {
   // One physical line without its '\n'.
   void feed(const char* b, const char* e) {
     ++line_;
-    if (static_cast<std::size_t>(e - b) > kMaxLine) fail("line is longer than 1 MiB; is this a text point file?");
+    if (static_cast<std::size_t>(e - b) > kMaxLine)
+      fail("line longer than " + std::to_string(kMaxLine) + " bytes (1 MiB); is this a text point file?");
     if (b != e && e[-1] == '\r') --e;
     if (in_data_)
       data_line(b, e);
@@ -166,11 +169,13 @@ class LineParser {
       start_line(b, e);
   }
 
-  // Reserves for `total_bytes` of text as dense in lines as `sample`, so a big vector is not regrown repeatedly.
+  // Reserves for `total_bytes` of text as dense in lines as `sample`, so a big vector is not regrown repeatedly;
+  // never more points than the file can hold (a file of blank lines is not a promise of points).
   void reserve_like(std::string_view sample, double total_bytes) {
     if (sample.empty()) return;
     const double lines = static_cast<double>(std::count(sample.begin(), sample.end(), '\n')) + 1;
-    cloud_.points.reserve(static_cast<std::size_t>(1.02 * lines * total_bytes / static_cast<double>(sample.size())));
+    const double estimate = 1.02 * lines * total_bytes / static_cast<double>(sample.size());
+    cloud_.points.reserve(static_cast<std::size_t>(std::min(estimate, total_bytes / kMinPointLine + 1)));
   }
 
   PointCloud finish(TextReadStats* stats) {

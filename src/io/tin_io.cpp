@@ -24,7 +24,8 @@ namespace tinopt {
 namespace {
 
 constexpr std::size_t kBlock = std::size_t{1} << 20;
-constexpr std::size_t kMaxLine = std::size_t{64} << 20;  // a longer "line" means a binary or broken file
+// Ceiling: a line of a text TIN (or of a PLY header) at most 64 MiB; a longer "line" means a binary or broken file.
+constexpr std::size_t kMaxLine = std::size_t{64} << 20;
 
 bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
@@ -130,7 +131,7 @@ bool InputBuffer::next_line(std::string_view& line) {
       ++line_;
       return true;
     }
-    if (avail >= kMaxLine) fail_line(line_ + 1, "line too long (not a text file?)");
+    if (avail >= kMaxLine) fail_line(line_ + 1, "line longer than " + std::to_string(kMaxLine) + " bytes (not a text file?)");
     scanned = avail;
     fill(avail + 1);
   }

@@ -1,6 +1,7 @@
 // LandXML surfaces: round trip, files in other tools' style, errors with line numbers, CLI use.
 #include "io/landxml.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -229,6 +230,26 @@ TEST(LandXml, ErrorsNameTheFileAndLine) {
             "test.xml:3: unexpected end of file inside <Surface> 'a'");
   EXPECT_EQ(error_of("<LandXML>\n<CoordinateSystem ogcWktCode=\"a &bogus; b\"/>"),
             "test.xml:2: unknown XML entity '&bogus;'");
+}
+
+// Ceiling (landxml.cpp kMaxMarkup): one tag, element text or CDATA section runs to at most 1 MiB, however
+// many lines it spans; CDATA outside points and faces is not kept, so many small ones are fine.
+TEST(LandXml, MarkupOverOneMebibyteFails) {
+  std::string lines;
+  while (lines.size() <= (1u << 20)) lines += std::string(99, 'a') + "\n";
+  const std::string head = "<LandXML>\n<Surfaces><Surface name=\"s\"><Definition surfType=\"TIN\"><Pnts>\n";
+  EXPECT_THAT(error_of("<LandXML>\n<Surface name=\"" + lines + "\">"),
+              ::testing::MatchesRegex("test\\.xml:[0-9]+: XML tag longer than 1048576 bytes"));
+  EXPECT_THAT(error_of(head + "<P id=\"1\">" + lines + "</P>"),
+              ::testing::MatchesRegex("test\\.xml:[0-9]+: XML element text longer than 1048576 bytes"));
+  EXPECT_THAT(error_of(head + "<P id=\"1\"><![CDATA[" + lines + "]]></P>"),
+              ::testing::MatchesRegex("test\\.xml:[0-9]+: XML CDATA section longer than 1048576 bytes"));
+  std::string cdata;
+  while (cdata.size() <= (2u << 20)) cdata += "<![CDATA[" + std::string(1000, 'c') + "]]>\n";
+  const Tin tin = read_xml_text("<LandXML>\n" + cdata + "<Surfaces><Surface name=\"s\"><Definition surfType=\"TIN\">"
+                                "<Pnts><P id=\"1\">0 0 0</P><P id=\"2\">0 1 0</P><P id=\"3\">1 1 0</P></Pnts>"
+                                "<Faces><F>1 2 3</F></Faces></Definition></Surface></Surfaces></LandXML>\n");
+  EXPECT_EQ(tin.vertices.size(), 3u);
 }
 
 TEST(LandXml, PolygonFormatsAreWriteOnly) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -574,6 +575,78 @@ TEST(LasReader, EveryCorruptionHasItsOwnError) {
   }
   std::sort(seen.begin(), seen.end());
   EXPECT_EQ(std::adjacent_find(seen.begin(), seen.end()), seen.end()) << "two corruptions gave the same message";
+}
+
+// ---- Lying headers: ceilings checked against the file size before anything is allocated or read ----
+
+// A few hundred bytes claiming 4 billion points (legacy count) or 2^40 (LAS 1.4): refused from the header,
+// before the reader reserves room for the points (4 G × 24 bytes).
+TEST(LasLimits, BillionsOfPointsInAFewHundredBytesFailFromTheHeader) {
+  TempDir tmp;
+  TestLas las = valid_las();
+  std::string b = las_bytes(las);
+  put<std::uint32_t>(b, 107, 0xFFFFFFFFu);
+  const std::string legacy = tmp / "legacy.las";
+  tinopt::test::write_file(legacy, b);
+  EXPECT_EQ(error_of(legacy), legacy + ": header says 4294967295 point records (field at byte 107), but the 280 bytes "
+                              "from the point data at byte 227 to the end of the file hold only 10 records of 28 bytes");
+  las.minor = 4;
+  b = las_bytes(las);
+  put<std::uint64_t>(b, 247, std::uint64_t{1} << 40);
+  const std::string wide = tmp / "wide.las";
+  tinopt::test::write_file(wide, b);
+  EXPECT_THAT(error_of(wide), HasSubstr(": header says 1099511627776 point records (field at byte 247)"));
+  EXPECT_THROW(tinopt::read_las_header(wide), tinopt::Error);
+}
+
+// A scale of zero or NaN, an infinite offset, or a scale so large that X * scale overflows: no finite points.
+TEST(LasLimits, ScaleAndOffsetMustGiveFiniteCoordinates) {
+  TempDir tmp;
+  const std::string good = las_bytes(valid_las());
+  const std::pair<std::size_t, double> cases[] = {{131, 0.0}, {139, std::nan("")}, {147, 1e300}, {171, INFINITY}};
+  for (const auto& [at, value] : cases) {
+    std::string b = good;
+    put<double>(b, at, value);
+    const std::string path = tmp / ("scale" + std::to_string(at) + ".las");
+    tinopt::test::write_file(path, b);
+    EXPECT_THAT(error_of(path), HasSubstr(path + ": scale factor of zero, or scale and offset not finite")) << at;
+  }
+}
+
+// The valid file as LAS 1.4 with one WKT EVLR at its end.
+std::string las14_with_wkt_evlr(const std::string& wkt) {
+  TestLas las = valid_las();
+  las.minor = 4;
+  las.evlrs = {{"LASF_Projection", 2112, wkt}};
+  return las_bytes(las);
+}
+
+// A 2 GiB EVLR in a file of 700 bytes is refused from its 60-byte header, before its payload is read.
+TEST(LasLimits, TwoGigabyteEvlrFailsFromItsHeader) {
+  TempDir tmp;
+  std::string b = las14_with_wkt_evlr("GEOGCS[]");
+  const std::size_t evlr = b.size() - 60 - 8;
+  put<std::uint64_t>(b, evlr + 20, std::uint64_t{2} << 30);
+  const std::string path = tmp / "evlr.las";
+  tinopt::test::write_file(path, b);
+  EXPECT_EQ(error_of(path), path + ": truncated file: EVLR 1 of 1 ('LASF_Projection'/2112) at byte " + std::to_string(evlr) +
+                                " claims 2147483648 bytes, past the end of the file (" + std::to_string(b.size()) + " bytes)");
+}
+
+// Ceiling (las_reader.cpp kMaxCrsRecord): a CRS record over 16 MiB is not read; the points still are.
+// The file is sparse, so the 17 MiB record costs no disk.
+TEST(LasLimits, CrsRecordOver16MiBIsIgnoredWithAWarning) {
+  TempDir tmp;
+  std::string b = las14_with_wkt_evlr("");
+  const std::uint64_t length = (std::uint64_t{16} << 20) + 1;
+  put<std::uint64_t>(b, b.size() - 60 + 20, length);
+  const std::string path = tmp / "big_crs.las";
+  tinopt::test::write_file(path, b);
+  std::filesystem::resize_file(path, b.size() + length);
+  LasReadStats stats;
+  EXPECT_EQ(tinopt::read_las_points(path, keep_everything(), &stats).points.size(), 10u);
+  EXPECT_THAT(stats.warnings, ::testing::Contains("LASF_Projection/2112 record of 16777217 bytes ignored"));
+  EXPECT_EQ(stats.crs, "");
 }
 
 TEST(LasReader, MissingFile) {

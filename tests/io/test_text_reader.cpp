@@ -441,7 +441,7 @@ TEST(TextReaderErrors, MessageStaysOneLine) {
 }
 
 TEST(TextReaderErrors, OverlongLine) {
-  EXPECT_THAT(error_of("1 2 3\n" + std::string(2 << 20, 'a')), StartsWith("pts.xyz:2: line is longer than 1 MiB"));
+  EXPECT_THAT(error_of("1 2 3\n" + std::string(2 << 20, 'a')), StartsWith("pts.xyz:2: line longer than 1048576 bytes (1 MiB)"));
 }
 
 // ---------------------------------------------------------------- files
@@ -468,6 +468,23 @@ TEST(TextReaderFile, ErrorLineNumberIsRightAfterManyBlocks) {
   text += "1 oops 3\n";
   const TempFile file(text);
   EXPECT_EQ(read_error_of(file.path()), file.path() + ":400001: field 2 'oops' is not a number");
+}
+
+// Ceiling (text_reader.cpp kMaxLine): a 1 GiB line (a sparse file: no disk used) fails as soon as 1 MiB of it
+// is buffered; a reader that kept reading would take the whole GiB, or loop with a full buffer.
+TEST(TextReaderLimits, GigabyteLineFailsWithoutBeingBuffered) {
+  const TempFile file("1 2 3\n");
+  std::filesystem::resize_file(file.path(), std::uintmax_t{1} << 30);
+  EXPECT_EQ(read_error_of(file.path()),
+            file.path() + ":2: line longer than 1048576 bytes (1 MiB); is this a text point file?");
+}
+
+// Blank lines promise no points: the reservation is capped at one point per 6 bytes ("1 2 3\n").
+TEST(TextReaderLimits, ReservationIsBoundedByWhatTheFileCanHold) {
+  const std::string text = std::string(60000, '\n') + "1 2 3\n";
+  EXPECT_LE(parse(text).points.capacity(), text.size() / 6 + 1);
+  const TempFile file(text);
+  EXPECT_LE(read_text_points(file.path(), {}).points.capacity(), text.size() / 6 + 1);
 }
 
 TEST(TextReaderFile, SmallFileWithoutFinalNewline) {

@@ -1,5 +1,6 @@
 #include "io/tin_io.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -486,6 +487,14 @@ TEST(TinIoErrors, HugeCountsInSmallFilesFailCleanly) {
             "junk.ply:10: unexpected end of file in junk 1");
 }
 
+// Ceiling (ply.cpp kMaxHeaderBytes): a PLY header runs to at most 1 MiB.
+TEST(TinIoLimits, PlyHeaderOverOneMebibyteFails) {
+  std::string header = "ply\nformat ascii 1.0\n";
+  while (header.size() <= (1u << 20)) header += "element e 0\n";
+  const std::string message = read_error(header + "end_header\n", TinFormat::Ply, "long.ply");
+  EXPECT_THAT(message, ::testing::MatchesRegex("long\\.ply:[0-9]+: PLY header longer than 1048576 bytes .*"));
+}
+
 // A stream that cannot seek, like a pipe: the reader cannot know the size in advance.
 class PipeBuf : public std::streambuf {
  public:
@@ -572,6 +581,22 @@ TEST_F(TinIoFiles, MissingFileNamesIt) {
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()).rfind(p + ": cannot open", 0), 0u) << e.what();
+  }
+}
+
+// Ceiling (tin_io.cpp kMaxLine): a 1 GiB line (a sparse file of NUL bytes) stops the text TIN readers after
+// 64 MiB, whatever the format.
+TEST_F(TinIoFiles, GigabyteLineFailsAfter64MiB) {
+  for (const char* name : {"long.obj", "long.off", "long.xml", "long.ply"}) {
+    const std::string p = path(name);
+    spit(p, std::string(name).ends_with(".ply") ? "ply\n" : "# first line\n");
+    std::filesystem::resize_file(p, std::uintmax_t{1} << 30);
+    try {
+      read_tin(p);
+      ADD_FAILURE() << "no error";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()), p + ":2: line longer than 67108864 bytes (not a text file?)");
+    }
   }
 }
 
