@@ -293,6 +293,14 @@ LasHeader parse_header(LasFile& file) {
   return h;
 }
 
+// The whole elements of a record's bytes (the host is little-endian, like LAS); an empty record gives none,
+// without handing memcpy the null pointer of an empty vector.
+template <class T>
+void copy_elements(const std::string& data, std::vector<T>& out) {
+  out.resize(data.size() / sizeof(T));
+  if (!out.empty()) std::memcpy(out.data(), data.data(), out.size() * sizeof(T));
+}
+
 LasCrsRecords crs_records(LasFile& file, const LasHeader& h, std::vector<std::string>& warnings) {
   LasCrsRecords r;
   bool have_keys = false, have_doubles = false, have_ascii = false;
@@ -314,13 +322,11 @@ LasCrsRecords crs_records(LasFile& file, const LasHeader& h, std::vector<std::st
         break;
       case 34735:
         have_keys = true;
-        r.geo_keys.resize(data.size() / 2);
-        std::memcpy(r.geo_keys.data(), data.data(), r.geo_keys.size() * 2);
+        copy_elements(data, r.geo_keys);
         break;
       case 34736:
         have_doubles = true;
-        r.geo_doubles.resize(data.size() / 8);
-        std::memcpy(r.geo_doubles.data(), data.data(), r.geo_doubles.size() * 8);
+        copy_elements(data, r.geo_doubles);
         break;
       default:
         have_ascii = true;
