@@ -140,7 +140,10 @@ Header read_header(InputBuffer& in) {
       const std::string_view type = next_token(rest);
       if (type == "list") {
         p.list = true;
-        p.count_type = parse_type(in, next_token(rest));
+        const std::string_view count_type = next_token(rest);
+        p.count_type = parse_type(in, count_type);
+        if (!is_integer(p.count_type))  // a float count would be converted to an integer out of its range
+          in.fail_line("PLY list count type " + quote(count_type) + " is not an integer type");
         p.type = parse_type(in, next_token(rest));
       } else {
         p.type = parse_type(in, type);

@@ -487,6 +487,15 @@ TEST(TinIoErrors, HugeCountsInSmallFilesFailCleanly) {
             "junk.ply:10: unexpected end of file in junk 1");
 }
 
+// Found by fuzz_ply: a list counted by a float (2.8e29 items) was converted to an integer out of range.
+TEST(TinIoErrors, PlyListCountTypeMustBeAnInteger) {
+  Bytes b;
+  b.text("ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty double x\nproperty double y\n"
+         "property double z\nproperty list float int normals\nend_header\n");
+  b.put(1.0).put(2.0).put(3.0).put(2.8e29f);
+  EXPECT_EQ(read_error(b.data, TinFormat::Ply, "f.ply"), "f.ply:7: PLY list count type 'float' is not an integer type");
+}
+
 // Ceiling (ply.cpp kMaxHeaderBytes): a PLY header runs to at most 1 MiB.
 TEST(TinIoLimits, PlyHeaderOverOneMebibyteFails) {
   std::string header = "ply\nformat ascii 1.0\n";
