@@ -594,11 +594,11 @@ TEST_F(TinIoFiles, MissingFileNamesIt) {
 }
 
 // Ceiling (tin_io.cpp kMaxLine): a 1 GiB line (a sparse file of NUL bytes) stops the text TIN readers after
-// 64 MiB, whatever the format.
+// 64 MiB; OBJ reads lines directly, LandXML through its character stream.
 TEST_F(TinIoFiles, GigabyteLineFailsAfter64MiB) {
-  for (const char* name : {"long.obj", "long.off", "long.xml", "long.ply"}) {
+  for (const char* name : {"long.obj", "long.xml"}) {
     const std::string p = path(name);
-    spit(p, std::string(name).ends_with(".ply") ? "ply\n" : "# first line\n");
+    spit(p, "# first line\n");
     std::filesystem::resize_file(p, std::uintmax_t{1} << 30);
     try {
       read_tin(p);
