@@ -52,6 +52,9 @@ void las(std::string_view bytes) {
   read_las_points(memory_file(bytes), {}, &stats);
 }
 
+// The same call as las: the reader hands compressed records to io/laz/ through its ByteSource; own seeds.
+void laz(std::string_view bytes) { las(bytes); }
+
 void ply(std::string_view bytes) { tin(bytes, TinFormat::Ply, "fuzz.ply"); }
 void obj(std::string_view bytes) { tin(bytes, TinFormat::Obj, "fuzz.obj"); }
 void off(std::string_view bytes) { tin(bytes, TinFormat::Off, "fuzz.off"); }
@@ -63,7 +66,7 @@ void classes(std::string_view bytes) { parse_class_list(std::string(bytes)); }
 void crs(std::string_view bytes) { crs_from_user_input(std::string(bytes)); }
 
 const std::vector<Target>& targets() {
-  static const std::vector<Target> all = {{"text", text},       {"las", las},          {"ply", ply},
+  static const std::vector<Target> all = {{"text", text},       {"las", las},          {"laz", laz},          {"ply", ply},
                                           {"obj", obj},         {"off", off},          {"landxml", landxml},
                                           {"levels", levels},   {"classes", classes},  {"crs", crs}};
   return all;

@@ -13,6 +13,7 @@ namespace tinopt::fuzz {
 // a hang, a huge allocation) is a finding.
 void text(std::string_view bytes);     // text points (XYZ/CSV/PTS), parse_text_points
 void las(std::string_view bytes);      // LAS header, VLRs, EVLRs, CRS records and point records, read_las_points
+void laz(std::string_view bytes);      // LAZ (laszip VLR, chunk table, decoders) through read_las_points
 void ply(std::string_view bytes);      // read_tin(istream, Ply): ASCII and binary PLY
 void obj(std::string_view bytes);      // read_tin(istream, Obj)
 void off(std::string_view bytes);      // read_tin(istream, Off)

@@ -12,7 +12,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 seconds=${1:-60}
 shift || true
-all=(text las ply obj off landxml levels classes crs)
+all=(text las laz ply obj off landxml levels classes crs)
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=("${all[@]}")
 
@@ -36,7 +36,7 @@ CC=clang CXX=clang++ TARGET=fuzz_all build build-fuzz -DCMAKE_CXX_COMPILER=clang
 # max_len per target: a few times the largest useful seed; longer inputs only slow the fuzzer down.
 max_len() {
   case $1 in
-    las) echo 262144 ;;
+    las | laz) echo 262144 ;;
     levels | classes) echo 4096 ;;
     *) echo 16384 ;;
   esac
@@ -47,6 +47,7 @@ extra_seeds() {
   case $1 in
     text) ls "$ROOT"/testdata/*.xyz ;;
     las) ls "$ROOT"/../shared/data/las/*.las 2>/dev/null || true ;;
+    laz) ls "$ROOT"/../shared/data/las/*.laz 2>/dev/null || true ;;
   esac
 }
 
@@ -66,7 +67,7 @@ for t in "${targets[@]}"; do
     [ -f "$f" ] && cp -n "$f" "$corpus/"
   done
   dict=()
-  [ -f "$ROOT/fuzz/dicts/$t.dict" ] && dict=(-dict="$ROOT/fuzz/dicts/$t.dict")
+  [ -f "$ROOT/fuzz/dicts/${t/laz/las}.dict" ] && dict=(-dict="$ROOT/fuzz/dicts/${t/laz/las}.dict")  # LAZ is LAS
   before=$(find "$findings" -type f | wc -l)
   start=$(date +%s)
   rc=0

@@ -431,7 +431,10 @@ PointCloud read_las_points(const std::string& path, const LasReadOptions& option
 
   PointCloud cloud;
   cloud.crs = crs.wkt;
-  cloud.points.reserve(static_cast<std::size_t>(h.point_count));
+  // A LAZ count cannot be checked against the file (its records are compressed): reserve at most one point per
+  // compressed byte, so a lying header costs no allocation; the vector grows if the data really holds more.
+  cloud.points.reserve(static_cast<std::size_t>(
+      h.compressed ? std::min(h.point_count, h.file_size - h.point_data_offset) : h.point_count));
   advise_huge_pages(cloud.points.data(), cloud.points.capacity() * sizeof(Vec3));
   const Filter filter = make_filter(options);
   Counts counts;

@@ -599,6 +599,19 @@ TEST(LasLimits, BillionsOfPointsInAFewHundredBytesFailFromTheHeader) {
   EXPECT_THROW(tinopt::read_las_header(wide), tinopt::Error);
 }
 
+// LAZ: the count cannot be checked against compressed records, so 4 billion claimed points must not be
+// reserved up front (96 GB: std::bad_alloc) before the decoder finds the data missing.
+TEST(LasLimits, LazClaimingBillionsOfPointsFailsWithoutAllocatingThem) {
+  TempDir tmp;
+  TestLas las = valid_las();
+  las.format_byte_bits = 0x80;
+  std::string b = las_bytes(las);
+  put<std::uint32_t>(b, 107, 0xFFFFFFFFu);
+  const std::string path = tmp / "lying.laz";
+  tinopt::test::write_file(path, b);
+  EXPECT_THROW(tinopt::read_las_points(path), tinopt::Error);
+}
+
 // A scale of zero or NaN, an infinite offset, or a scale so large that X * scale overflows: no finite points.
 TEST(LasLimits, ScaleAndOffsetMustGiveFiniteCoordinates) {
   TempDir tmp;
