@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -213,8 +214,14 @@ LasHeader parse_header(LasFile& file) {
     }
     for (int i = 0; i < 15; ++i) h.points_by_return[i] = get<std::uint64_t>(b + 255 + 8 * i);
   }
-  if (!(h.scale.x != 0 && h.scale.y != 0 && h.scale.z != 0))
-    throw Error(path + ": scale factor of zero or NaN (fields at bytes 131-154)");
+  // X * scale + offset must be a finite number for every int32 X, so no point comes out NaN or infinite.
+  const auto finite_coordinates = [](double scale, double offset) {
+    return scale != 0 && std::isfinite(std::abs(scale) * 2147483648.0 + std::abs(offset));
+  };
+  if (!finite_coordinates(h.scale.x, h.offset.x) || !finite_coordinates(h.scale.y, h.offset.y) ||
+      !finite_coordinates(h.scale.z, h.offset.z))
+    throw Error(path + ": scale factor of zero, or scale and offset not finite or too large for finite coordinates "
+                       "(fields at bytes 131-178)");
 
   // VLRs: packed from the end of the header up to (at most) the start of the point data.
   std::uint64_t pos = h.header_size;
@@ -286,6 +293,14 @@ LasHeader parse_header(LasFile& file) {
   return h;
 }
 
+// The whole elements of a record's bytes (the host is little-endian, like LAS); an empty record gives none,
+// without handing memcpy the null pointer of an empty vector.
+template <class T>
+void copy_elements(const std::string& data, std::vector<T>& out) {
+  out.resize(data.size() / sizeof(T));
+  if (!out.empty()) std::memcpy(out.data(), data.data(), out.size() * sizeof(T));
+}
+
 LasCrsRecords crs_records(LasFile& file, const LasHeader& h, std::vector<std::string>& warnings) {
   LasCrsRecords r;
   bool have_keys = false, have_doubles = false, have_ascii = false;
@@ -307,13 +322,11 @@ LasCrsRecords crs_records(LasFile& file, const LasHeader& h, std::vector<std::st
         break;
       case 34735:
         have_keys = true;
-        r.geo_keys.resize(data.size() / 2);
-        std::memcpy(r.geo_keys.data(), data.data(), r.geo_keys.size() * 2);
+        copy_elements(data, r.geo_keys);
         break;
       case 34736:
         have_doubles = true;
-        r.geo_doubles.resize(data.size() / 8);
-        std::memcpy(r.geo_doubles.data(), data.data(), r.geo_doubles.size() * 8);
+        copy_elements(data, r.geo_doubles);
         break;
       default:
         have_ascii = true;
@@ -418,7 +431,10 @@ PointCloud read_las_points(const std::string& path, const LasReadOptions& option
 
   PointCloud cloud;
   cloud.crs = crs.wkt;
-  cloud.points.reserve(static_cast<std::size_t>(h.point_count));
+  // A LAZ count cannot be checked against the file (its records are compressed): reserve at most one point per
+  // compressed byte, so a lying header costs no allocation; the vector grows if the data really holds more.
+  cloud.points.reserve(static_cast<std::size_t>(
+      h.compressed ? std::min(h.point_count, h.file_size - h.point_data_offset) : h.point_count));
   advise_huge_pages(cloud.points.data(), cloud.points.capacity() * sizeof(Vec3));
   const Filter filter = make_filter(options);
   Counts counts;
@@ -433,7 +449,9 @@ PointCloud read_las_points(const std::string& path, const LasReadOptions& option
       if (progress) progress(static_cast<double>(first + n) / static_cast<double>(h.point_count));
     });
   }
-  const std::size_t block_records = std::max<std::size_t>(1, kBlockBytes / length);
+  // A block of a few MiB, or less when the file has fewer records (small files, and every fuzz input).
+  const std::size_t block_records = static_cast<std::size_t>(
+      std::clamp<std::uint64_t>(h.point_count, 1, std::max<std::size_t>(1, kBlockBytes / length)));
   // LAZ records are all decoded above, so the loop over uncompressed blocks starts past the end.
   std::vector<unsigned char> buffer(h.compressed ? 0 : block_records * length);
   if (!h.compressed) file.seek(h.point_data_offset);
