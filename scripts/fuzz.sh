@@ -28,6 +28,7 @@ fi
 
 # -O1: the sanitizers' usual trade between speed and what they can still see.
 echo "Building the fuzz targets in build-fuzz/ ..."
+mkdir -p "$ROOT/build-fuzz"  # a fresh clone has none, and the log goes there
 CC=clang CXX=clang++ TARGET=fuzz_all build build-fuzz -DCMAKE_CXX_COMPILER=clang++ -DTINOPT_FUZZ=ON \
   -DTINOPT_BUILD_TESTS=OFF -DTINOPT_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" >"$ROOT/build-fuzz/build.log" 2>&1 ||
