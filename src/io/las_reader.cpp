@@ -143,76 +143,91 @@ void read_laz_records(const LasFile& file, const LasHeader& h,
   laz::decode_laz_points(path, source, vlr, h.point_data_offset, points_end, h.point_count, h.record_length, threads, sink);
 }
 
-LasHeader parse_header(LasFile& file) {
-  const std::string& path = file.path();
-  const std::uint64_t size = file.size();
-  LasHeader h;
-  h.file_size = size;
-  unsigned char b[375] = {};
-  const std::size_t have = static_cast<std::size_t>(std::min<std::uint64_t>(size, sizeof b));
-  file.read_at(0, b, have, "the header");
-  if (have < 4 || std::memcmp(b, "LASF", 4) != 0)
+// The public header block's fields by byte offset (ASPRS LAS 1.4 R15, Table 3). 1.3 adds the waveform
+// start at 227 (a 235-byte header), 1.4 the EVLR and 64-bit count fields from 235 (375 bytes).
+namespace at {
+constexpr std::size_t kSignature = 0, kFileSourceId = 4, kGlobalEncoding = 6, kVersionMajor = 24, kVersionMinor = 25,
+                      kSystemId = 26, kSoftware = 58, kHeaderSize = 94, kPointDataOffset = 96, kVlrCount = 100,
+                      kPointFormat = 104, kRecordLength = 105, kLegacyCount = 107, kLegacyByReturn = 111, kScale = 131,
+                      kOffset = 155, kBounds = 179, kEvlrStart = 235, kEvlrCount = 243, kPointCount = 247,
+                      kByReturn = 255;
+constexpr std::size_t kHeader13 = 235, kHeader14 = 375;
+// (E)VLR headers: reserved u16, user id char[16], record id u16, then the payload length (u16 in a VLR,
+// u64 in an EVLR) and a description char[32].
+constexpr std::size_t kUserId = 2, kRecordId = 18, kLength = 20, kVlrDescription = 22, kEvlrDescription = 28;
+}  // namespace at
+
+std::string field(std::size_t offset) { return "field at byte " + num(offset); }
+
+// The fixed part of the header, checked field by field. Returns the VLR count; `count_field` names the
+// point count field the header's count came from.
+std::uint32_t parse_fixed_header(const std::string& path, std::uint64_t size, const unsigned char* b, std::size_t have,
+                                 LasHeader& h, std::string& count_field) {
+  if (have < 4 || std::memcmp(b + at::kSignature, "LASF", 4) != 0)
     throw Error(path + ": not a LAS file: bad signature at byte 0 ('" +
                 printable(std::string(reinterpret_cast<const char*>(b), std::min<std::size_t>(have, 4))) +
                 "', expected 'LASF')");
   if (size < kHeaderBase)
     throw Error(path + ": truncated file: it has " + num(size) + " bytes, less than the " + num(kHeaderBase) +
                 "-byte LAS header");
-  h.file_source_id = get<std::uint16_t>(b + 4);
-  h.global_encoding = get<std::uint16_t>(b + 6);
-  h.version_major = b[24];
-  h.version_minor = b[25];
-  const std::string version = num(b[24]) + "." + num(b[25]);
+  h.file_source_id = get<std::uint16_t>(b + at::kFileSourceId);
+  h.global_encoding = get<std::uint16_t>(b + at::kGlobalEncoding);
+  h.version_major = b[at::kVersionMajor];
+  h.version_minor = b[at::kVersionMinor];
+  const std::string version = num(b[at::kVersionMajor]) + "." + num(b[at::kVersionMinor]);
   if (h.version_major != 1 || h.version_minor > 4)
     throw Error(path + ": unsupported LAS version " + version + " (bytes 24-25); supported are 1.0 to 1.4");
-  h.system_id = fixed_string(b + 26, 32);
-  h.software = fixed_string(b + 58, 32);
-  h.header_size = get<std::uint16_t>(b + 94);
-  const std::size_t min_header = h.version_minor >= 4 ? 375 : h.version_minor == 3 ? 235 : kHeaderBase;
+  h.system_id = fixed_string(b + at::kSystemId, 32);
+  h.software = fixed_string(b + at::kSoftware, 32);
+  h.header_size = get<std::uint16_t>(b + at::kHeaderSize);
+  const std::size_t min_header = h.version_minor >= 4 ? at::kHeader14 : h.version_minor == 3 ? at::kHeader13 : kHeaderBase;
   if (h.header_size < min_header)
-    throw Error(path + ": header size " + num(h.header_size) + " (field at byte 94) is too small for LAS " +
+    throw Error(path + ": header size " + num(h.header_size) + " (" + field(at::kHeaderSize) + ") is too small for LAS " +
                 version + ", which needs at least " + num(min_header) + " bytes");
   if (h.header_size > size)
-    throw Error(path + ": header size " + num(h.header_size) + " (field at byte 94) is larger than the file (" +
-                num(size) + " bytes)");
-  h.point_data_offset = get<std::uint32_t>(b + 96);
+    throw Error(path + ": header size " + num(h.header_size) + " (" + field(at::kHeaderSize) +
+                ") is larger than the file (" + num(size) + " bytes)");
+  h.point_data_offset = get<std::uint32_t>(b + at::kPointDataOffset);
   if (h.point_data_offset < h.header_size)
-    throw Error(path + ": offset to point data " + num(h.point_data_offset) +
-                " (field at byte 96) is before the end of the " + num(h.header_size) + "-byte header");
+    throw Error(path + ": offset to point data " + num(h.point_data_offset) + " (" + field(at::kPointDataOffset) +
+                ") is before the end of the " + num(h.header_size) + "-byte header");
   if (h.point_data_offset > size)
-    throw Error(path + ": offset to point data " + num(h.point_data_offset) +
-                " (field at byte 96) is beyond the end of the file (" + num(size) + " bytes)");
-  const std::uint32_t vlr_count = get<std::uint32_t>(b + 100);
-  const int format_byte = b[104];
+    throw Error(path + ": offset to point data " + num(h.point_data_offset) + " (" + field(at::kPointDataOffset) +
+                ") is beyond the end of the file (" + num(size) + " bytes)");
+  const std::uint32_t vlr_count = get<std::uint32_t>(b + at::kVlrCount);
+  const int format_byte = b[at::kPointFormat];
   h.compressed = (format_byte & 0xC0) != 0;  // LASzip sets bit 7 (and some writers bit 6)
   h.point_format = format_byte & 0x3F;
   if (h.point_format > 10)
-    throw Error(path + ": unknown point data format " + num(static_cast<std::uint64_t>(h.point_format)) +
-                " (field at byte 104); LAS 1.4 defines formats 0 to 10");
-  h.record_length = get<std::uint16_t>(b + 105);
+    throw Error(path + ": unknown point data format " + num(static_cast<std::uint64_t>(h.point_format)) + " (" +
+                field(at::kPointFormat) + "); LAS 1.4 defines formats 0 to 10");
+  h.record_length = get<std::uint16_t>(b + at::kRecordLength);
   const int min_length = kMinRecordLength[h.point_format];
   if (h.record_length < min_length)
-    throw Error(path + ": point record length " + num(h.record_length) + " (field at byte 105) is too short for point format " +
-                num(static_cast<std::uint64_t>(h.point_format)) + ", which needs at least " +
-                num(static_cast<std::uint64_t>(min_length)) + " bytes");
-  h.legacy_point_count = get<std::uint32_t>(b + 107);
-  for (int i = 0; i < 5; ++i) h.points_by_return[i] = get<std::uint32_t>(b + 111 + 4 * i);
-  h.scale = {get<double>(b + 131), get<double>(b + 139), get<double>(b + 147)};
-  h.offset = {get<double>(b + 155), get<double>(b + 163), get<double>(b + 171)};
-  h.max = {get<double>(b + 179), get<double>(b + 195), get<double>(b + 211)};
-  h.min = {get<double>(b + 187), get<double>(b + 203), get<double>(b + 219)};
+    throw Error(path + ": point record length " + num(h.record_length) + " (" + field(at::kRecordLength) +
+                ") is too short for point format " + num(static_cast<std::uint64_t>(h.point_format)) +
+                ", which needs at least " + num(static_cast<std::uint64_t>(min_length)) + " bytes");
+  h.legacy_point_count = get<std::uint32_t>(b + at::kLegacyCount);
+  for (int i = 0; i < 5; ++i) h.points_by_return[i] = get<std::uint32_t>(b + at::kLegacyByReturn + 4 * i);
+  auto xyz = [&](std::size_t first, std::size_t stride) {
+    return Vec3{get<double>(b + first), get<double>(b + first + stride), get<double>(b + first + 2 * stride)};
+  };
+  h.scale = xyz(at::kScale, 8);
+  h.offset = xyz(at::kOffset, 8);
+  h.max = xyz(at::kBounds, 16);  // max x, min x, max y, min y, max z, min z
+  h.min = xyz(at::kBounds + 8, 16);
   h.point_count = h.legacy_point_count;
-  const char* count_field = "field at byte 107";
+  count_field = field(at::kLegacyCount);
   if (h.version_minor >= 4) {
-    h.evlr_start = get<std::uint64_t>(b + 235);
-    h.evlr_count = get<std::uint32_t>(b + 243);
-    const std::uint64_t count64 = get<std::uint64_t>(b + 247);
+    h.evlr_start = get<std::uint64_t>(b + at::kEvlrStart);
+    h.evlr_count = get<std::uint32_t>(b + at::kEvlrCount);
+    const std::uint64_t count64 = get<std::uint64_t>(b + at::kPointCount);
     // The 64-bit count is authoritative in 1.4; a zero there beside a legacy count is a writer that forgot it.
     if (count64 != 0 || h.legacy_point_count == 0) {
       h.point_count = count64;
-      count_field = "field at byte 247";
+      count_field = field(at::kPointCount);
     }
-    for (int i = 0; i < 15; ++i) h.points_by_return[i] = get<std::uint64_t>(b + 255 + 8 * i);
+    for (int i = 0; i < 15; ++i) h.points_by_return[i] = get<std::uint64_t>(b + at::kByReturn + 8 * i);
   }
   // X * scale + offset must be a finite number for every int32 X, so no point comes out NaN or infinite.
   const auto finite_coordinates = [](double scale, double offset) {
@@ -222,8 +237,12 @@ LasHeader parse_header(LasFile& file) {
       !finite_coordinates(h.scale.z, h.offset.z))
     throw Error(path + ": scale factor of zero, or scale and offset not finite or too large for finite coordinates "
                        "(fields at bytes 131-178)");
+  return vlr_count;
+}
 
-  // VLRs: packed from the end of the header up to (at most) the start of the point data.
+// VLRs: packed from the end of the header up to (at most) the start of the point data.
+void read_vlrs(LasFile& file, std::uint32_t vlr_count, LasHeader& h) {
+  const std::string& path = file.path();
   std::uint64_t pos = h.header_size;
   for (std::uint32_t i = 0; i < vlr_count; ++i) {
     const std::string name = "VLR " + num(i + 1) + " of " + num(vlr_count);
@@ -233,10 +252,10 @@ LasHeader parse_header(LasFile& file) {
     unsigned char v[kVlrHeader];
     file.read_at(pos, v, kVlrHeader, name);
     LasVlrInfo info;
-    info.user_id = fixed_string(v + 2, 16);
-    info.record_id = get<std::uint16_t>(v + 18);
-    info.data_length = get<std::uint16_t>(v + 20);
-    info.description = fixed_string(v + 22, 32);
+    info.user_id = fixed_string(v + at::kUserId, 16);
+    info.record_id = get<std::uint16_t>(v + at::kRecordId);
+    info.data_length = get<std::uint16_t>(v + at::kLength);
+    info.description = fixed_string(v + at::kVlrDescription, 32);
     info.data_offset = pos + kVlrHeader;
     if (info.data_offset + info.data_length > h.point_data_offset)
       throw Error(path + ": " + name + " ('" + printable(info.user_id) + "'/" + num(info.record_id) + ") at byte " +
@@ -246,40 +265,57 @@ LasHeader parse_header(LasFile& file) {
     if (info.user_id == "laszip encoded" && info.record_id == 22204) h.compressed = true;
     h.vlrs.push_back(std::move(info));
   }
+}
 
-  // Point records run up to the first EVLR (1.4) or the end of the file.
-  std::uint64_t points_end = size;
-  if (h.version_minor >= 4 && h.evlr_count > 0) {
-    if (h.evlr_start < h.point_data_offset)
-      throw Error(path + ": start of first EVLR " + num(h.evlr_start) + " (field at byte 235) is before the point data at byte " +
-                  num(h.point_data_offset));
-    if (h.evlr_start > size)
-      throw Error(path + ": truncated file: start of first EVLR " + num(h.evlr_start) +
-                  " (field at byte 235) is beyond the end of the file (" + num(size) + " bytes)");
-    points_end = h.evlr_start;
-    pos = h.evlr_start;
-    for (std::uint32_t i = 0; i < h.evlr_count; ++i) {
-      const std::string name = "EVLR " + num(i + 1) + " of " + num(h.evlr_count);
-      unsigned char v[kEvlrHeader];
-      if (pos + kEvlrHeader > size)
-        throw Error(path + ": truncated file: " + name + " at byte " + num(pos) + " does not fit before the end of the file (" +
-                    num(size) + " bytes)");
-      file.read_at(pos, v, kEvlrHeader, name);
-      LasVlrInfo info;
-      info.extended = true;
-      info.user_id = fixed_string(v + 2, 16);
-      info.record_id = get<std::uint16_t>(v + 18);
-      info.data_length = get<std::uint64_t>(v + 20);
-      info.description = fixed_string(v + 28, 32);
-      info.data_offset = pos + kEvlrHeader;
-      if (info.data_length > size - info.data_offset)
-        throw Error(path + ": truncated file: " + name + " ('" + printable(info.user_id) + "'/" + num(info.record_id) +
-                    ") at byte " + num(pos) + " claims " + num(info.data_length) + " bytes, past the end of the file (" +
-                    num(size) + " bytes)");
-      pos = info.data_offset + info.data_length;
-      h.vlrs.push_back(std::move(info));
-    }
+// EVLRs (1.4): from `start of first EVLR` on. Returns where the point records end: the first EVLR, or
+// the end of the file.
+std::uint64_t read_evlrs(LasFile& file, LasHeader& h) {
+  const std::string& path = file.path();
+  const std::uint64_t size = file.size();
+  if (h.version_minor < 4 || h.evlr_count == 0) return size;
+  if (h.evlr_start < h.point_data_offset)
+    throw Error(path + ": start of first EVLR " + num(h.evlr_start) + " (" + field(at::kEvlrStart) +
+                ") is before the point data at byte " + num(h.point_data_offset));
+  if (h.evlr_start > size)
+    throw Error(path + ": truncated file: start of first EVLR " + num(h.evlr_start) + " (" + field(at::kEvlrStart) +
+                ") is beyond the end of the file (" + num(size) + " bytes)");
+  std::uint64_t pos = h.evlr_start;
+  for (std::uint32_t i = 0; i < h.evlr_count; ++i) {
+    const std::string name = "EVLR " + num(i + 1) + " of " + num(h.evlr_count);
+    unsigned char v[kEvlrHeader];
+    if (pos + kEvlrHeader > size)
+      throw Error(path + ": truncated file: " + name + " at byte " + num(pos) + " does not fit before the end of the file (" +
+                  num(size) + " bytes)");
+    file.read_at(pos, v, kEvlrHeader, name);
+    LasVlrInfo info;
+    info.extended = true;
+    info.user_id = fixed_string(v + at::kUserId, 16);
+    info.record_id = get<std::uint16_t>(v + at::kRecordId);
+    info.data_length = get<std::uint64_t>(v + at::kLength);
+    info.description = fixed_string(v + at::kEvlrDescription, 32);
+    info.data_offset = pos + kEvlrHeader;
+    if (info.data_length > size - info.data_offset)
+      throw Error(path + ": truncated file: " + name + " ('" + printable(info.user_id) + "'/" + num(info.record_id) +
+                  ") at byte " + num(pos) + " claims " + num(info.data_length) + " bytes, past the end of the file (" +
+                  num(size) + " bytes)");
+    pos = info.data_offset + info.data_length;
+    h.vlrs.push_back(std::move(info));
   }
+  return h.evlr_start;
+}
+
+LasHeader parse_header(LasFile& file) {
+  const std::string& path = file.path();
+  const std::uint64_t size = file.size();
+  LasHeader h;
+  h.file_size = size;
+  unsigned char b[at::kHeader14] = {};
+  const std::size_t have = static_cast<std::size_t>(std::min<std::uint64_t>(size, sizeof b));
+  file.read_at(0, b, have, "the header");
+  std::string count_field;
+  const std::uint32_t vlr_count = parse_fixed_header(path, size, b, have, h, count_field);
+  read_vlrs(file, vlr_count, h);
+  const std::uint64_t points_end = read_evlrs(file, h);
   // A compressed file's records are smaller than the header says, so the count cannot be checked.
   if (!h.compressed) {
     const std::uint64_t room = points_end - h.point_data_offset;
