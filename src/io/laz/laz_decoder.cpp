@@ -1,12 +1,11 @@
 // The LAZ driver: chunk table, then each chunk read, decoded and handed on, on one or two threads.
 #include "io/laz/laz_decoder.h"
 
-#include <exception>
 #include <memory>
-#include <thread>
 #include <vector>
 
 #include "core/error.h"
+#include "core/fork_join.h"
 #include "io/laz/laz_chunks.h"
 #include "io/laz/laz_items_v2.h"
 #include "io/laz/laz_items_v3.h"
@@ -59,40 +58,15 @@ void decode_laz_points(const std::string& path, const ByteSource& file, const La
     if (table.chunks[i].points != 0) sink(table.chunks[i].first_record, w.decoded.data(), static_cast<std::size_t>(table.chunks[i].points));
   };
 
+  // Two at a time with two threads: chunk i here, chunk i + 1 on the second thread, then both handed on in
+  // order; each thread holds one compressed and one decoded chunk.
   Worker mine, other;
-  if (threads < 2 || chunks < 2) {
-    for (std::size_t i = 0; i < chunks; ++i) {
-      decode_chunk(path, file, vlr, table, i, record_length, mine);
-      emit(i, mine);
-    }
-    return;
-  }
-  // Two at a time: the helper thread decodes chunk i + 1 while this one decodes chunk i and hands it on.
-  for (std::size_t i = 0; i < chunks; i += 2) {
-    std::exception_ptr failure;
-    std::thread helper;
-    if (i + 1 < chunks)
-      helper = std::thread([&, i] {
-        try {
-          decode_chunk(path, file, vlr, table, i + 1, record_length, other);
-        } catch (...) {
-          failure = std::current_exception();
-        }
-      });
-    // Join before leaving this scope in any way: the helper uses this frame's state.
-    struct Joiner {
-      std::thread& t;
-      ~Joiner() {
-        if (t.joinable()) t.join();
-      }
-    } joiner{helper};
-    decode_chunk(path, file, vlr, table, i, record_length, mine);
+  const bool two = threads >= 2;
+  for (std::size_t i = 0; i < chunks; i += two ? 2 : 1) {
+    const bool pair = two && i + 1 < chunks;
+    in_halves(pair, [&](int k) { decode_chunk(path, file, vlr, table, i + k, record_length, k ? other : mine); });
     emit(i, mine);
-    if (helper.joinable()) {
-      helper.join();
-      if (failure) std::rethrow_exception(failure);
-      emit(i + 1, other);
-    }
+    if (pair) emit(i + 1, other);
   }
 }
 
