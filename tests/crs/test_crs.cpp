@@ -33,14 +33,7 @@ using tinopt::test::TempDir;
 constexpr double kUsFoot = 1200.0 / 3937.0;
 constexpr double kDegToM = 111320;  // metres per degree of latitude, near enough for tolerances
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const tinopt::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using tinopt::test::error_of;
 
 // ---- crs.h
 

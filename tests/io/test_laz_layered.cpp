@@ -19,6 +19,7 @@
 #include "io/laz/laz_decoder.h"
 #include "io/laz/laz_items_v3.h"
 #include "io/laz/laz_vlr.h"
+#include "test_util.h"
 #include "core/rng.h"
 
 namespace {
@@ -535,14 +536,7 @@ TEST(LazLayered, ScannerChannelSwitches) {
 
 // ---- Corrupt input: precise errors, never a read outside the chunk (ASan checks the latter) ----
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const tinopt::Error& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using tinopt::test::error_of;
 
 class LazLayeredCorrupt : public ::testing::Test {
  protected:
