@@ -219,8 +219,9 @@ OutputDir::OutputDir(std::string dir, bool overwrite) : dir_(std::move(dir)) {
   std::error_code ec;
   if (fs::exists(dir_, ec)) {
     if (!fs::is_directory(dir_, ec)) throw Error(dir_ + ": exists and is not a folder");
-  } else if (!fs::create_directories(dir_, ec) || ec) {
-    throw Error(dir_ + ": cannot create the output folder: " + ec.message());
+  } else {
+    fs::create_directories(dir_, ec);  // another run may make it first: then it simply exists
+    if (!fs::is_directory(dir_)) throw Error(dir_ + ": cannot create the output folder" + (ec ? ": " + ec.message() : ""));
   }
   // Held for the whole run and released by the kernel when the process ends, however it ends.
   lock_fd_ = open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
