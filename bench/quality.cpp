@@ -32,6 +32,9 @@ struct Case {
   terrains::Extent extent;
 };
 
+// Density of the lidar-like sets: 0.5 points per m², 20 000 on the 200 m squares, 7 200 on the roof's 120 m.
+constexpr double kLidarDensity = 0.5;
+
 struct Errors {
   double all = 0, near = 0, far = 0;  // mm: everywhere, within 2 m of a crease, farther
 };
@@ -83,6 +86,37 @@ Case roof_case(const std::string& name, std::size_t n_random) {
           [p](double x, double y) { return terrains::distance_to_crease(p, x, y); }, terrains::extent(p)};
 }
 
+// A lidar-like sampling (no crease points, see terrains.h) of a terrain with creases.
+template <class Params, class Height>
+Case lidar_case(const std::string& name, const Params& p, Height height, terrains::LidarPattern pattern) {
+  const auto truth = [p, height](double x, double y) { return height(p, x, y); };
+  const terrains::Extent e = terrains::extent(p);
+  return {name, terrains::sample_lidar(e, static_cast<std::size_t>(kLidarDensity * (e.x1 - e.x0) * (e.y1 - e.y0)), pattern, 11, truth), truth,
+          [p](double x, double y) { return terrains::distance_to_crease(p, x, y); }, terrains::extent(p)};
+}
+
+// The eight lidar-like sets: road, gentle road, terraces and pyramid, each random and jittered.
+std::vector<Case> lidar_cases() {
+  terrains::RoadParams gentle;
+  gentle.z_scale = 0.1;
+  terrains::RoofParams pyramid;
+  pyramid.half_length = pyramid.half_width;
+  const auto road = [](const terrains::RoadParams& p, double x, double y) { return terrains::road_height(p, x, y); };
+  const auto terrace = [](const terrains::TerraceParams& p, double x, double y) {
+    return terrains::terrace_height(p, x, y);
+  };
+  const auto roof = [](const terrains::RoofParams& p, double x, double y) { return terrains::roof_height(p, x, y); };
+  std::vector<Case> out;
+  for (const auto pattern : {terrains::LidarPattern::Random, terrains::LidarPattern::Jittered}) {
+    const std::string how = pattern == terrains::LidarPattern::Random ? ", lidar random" : ", lidar jittered";
+    out.push_back(lidar_case("road" + how, terrains::RoadParams{}, road, pattern));
+    out.push_back(lidar_case("gentle road" + how, gentle, road, pattern));
+    out.push_back(lidar_case("terraces" + how, terrains::TerraceParams{}, terrace, pattern));
+    out.push_back(lidar_case("pyramid" + how, pyramid, roof, pattern));
+  }
+  return out;
+}
+
 // The hillside without the road: a smooth surface, sampled at random or on a DEM-like grid.
 Case hill_case(const std::string& name, bool grid) {
   const terrains::RoadParams p;
@@ -115,6 +149,16 @@ int main(int argc, char** argv) {
       roof_case("roof (testdata)", 1200),        roof_case("roof dense", 4000),
       hill_case("smooth hill, random", false),   hill_case("smooth hill, 4 m grid", true),
   };
+  {
+    terrains::RoofParams pyramid;
+    pyramid.half_length = pyramid.half_width;
+    terrains::SampleParams s = terrains::kRoofSampling;
+    cases.push_back({"pyramid (crease points)", terrains::sample_roof(pyramid, s),
+                     [pyramid](double x, double y) { return terrains::roof_height(pyramid, x, y); },
+                     [pyramid](double x, double y) { return terrains::distance_to_crease(pyramid, x, y); },
+                     terrains::extent(pyramid)});
+  }
+  for (Case& c : lidar_cases()) cases.push_back(std::move(c));
   const EnergyParams c4{EnergyKind::Cosine, 4}, c1{EnergyKind::Cosine, 1}, curv{EnergyKind::Curvature, 1};
   std::vector<Config> configs = {
       {"delaunay", Strategy::None, c4},
@@ -125,16 +169,22 @@ int main(int argc, char** argv) {
       {"anneal adaptive c g1", Strategy::Anneal, c1},
       {"anneal adaptive c g4 (default)", Strategy::Anneal, c4},
       {"anneal adaptive c g4 t0x2 sw5", Strategy::Anneal, c4, Schedule::Adaptive, 2, 5},
+      {"anneal adaptive c g4 t0x10", Strategy::Anneal, c4, Schedule::Adaptive, 10, 2},
       {"anneal adaptive c g4, 1 chain", Strategy::Anneal, c4, Schedule::Adaptive, 0, 0, 1},
       {"anneal adaptive c g4, 1 chain, thin allowed", Strategy::Anneal, c4, Schedule::Adaptive, 0, 0, 1, 0},
       {"greedy c g4, thin allowed", Strategy::Greedy, c4, Schedule::Adaptive, 0, 0, 0, 0},
   };
   std::printf("| terrain | configuration | RMSE all (mm) | near creases | elsewhere | near, best-worst seed | F after / before | levels | seconds | valid |\n");
   std::printf("|---|---|---:|---:|---:|---|---:|---:|---:|---|\n");
+  // Per configuration, over the lidar-like sets: log of near-crease RMSE / Delaunay's, and seconds.
+  std::vector<double> log_ratio(configs.size(), 0), lidar_seconds(configs.size(), 0);
+  std::vector<int> lidar_sets(configs.size(), 0);
   for (const Case& c : cases) {
     if (!std::strstr(c.name.c_str(), terrain_filter)) continue;
     const Tin delaunay = triangulate(c.points).tin;
-    for (const Config& k : configs) {
+    double delaunay_near = 0;
+    for (std::size_t ki = 0; ki < configs.size(); ++ki) {
+      const Config& k = configs[ki];
       if (k.name != "delaunay" && !std::strstr(k.name.c_str(), filter)) continue;
       struct Run {
         Errors e;
@@ -162,6 +212,12 @@ int main(int argc, char** argv) {
       const Errors& e = runs[runs.size() / 2].e;
       const OptimizeReport& r = runs[runs.size() / 2].r;
       const bool valid = std::all_of(runs.begin(), runs.end(), [](const Run& x) { return x.valid; });
+      if (k.name == "delaunay") delaunay_near = e.near;
+      if (c.name.find("lidar") != std::string::npos && delaunay_near > 0) {
+        log_ratio[ki] += std::log(e.near / delaunay_near);
+        lidar_seconds[ki] += r.seconds;
+        ++lidar_sets[ki];
+      }
       char spread[64] = "-";
       if (c.crease_distance && runs.size() > 1)
         std::snprintf(spread, sizeof spread, "%.3g-%.3g", runs.front().e.near, runs.back().e.near);
@@ -173,4 +229,10 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
     }
   }
+  std::printf("\n| configuration | lidar-like sets | near-crease RMSE / Delaunay's (geometric mean) | seconds (sum of medians) |\n");
+  std::printf("|---|---:|---:|---:|\n");
+  for (std::size_t ki = 0; ki < configs.size(); ++ki)
+    if (lidar_sets[ki] > 0)
+      std::printf("| %s | %d | %.3f | %.1f |\n", configs[ki].name.c_str(), lidar_sets[ki],
+                  std::exp(log_ratio[ki] / lidar_sets[ki]), lidar_seconds[ki]);
 }

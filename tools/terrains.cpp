@@ -487,4 +487,68 @@ std::vector<Vec3> sample_roof(const RoofParams& p, const SampleParams& s) {
       [&](double x, double y) { return distance_to_crease(p, x, y); });
 }
 
+// ---------------------------------------------------------------------------------------------------
+// Terraces
+
+namespace {
+
+struct TerraceCoords {
+  double w, v;  // across and along the terraces, from the origin
+};
+TerraceCoords terrace_coords(const TerraceParams& p, double x, double y) {
+  const double c = std::cos(p.angle_deg * kDeg), s = std::sin(p.angle_deg * kDeg);
+  const double u = x - p.origin_x, t = y - p.origin_y;
+  return {c * u + s * t, -s * u + c * t};
+}
+
+}  // namespace
+
+Extent extent(const TerraceParams& p) { return make_extent(p.origin_x, p.origin_y, p.size_x, p.size_y); }
+
+double terrace_height(const TerraceParams& p, double x, double y) {
+  const TerraceCoords c = terrace_coords(p, x, y);
+  const double period = p.tread + p.riser, k = std::floor(c.w / period), f = c.w - k * period;
+  return p.base + p.rise * (k + std::clamp((f - p.tread) / p.riser, 0.0, 1.0)) + p.grade * c.v;
+}
+
+double distance_to_crease(const TerraceParams& p, double x, double y) {
+  const double period = p.tread + p.riser, w = terrace_coords(p, x, y).w;
+  const double f = w - std::floor(w / period) * period;  // in [0, period): creases at 0, tread, period
+  return std::min({f, std::abs(f - p.tread), period - f});
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Lidar-like samplings
+
+std::vector<Vec3> sample_lidar(const Extent& e, std::size_t n, LidarPattern pattern, std::uint64_t seed,
+                               const std::function<double(double, double)>& height) {
+  require(n >= 3, "a lidar sampling needs at least 3 points");
+  Rng rng(seed);
+  const double sx = e.x1 - e.x0, sy = e.y1 - e.y0;
+  auto at = [&](double x, double y) {
+    x = std::round(x * 1000) / 1000, y = std::round(y * 1000) / 1000;  // as delivered: millimetres
+    return Vec3{x, y, height(x, y)};
+  };
+  std::vector<Vec3> pts;
+  pts.reserve(n);
+  if (pattern == LidarPattern::Random) {
+    while (pts.size() < n) {
+      const double x = e.x0 + sx * rng.uniform(), y = e.y0 + sy * rng.uniform();
+      pts.push_back(at(x, y));
+    }
+    return pts;
+  }
+  const double cell = std::sqrt(sx * sy / static_cast<double>(n));
+  const auto nx = static_cast<std::size_t>(std::max(1.0, std::floor(sx / cell)));
+  const auto ny = static_cast<std::size_t>(std::max(1.0, std::floor(sy / cell)));
+  const double cx = sx / static_cast<double>(nx), cy = sy / static_cast<double>(ny);
+  for (std::size_t j = 0; j < ny; ++j)
+    for (std::size_t i = 0; i < nx; ++i) {
+      const double x = e.x0 + cx * (static_cast<double>(i) + rng.uniform());
+      const double y = e.y0 + cy * (static_cast<double>(j) + rng.uniform());
+      pts.push_back(at(x, y));
+    }
+  return pts;
+}
+
 }  // namespace tinopt::terrains

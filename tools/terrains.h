@@ -12,6 +12,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "core/rng.h"
@@ -141,5 +142,36 @@ std::vector<Segment> roof_crease_segments(const RoofParams& p);  // ridge (if an
 double distance_to_crease(const RoofParams& p, double x, double y);  // exact XY distance
 // Extent corners, roof corners, crease points, boundary points, random points (as sample_road).
 std::vector<Vec3> sample_roof(const RoofParams& p, const SampleParams& s = kRoofSampling);
+
+// ---------------------------------------------------------------------------------------------------
+// Terraces: a hillside cut into flat treads and steep risers (rice terraces, vineyards, open-pit benches).
+//
+// Across-slope coordinate w = (p - origin) . (cos a, sin a) with a = angle_deg counter-clockwise from +x,
+// along-slope v perpendicular to it. Period P = tread + riser; in period k = floor(w / P), with
+// f = w - k P: z = base + rise (k + clamp((f - tread) / riser, 0, 1)) + grade v. Creases: the foot of
+// each riser (f = tread, a valley) and its top (f = 0, a ridge), straight lines along v.
+struct TerraceParams {
+  double origin_x = 500000.0, origin_y = 5400000.0;
+  double size_x = 200.0, size_y = 200.0;
+  double angle_deg = 20.0;  // direction of the slope (across the terraces)
+  double tread = 14.0;      // flat width
+  double riser = 4.0;       // horizontal width of the wall
+  double rise = 3.0;        // height of one step
+  double base = 200.0;
+  double grade = 0.02;      // slope along the terraces
+};
+Extent extent(const TerraceParams& p);
+double terrace_height(const TerraceParams& p, double x, double y);
+double distance_to_crease(const TerraceParams& p, double x, double y);  // exact XY distance
+
+// ---------------------------------------------------------------------------------------------------
+// Lidar-like samplings: no point placed on a crease, no gap kept around one, no boundary ring; the
+// XY rounded to 1 mm as delivered files are, z the exact height at the rounded position.
+//  - random: n points uniform over the extent;
+//  - jittered: a square grid of about n cells, one point per cell at a uniform offset within the cell
+//    (the regular but not exactly gridded spacing of a scanner).
+enum class LidarPattern { Random, Jittered };
+std::vector<Vec3> sample_lidar(const Extent& e, std::size_t n, LidarPattern pattern, std::uint64_t seed,
+                               const std::function<double(double, double)>& height);
 
 }  // namespace tinopt::terrains

@@ -14,32 +14,49 @@ namespace {
 // Per-edge cache of the last evaluation: most attempts at low temperature then cost a lookup.
 enum Code : std::uint8_t { kStale = 0, kAllowed = 1, kTie = 2, kRejected = 3 /* + Rejection */ };
 
+// Rejections that read only the quad's four corners (and the lock): valid while the quad stands.
+constexpr bool keeps_while_quad_stands(std::uint8_t code) {
+  constexpr auto r = [](Rejection x) { return static_cast<std::uint8_t>(kRejected + static_cast<int>(x)); };
+  return code == r(Rejection::Locked) || code == r(Rejection::Upward) || code == r(Rejection::Degenerate) ||
+         code == r(Rejection::Thin);
+}
+
+// exp(-40) < 1e-17: a swap this far uphill is never accepted, so it is neither drawn nor visited.
+constexpr double kHopeless = 40;
+
+// Uphill changes below this fraction of their mean do not set the first temperature (initial_temperature).
+constexpr double kNoiseUphill = 1e-3;
+
 struct EvalCache {
   std::vector<std::uint8_t> code;  // accessed through atomic_ref: two regions may mark a border edge stale
   std::vector<double> delta;
-  explicit EvalCache(std::size_t edges) : code(edges, kStale), delta(edges, 0) {}
+  std::vector<std::uint8_t> stamp;  // the sweep that last listed or woke the edge (sweep_region)
+  int next_stamp = 1;
+  explicit EvalCache(std::size_t edges) : code(edges, kStale), delta(edges, 0), stamp(edges, 0) {}
   std::uint8_t get(Index e) { return std::atomic_ref<std::uint8_t>(code[e]).load(std::memory_order_relaxed); }
   void set(Index e, std::uint8_t c) { std::atomic_ref<std::uint8_t>(code[e]).store(c, std::memory_order_relaxed); }
+  // After a swap near e: stale, unless its quad is unchanged and its last answer was a rejection by a
+  // rule of the quad alone (the evaluation it saves would answer the same).
+  void touch(Index e, bool quad_changed) {
+    if (quad_changed || !keeps_while_quad_stands(get(e))) set(e, kStale);
+  }
+  // Whether a visit of e at this temperature can do anything: its evaluation is stale, or it is an
+  // allowed swap with a chance of being accepted. Rejections and ties wait until a swap touches them.
+  bool live(Index e, double temperature) {
+    const std::uint8_t c = get(e);
+    return c == kStale || (c == kAllowed && delta[e] < kHopeless * temperature);
+  }
+  void store(Index e, const SwapEval& ev, double floor) {
+    set(e, !ev.allowed()       ? static_cast<std::uint8_t>(kRejected + static_cast<int>(ev.rejection))
+           : is_tie(ev, floor) ? std::uint8_t{kTie}
+                               : std::uint8_t{kAllowed});
+    delta[e] = ev.delta;
+  }
 };
 
 template <class T>
 void shuffle(T* a, std::size_t n, Rng& rng) {
   for (std::size_t i = n; i > 1; --i) std::swap(a[i - 1], a[rng.below(static_cast<std::uint32_t>(i))]);
-}
-
-// One sweep over `edges`: blocks of nearby edge ids in random order, shuffled within each block, so a
-// sweep is random yet walks memory a block at a time (the TIN is in Hilbert order, see reorder.h).
-template <class F>
-void sweep(std::vector<Index>& edges, std::vector<std::uint32_t>& blocks, Rng& rng, F&& visit) {
-  constexpr std::size_t kBlock = 2048;
-  blocks.resize((edges.size() + kBlock - 1) / kBlock);
-  std::iota(blocks.begin(), blocks.end(), std::uint32_t{0});
-  shuffle(blocks.data(), blocks.size(), rng);
-  for (std::uint32_t b : blocks) {
-    const std::size_t lo = b * kBlock, n = std::min(kBlock, edges.size() - lo);
-    shuffle(edges.data() + lo, n, rng);
-    for (std::size_t k = 0; k < n; ++k) visit(edges[lo + k]);
-  }
 }
 
 // What one region did in one temperature level.
@@ -51,43 +68,74 @@ struct RegionLevel {
 
 // The sweeps of one level over one region's edges. With `owner` set, only swaps whose four corners are
 // owned by `region` are made: the region then reads and writes nothing another region touches.
-RegionLevel sweep_region(OptMesh& m, std::vector<Index>& edges, const std::uint8_t* owner, std::uint8_t region,
-                         double temperature, int sweeps, double floor, Rng rng, EvalCache& cache,
-                         std::vector<double>* trace) {
+//
+// A sweep visits the live edges (EvalCache::live) that it found at its start, in blocks of nearby ids
+// (the TIN is in Hilbert order, see reorder.h) in random block order, shuffled within each block. After
+// each block it visits the edges that the block's swaps woke, until none is left, each at most once per
+// sweep: a swap that makes the next one possible (a crease zipping up) is followed within the sweep.
+// The work thus follows the swaps: a settled area costs a scan of one byte per edge and sweep.
+RegionLevel sweep_region(OptMesh& m, const std::vector<Index>& edges, const std::uint8_t* owner,
+                         std::uint8_t region, double temperature, int sweeps, std::uint8_t first_stamp, double floor,
+                         Rng rng, EvalCache& cache, std::vector<double>* trace) {
+  constexpr std::size_t kBlock = 2048;
   RegionLevel out;
   out.counters.trace = trace;
   std::vector<std::uint32_t> blocks;
+  std::vector<Index> live, woken, batch;
+  std::size_t swaps = 0;
+  std::uint8_t now = 0;
+  auto wake = [&](Index a, bool quad_changed) {
+    cache.touch(a, quad_changed);
+    if (cache.get(a) != kStale || cache.stamp[a] == now || (owner && !owned_by(m, owner, region, a))) return;
+    cache.stamp[a] = now;
+    woken.push_back(a);
+  };
+  auto visit = [&](Index e) {
+    ++out.counters.attempts;
+    SwapEval ev;
+    bool fresh = false;
+    std::uint8_t code = cache.get(e);
+    if (code == kStale) {
+      ev = evaluate_swap(m, e);
+      fresh = true;
+      cache.store(e, ev, floor);
+      code = cache.get(e);
+      if (code >= kRejected) ++out.counters.rejected[code - kRejected];
+    }
+    if (code != kAllowed) return;
+    const double d = cache.delta[e];
+    if (d > 0 && (d >= kHopeless * temperature || rng.uniform() >= std::exp(-d / temperature))) return;
+    if (!fresh) ev = evaluate_swap(m, e);  // a cache hit has only the delta; apply needs the rest
+    if (owner && (owner[ev.quad.r] != region || owner[ev.quad.s] != region)) return;  // on the border
+    apply_swap(m, e, ev);
+    out.delta += ev.delta;
+    if (out.counters.trace) out.counters.trace->push_back(ev.delta);
+    ++swaps;
+    for_each_affected_edge(m, ev.quad.t, ev.quad.n, wake);
+  };
   for (int k = 0; k < sweeps && !out.quiet; ++k) {
-    std::size_t swaps = 0;
-    sweep(edges, blocks, rng, [&](Index e) {
-      ++out.counters.attempts;
-      SwapEval ev;
-      bool fresh = false;
-      std::uint8_t code = cache.get(e);
-      if (code == kStale) {
-        ev = evaluate_swap(m, e);
-        fresh = true;
-        code = !ev.allowed()       ? static_cast<std::uint8_t>(kRejected + static_cast<int>(ev.rejection))
-               : is_tie(ev, floor) ? std::uint8_t{kTie}
-                                   : std::uint8_t{kAllowed};
-        cache.set(e, code);
-        cache.delta[e] = ev.delta;
+    now = static_cast<std::uint8_t>(first_stamp + k);
+    live.clear();
+    for (Index e : edges)
+      if (cache.live(e, temperature)) {
+        cache.stamp[e] = now;
+        live.push_back(e);
       }
-      if (code != kAllowed) {
-        if (code >= kRejected) ++out.counters.rejected[code - kRejected];
-        return;
+    swaps = 0;
+    blocks.resize((live.size() + kBlock - 1) / kBlock);
+    std::iota(blocks.begin(), blocks.end(), std::uint32_t{0});
+    shuffle(blocks.data(), blocks.size(), rng);
+    for (std::uint32_t b : blocks) {
+      const std::size_t lo = b * kBlock, n = std::min(kBlock, live.size() - lo);
+      shuffle(live.data() + lo, n, rng);
+      for (std::size_t i = 0; i < n; ++i) visit(live[lo + i]);
+      while (!woken.empty()) {
+        batch.swap(woken);
+        woken.clear();
+        shuffle(batch.data(), batch.size(), rng);
+        for (Index e : batch) visit(e);
       }
-      const double d = cache.delta[e];
-      // exp(-40) < 1e-17: such a swap would never be accepted, so skip the random number.
-      if (d > 0 && (d >= 40 * temperature || rng.uniform() >= std::exp(-d / temperature))) return;
-      if (!fresh) ev = evaluate_swap(m, e);  // a cache hit has only the delta; apply needs the rest
-      if (owner && (owner[ev.quad.r] != region || owner[ev.quad.s] != region)) return;  // on the border
-      apply_swap(m, e, ev);
-      out.delta += ev.delta;
-      if (out.counters.trace) out.counters.trace->push_back(ev.delta);
-      ++swaps;
-      for_each_affected_edge(m, ev.quad.t, ev.quad.n, [&](Index a) { cache.set(a, kStale); });
-    });
+    }
     out.counters.swaps += swaps;
     out.quiet = swaps == 0;
   }
@@ -96,7 +144,7 @@ RegionLevel sweep_region(OptMesh& m, std::vector<Index>& edges, const std::uint8
 
 }  // namespace
 
-double initial_temperature(const OptMesh& m, const OptimizeOptions& o, double floor) {
+double initial_temperature(const OptMesh& m, const OptimizeOptions& o, const ChainStart& start, double floor) {
   double most_negative = 0;
   std::vector<double> uphill;
   for (Index e = 0; e < static_cast<Index>(m.edges()); ++e) {
@@ -105,11 +153,18 @@ double initial_temperature(const OptMesh& m, const OptimizeOptions& o, double fl
     most_negative = std::min(most_negative, ev.delta);
     if (ev.delta > 0 && o.schedule == Schedule::Adaptive) uphill.push_back(ev.delta);
   }
-  const double factor = effective_t0_factor(o);
+  const double factor = start.t0_factor;
   // Paper: nothing lowers F, nothing to do. Adaptive: uphill moves can still lead out of a local minimum.
   if (o.schedule == Schedule::Paper || uphill.empty()) return -factor * most_negative;
   // Adaptive: with factor 1 a typical (median) uphill swap is accepted with probability 1/4 at first;
-  // a median does not grow with the number of edges as the paper's minimum does.
+  // a median does not grow with the number of edges as the paper's minimum does. A hot start takes the
+  // median of the uphill swaps that matter: on piecewise-planar ground most are the rounding noise of
+  // nearly coplanar normals (1e-5 against real changes of 0.1-10), whose median starts nearly frozen.
+  if (start.hot) {
+    double mean = 0;
+    for (double d : uphill) mean += d / static_cast<double>(uphill.size());
+    std::erase_if(uphill, [&](double d) { return d < kNoiseUphill * mean; });
+  }
   std::nth_element(uphill.begin(), uphill.begin() + uphill.size() / 2, uphill.end());
   return factor * uphill[uphill.size() / 2] / (2 * std::log(2.0));
 }
@@ -150,10 +205,17 @@ void run_level(OptMesh& m, const OptimizeOptions& o, double floor, Regions& regi
                EvalCache& cache, std::vector<double>* trace, RegionLevel (&parts)[2]) {
   regions.place(m, level);
   const int sweeps = effective_sweeps_per_level(o);
+  // Both regions stamp a sweep with the same value; stamps start afresh before they would repeat.
+  if (cache.next_stamp + sweeps > 255) {
+    std::fill(cache.stamp.begin(), cache.stamp.end(), std::uint8_t{0});
+    cache.next_stamp = 1;
+  }
+  const auto first_stamp = static_cast<std::uint8_t>(cache.next_stamp);
+  cache.next_stamp += sweeps;
   in_halves(regions.two(), [&](int r) {
     const Rng rng(o.seed ^ (0x9e3779b97f4a7c15ull * static_cast<std::uint64_t>(2 * level + r + 1)));
     parts[r] = sweep_region(m, regions.edges(r), regions.owner(), static_cast<std::uint8_t>(r), temperature, sweeps,
-                            floor, rng, cache, regions.two() ? nullptr : trace);
+                            first_stamp, floor, rng, cache, regions.two() ? nullptr : trace);
   });
 }
 
@@ -186,10 +248,11 @@ bool finished(const OptimizeOptions& o, const RegionLevel* parts, int regions, c
 
 }  // namespace
 
-AnnealResult anneal(OptMesh& m, const OptimizeOptions& o, double floor, SwapCounters& counters,
+AnnealResult anneal(OptMesh& m, const OptimizeOptions& o, const ChainStart& start, double floor,
+                    SwapCounters& counters,
                     std::vector<LevelLog>& log, const LevelFn& on_level) {
   AnnealResult result;
-  result.t0 = initial_temperature(m, o, floor);
+  result.t0 = initial_temperature(m, o, start, floor);
   if (result.t0 <= 0) return result;
   EvalCache cache(m.edges());
   Regions regions(m, o, counters);

@@ -12,11 +12,12 @@ struct AnnealResult {
   double t0 = 0;
 };
 
-AnnealResult anneal(OptMesh& m, const OptimizeOptions& options, double floor, SwapCounters& counters,
+AnnealResult anneal(OptMesh& m, const OptimizeOptions& options, const ChainStart& start, double floor,
+                    SwapCounters& counters,
                     std::vector<LevelLog>& log, const LevelFn& on_level);
 
 // The first temperature: paper, -t0_factor * (most negative dF), 0 when no allowed swap lowers F;
 // adaptive, from the median uphill dF, so that it does not grow with the number of edges.
-double initial_temperature(const OptMesh& m, const OptimizeOptions& options, double floor);
+double initial_temperature(const OptMesh& m, const OptimizeOptions& options, const ChainStart& start, double floor);
 
 }  // namespace tinopt

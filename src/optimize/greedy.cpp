@@ -67,7 +67,7 @@ void best_first(OptMesh& m, double floor, SwapCounters& counters, const std::vec
     ++counters.swaps;
     ++swap_id;
     if (counters.trace) counters.trace->push_back(ev.delta);
-    for_each_affected_edge(m, ev.quad.t, ev.quad.n, [&](Index e) {
+    for_each_affected_edge(m, ev.quad.t, ev.quad.n, [&](Index e, bool) {
       if (books.seen[e] == swap_id || (owner && !owned_by(m, owner, half, e))) return;
       books.seen[e] = swap_id;
       ++books.stamp[e];

@@ -54,9 +54,13 @@ void lock_edges(OptMesh& m, const std::vector<Index>& old_of_new, const std::vec
 
 }  // namespace
 
-double effective_t0_factor(const OptimizeOptions& o) {
-  return o.t0_factor > 0 ? o.t0_factor : o.schedule == Schedule::Paper ? 2.0 : 1.0;
+ChainStart chain_start(const OptimizeOptions& o, int chain) {
+  if (o.t0_factor > 0) return {o.t0_factor, false};
+  if (o.schedule == Schedule::Paper) return {2.0, false};
+  if (chain % 2 == 0) return {kHotStart, true};
+  return {kColdStart, false};
 }
+double effective_t0_factor(const OptimizeOptions& o) { return chain_start(o, 0).t0_factor; }
 int effective_sweeps_per_level(const OptimizeOptions& o) {
   return o.sweeps_per_level > 0 ? o.sweeps_per_level : o.schedule == Schedule::Paper ? 5 : 2;
 }
@@ -80,11 +84,12 @@ struct ChainResult {
 ChainResult run_chain(OptMesh& m, const OptimizeOptions& o, int k, double floor, const LevelFn& on_level) {
   OptimizeOptions ok = o;
   if (k > 0) {
-    std::uint64_t x = o.seed + static_cast<std::uint64_t>(k);
+    // Not seed + k: then chain k of seed s would be chain k - 1 of seed s + 1, and near seeds would share chains.
+    std::uint64_t x = o.seed ^ (0xd1b54a32d192ed03ull * static_cast<std::uint64_t>(k));
     ok.seed = Rng::splitmix64(x);
   }
   ChainResult c;
-  c.anneal = anneal(m, ok, floor, c.counters, c.log, on_level);
+  c.anneal = anneal(m, ok, chain_start(o, k), floor, c.counters, c.log, on_level);
   greedy(m, floor, c.counters, o.threads);  // settle into the local minimum the cooling left us near
   c.energy = cached_energy(m);
   return c;
@@ -144,7 +149,7 @@ void check_options(const OptimizeOptions& o) {
     throw Error("min-thickness must lie in [0, 0.5), got " + std::to_string(o.rules.min_thickness));
   if (!(o.cooling > 0 && o.cooling < 1)) throw Error("cooling must lie strictly between 0 and 1");
   if (o.t0_factor < 0 || !std::isfinite(o.t0_factor)) throw Error("t0-factor must be positive");
-  if (o.sweeps_per_level < 0) throw Error("sweeps-per-level must be at least 1");
+  if (o.sweeps_per_level < 0 || o.sweeps_per_level > 200) throw Error("sweeps-per-level must lie in [1, 200]");
   if (o.max_levels < 1) throw Error("max-levels must be at least 1");
   if (o.threads < 1) throw Error("threads must be at least 1");
   if (o.chains < 0) throw Error("chains must be at least 1 (0: automatic)");
@@ -194,7 +199,7 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
     case Strategy::Anneal:
       rep.chains = effective_chains(o, tin.triangles.size());
       rep.chain = anneal_chains(m, o, rep.chains, floor, rep, counters, on_level);
-      rep.t0_factor = effective_t0_factor(o);
+      rep.t0_factor = chain_start(o, rep.chain).t0_factor;
       rep.sweeps_per_level = effective_sweeps_per_level(o);
       rep.cooling = o.cooling;
       break;

@@ -34,8 +34,9 @@ struct OptimizeOptions {
   SwapRules rules;      // default tau = 120 degrees, terrain rules on
   std::uint64_t seed = 1;
   Schedule schedule = Schedule::Adaptive;
-  // 0 = the schedule's own default: paper 2 and 5 (the paper's values), adaptive 1 and 2 (docs/optimizer.md).
-  double t0_factor = 0;       // paper: T0 = -t0_factor * min dF; adaptive: a multiple of the calibrated T0
+  // 0 = the schedule's own default: paper 2 and 5 (the paper's values), adaptive 2 sweeps and the t0 factor
+  // of chain_t0_factor (docs/optimizer.md).
+  double t0_factor = 0;       // paper: T0 = -t0_factor * min dF; adaptive: a multiple of the calibrated T0 (all chains)
   int sweeps_per_level = 0;   // visits of every edge per temperature level
   double cooling = 0.9;       // paper: T <- 0.9 T
   int max_levels = 1000;      // safety cap; the report says when it was hit
@@ -85,7 +86,19 @@ struct OptimizeReport {
 using LevelFn = std::function<void(const LevelLog&)>;
 
 // The schedule parameters actually used (the zero "defaults" of OptimizeOptions resolved).
-double effective_t0_factor(const OptimizeOptions& o);
+//
+// How an annealing chain sets its first temperature. Adaptive schedule without a t0_factor of its own:
+// the chains alternate a hot start (chain 0 and every even chain) and a cold one (odd chains), and the
+// lowest F is kept. Cold is the calibration of "Schedules" in docs/optimizer.md over every uphill swap;
+// hot is kHotStart times it over the uphill swaps that are not rounding noise. Hot wins on dense data
+// without points on the creases and on planar facets, cold where broad planar areas are sparsely sampled.
+inline constexpr double kHotStart = 10, kColdStart = 1;
+struct ChainStart {
+  double t0_factor = kColdStart;
+  bool hot = false;  // calibrate on the uphill swaps above the noise only
+};
+ChainStart chain_start(const OptimizeOptions& o, int chain);
+double effective_t0_factor(const OptimizeOptions& o);  // chain 0's
 int effective_sweeps_per_level(const OptimizeOptions& o);
 int effective_chains(const OptimizeOptions& o, std::size_t triangles);
 

@@ -300,7 +300,7 @@ void apply_swap(OptMesh& m, Index e, const SwapEval& ev) {
 
 void collect_affected_edges(const OptMesh& m, Index t, Index n, std::vector<Index>& out) {
   out.clear();
-  for_each_affected_edge(m, t, n, [&](Index e) { out.push_back(e); });
+  for_each_affected_edge(m, t, n, [&](Index e, bool) { out.push_back(e); });
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
 }

@@ -88,7 +88,9 @@ void apply_swap(OptMesh& m, Index e, const SwapEval& eval);
 // The edges whose evaluation may have changed after a swap that produced triangles t and n: the edges
 // of t, n and of the triangles around them; plus the edges at a corner whose valence crossed the rule's
 // limit; plus, for the curvature energy and general meshes, every edge of every triangle at the quad's
-// corners. Calls f(edge) for each; an edge may come more than once.
+// corners. Calls f(edge, quad_changed) for each; an edge may come more than once. quad_changed is false
+// when the edge's own two triangles are as before (only energies, normals around it or valences moved):
+// then the rules that read only the quad's four corners (upward, degenerate, thin) answer as before.
 template <class F>
 void for_each_affected_edge(const OptMesh& m, Index t, Index n, F&& f);
 
@@ -131,9 +133,12 @@ void for_each_in_fan(const Tin& tin, Index x0, Index v, F&& f) {
 template <class F>
 void for_each_affected_edge(const OptMesh& m, Index t, Index n, F&& f) {
   const Tin& tin = *m.tin;
+  // An edge of t or n is in a changed quad; any other edge here is in a quad of two unchanged triangles.
   auto edges_of = [&](Index x) {
+    const bool changed = x == t || x == n;
     for (Index k = 0; k < 3; ++k)
-      if (const Index e = m.edge_of[3 * x + k]; e != kNone) f(e);
+      if (const Index e = m.edge_of[3 * x + k]; e != kNone)
+        f(e, changed || tin.neighbours[x][k] == t || tin.neighbours[x][k] == n);
   };
   for (Index x : {t, n}) {
     edges_of(x);
@@ -153,7 +158,8 @@ void for_each_affected_edge(const OptMesh& m, Index t, Index n, F&& f) {
         edges_of(x);
       } else {
         for (Index slot : {next3(k), prev3(k)})  // the two edges of x at the corner
-          if (const Index e = m.edge_of[3 * x + slot]; e != kNone) f(e);
+          if (const Index e = m.edge_of[3 * x + slot]; e != kNone)
+            f(e, x == t || x == n || tin.neighbours[x][slot] == t || tin.neighbours[x][slot] == n);
       }
     });
   }

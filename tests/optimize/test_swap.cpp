@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -192,7 +194,7 @@ void check_affected_edges(Tin tin, const EnergyParams& ep, const SwapRules& rule
   test::Rng rng(seed);
   Failures missed;
   std::vector<Index> affected;
-  int done = 0, valence_crossings = 0;
+  int done = 0, valence_crossings = 0, kept_rejections = 0;
   for (int tries = 0; done < swaps && tries < 200 * swaps; ++tries) {
     const Index e = static_cast<Index>(rng.next() % ne);
     if (!before[e].allowed()) continue;
@@ -203,7 +205,23 @@ void check_affected_edges(Tin tin, const EnergyParams& ep, const SwapRules& rule
       ++valence_crossings;
     collect_affected_edges(m, q.t, q.n, affected);
     if (!std::binary_search(affected.begin(), affected.end(), e)) missed.add("the swapped edge itself");
+    std::map<Index, bool> quad_changed;  // ORed over the calls: an edge may come more than once
+    for_each_affected_edge(m, q.t, q.n, [&](Index x, bool changed) { quad_changed[x] |= changed; });
     const std::vector<SwapEval> after = evaluate_all();
+    // An edge said to keep its quad keeps its four corners, and so its rejection by a corner-only rule.
+    for (const auto& [x, changed] : quad_changed) {
+      if (changed) continue;
+      const Quad now = quad_of(m, x);
+      const Quad& was = before[x].quad;
+      const std::array<Index, 4> a{now.r, now.p, now.q, now.s}, b{was.r, was.p, was.q, was.s};
+      if (!m.locked[x] && !std::is_permutation(a.begin(), a.end(), b.begin()))
+        missed.add("edge " + std::to_string(x) + " said to keep its quad changed corners");
+      const Rejection r = before[x].rejection;
+      if (r != Rejection::Upward && r != Rejection::Degenerate && r != Rejection::Thin && r != Rejection::Locked)
+        continue;
+      ++kept_rejections;
+      if (after[x].allowed()) missed.add("edge " + std::to_string(x) + " said to keep its quad became allowed");
+    }
     for (Index x = 0; x < ne; ++x) {
       if (std::binary_search(affected.begin(), affected.end(), x)) continue;
       if (after[x].rejection != before[x].rejection || !(after[x].delta == before[x].delta)) {
@@ -219,6 +237,7 @@ void check_affected_edges(Tin tin, const EnergyParams& ep, const SwapRules& rule
   }
   EXPECT_EQ(done, swaps);
   EXPECT_GT(valence_crossings, 0) << "the valence limit was never crossed: the test missed that case";
+  EXPECT_GT(kept_rejections, 0) << "no corner-only rejection next to a swap: the quad_changed flag went untested";
   EXPECT_EQ(missed.count, 0) << missed.first.str();
 }
 

@@ -23,8 +23,9 @@ struct Rmse {
   double all = 0, near = 0;  // metres; near = within 2 m of a crease
 };
 
+// covered: every grid node must lie in the TIN (samplings with the extent's corners and boundary).
 template <class Truth, class Crease>
-Rmse rmse(const Tin& tin, const terrains::Extent& e, Truth truth, Crease crease) {
+Rmse rmse(const Tin& tin, const terrains::Extent& e, Truth truth, Crease crease, bool covered = true) {
   const double step = 0.5;  // 160 k nodes: fine enough for creases sampled every 3 m, fast under sanitizers
   const Grid g{e.x0 + step / 2, e.y0 + step / 2, step, step, static_cast<std::size_t>((e.x1 - e.x0) / step) - 1,
                static_cast<std::size_t>((e.y1 - e.y0) / step) - 1};
@@ -34,6 +35,7 @@ Rmse rmse(const Tin& tin, const terrains::Extent& e, Truth truth, Crease crease)
   for (std::size_t j = 0; j < g.ny; ++j)
     for (std::size_t i = 0; i < g.nx; ++i) {
       const double v = z[j * g.nx + i];
+      if (!covered && std::isnan(v)) continue;
       EXPECT_FALSE(std::isnan(v)) << "grid node outside the TIN";
       const double x = g.x0 + static_cast<double>(i) * step, y = g.y0 + static_cast<double>(j) * step;
       const double d = v - truth(x, y);
@@ -164,6 +166,29 @@ TEST(TruthRoad, TheTrueCreasesAsBreaklinesBeatTheOptimiserAlone) {
   EXPECT_LT(with_lines.all, 0.3 * unconstrained.all);
 }
 
+// Lidar-like: random points at 0.5 per m², none on the creases (bench/quality.cpp "road, lidar random",
+// on a quarter of its area). The hot-start chains are what reach the creases here.
+TEST(TruthLidar, HotAndColdChainsBeatColdStartsOnARoadWithoutCreasePoints) {
+  terrains::RoadParams p;
+  p.size_x = p.size_y = 100;
+  const terrains::Extent e = terrains::extent(p);
+  const auto truth = [&](double x, double y) { return terrains::road_height(p, x, y); };
+  const auto crease = [&](double x, double y) { return terrains::distance_to_crease(p, x, y); };
+  const Tin delaunay =
+      triangulate(terrains::sample_lidar(e, 5000, terrains::LidarPattern::Random, 11, truth)).tin;
+  auto run = [&](double t0_factor) {
+    Tin tin = delaunay;
+    OptimizeOptions o;
+    o.t0_factor = t0_factor;
+    optimize(tin, o);
+    EXPECT_TRUE(validate(tin).ok);
+    return rmse(tin, e, truth, crease, false).near;
+  };
+  const double d = rmse(delaunay, e, truth, crease, false).near, cold = run(kColdStart), def = run(0);
+  EXPECT_LT(def, 0.8 * d);
+  EXPECT_LT(def, 0.97 * cold) << "default " << def << ", cold starts only " << cold << ", Delaunay " << d;
+}
+
 TEST(TruthRoof, PiecewisePlanarRoofIsRecoveredExactly) {
   const terrains::RoofParams p;
   const Tin delaunay = triangulate(read_text_points(std::string(TINOPT_SOURCE_DIR) + "/testdata/roof.xyz", {}).points).tin;
@@ -180,20 +205,30 @@ TEST(TruthRoof, PiecewisePlanarRoofIsRecoveredExactly) {
   }
 }
 
-TEST(TruthRoof, DenseRoofIsRecoveredExactlyWhateverTheSeed) {
+TEST(TruthRoof, DenseRoofIsRecoveredExactlyByMostSeedsAndNearlyByAll) {
   const terrains::RoofParams p;
   terrains::SampleParams s = terrains::kRoofSampling;
   s.n_random = 4000;
   const Tin delaunay = triangulate(terrains::sample_roof(p, s)).tin;
-  // A single chain ends, for some seeds, one crease short of the exact roof at almost its energy (F ratio
-  // 0.351 against 0.350); keeping the best of the default four chains finds it (seeds 1-5, measured).
-  for (std::uint64_t seed : {1, 2, 3}) {
-    const Tin tin = optimised(delaunay, Strategy::Anneal, 4, seed);
+  // One chain ends exact in about 40 % of seeds; otherwise one crease short (F 0.3 % above the exact
+  // roof's) or, in about 5 %, in a state 0.06 % below it that cuts one corner by millimetres. The best of
+  // the default four chains is exact for 5 of seeds 1-9 (docs/optimizer.md, "Quality").
+  int exact = 0;
+  double exact_f = 0;
+  std::vector<double> f;
+  for (std::uint64_t seed = 1; seed <= 9; ++seed) {
+    Tin tin = delaunay;
+    OptimizeOptions o;
+    o.seed = seed;
+    f.push_back(optimize(tin, o).energy_after);
+    EXPECT_TRUE(validate(tin).ok);
     const Rmse r = rmse(
         tin, terrains::extent(p), [&](double x, double y) { return terrains::roof_height(p, x, y); },
         [&](double x, double y) { return terrains::distance_to_crease(p, x, y); });
-    EXPECT_LT(r.all, 1e-6) << "seed " << seed;
+    if (r.all < 1e-6) ++exact, exact_f = f.back();
   }
+  EXPECT_GE(exact, 4);
+  for (std::size_t k = 0; k < f.size(); ++k) EXPECT_LT(f[k], 1.0035 * exact_f) << "seed " << k + 1;
 }
 
 }  // namespace

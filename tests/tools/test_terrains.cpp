@@ -488,6 +488,83 @@ TEST(TerrainsRoof, SquarePyramidVariant) {
 }
 
 // ---------------------------------------------------------------------------------------------------
+// Terraces
+
+TEST(TerrainsTerraces, FlatTreadsSteepRisersAndCreasesBetween) {
+  tt::TerraceParams p;
+  p.origin_x = p.origin_y = 0;
+  const double c = std::cos(p.angle_deg * std::numbers::pi / 180), s = std::sin(p.angle_deg * std::numbers::pi / 180);
+  const double period = p.tread + p.riser;
+  // The point at across-slope w and along-slope v.
+  auto at = [&](double w, double v) { return std::pair{c * w - s * v, s * w + c * v}; };
+  auto z = [&](double w, double v) {
+    const auto [x, y] = at(w, v);
+    return tt::terrace_height(p, x, y);
+  };
+  for (int k = 1; k < 5; ++k) {
+    const double w0 = k * period;
+    EXPECT_NEAR(z(w0 + 2, 30), z(w0 + p.tread - 2, 30), 1e-9) << "tread " << k << " is flat across";
+    EXPECT_NEAR(z(w0 + p.tread + 1, 30) - z(w0 + p.tread, 30), p.rise / p.riser, 1e-9) << "riser slope";
+    EXPECT_NEAR(z(w0, 30) - z(w0 - period, 30), p.rise, 1e-9) << "one step per period";
+    EXPECT_NEAR(z(w0 + 2, 40) - z(w0 + 2, 30), 10 * p.grade, 1e-9) << "grade along the terraces";
+    for (double f : {0.0, p.tread}) {
+      const auto [x, y] = at(w0 + f, 30);
+      EXPECT_NEAR(tt::distance_to_crease(p, x, y), 0, 1e-9);
+      const double eps = 1e-6;  // continuous across the crease, with a kink
+      EXPECT_NEAR(z(w0 + f - eps, 30), z(w0 + f + eps, 30), 1e-5);
+    }
+    const auto [x, y] = at(w0 + 3, 30);
+    EXPECT_NEAR(tt::distance_to_crease(p, x, y), 3, 1e-9);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------
+// Lidar-like samplings
+
+TEST(TerrainsLidar, PointsAreInsideInMillimetresWithTheTrueHeight) {
+  const tt::RoadParams p;
+  const tt::Extent e = tt::extent(p);
+  const auto truth = [&](double x, double y) { return tt::road_height(p, x, y); };
+  for (const auto pattern : {tt::LidarPattern::Random, tt::LidarPattern::Jittered}) {
+    const auto pts = tt::sample_lidar(e, 4000, pattern, 3, truth);
+    EXPECT_EQ(pts.size(), pattern == tt::LidarPattern::Random ? 4000u : 63u * 63u);
+    for (const Vec3& q : pts) {
+      ASSERT_TRUE(tt::contains(e, q.x, q.y));
+      ASSERT_EQ(std::round(q.x * 1000) / 1000, q.x);
+      ASSERT_EQ(q.z, truth(q.x, q.y));
+    }
+    EXPECT_EQ(tt::sample_lidar(e, 4000, pattern, 3, truth).front().x, pts.front().x);
+    EXPECT_NE(tt::sample_lidar(e, 4000, pattern, 4, truth).front().x, pts.front().x);
+  }
+}
+
+TEST(TerrainsLidar, NoPointOnTheCreasesAndNoGapAroundThem) {
+  const tt::RoadParams p;
+  const tt::Extent e = tt::extent(p);
+  const auto pts = tt::sample_lidar(e, 20000, tt::LidarPattern::Random, 5,
+                                    [&](double x, double y) { return tt::road_height(p, x, y); });
+  std::size_t on = 0, near = 0;
+  for (const Vec3& q : pts) {
+    const double d = tt::distance_to_crease(p, q.x, q.y);
+    on += d < 1e-3;
+    near += d < 0.5;
+  }
+  // Four crease lines of about 200 m: a 1 m band holds about 800 m² of the 40 000, so 2 % of the points.
+  EXPECT_LT(on, 20u);
+  EXPECT_GT(near, 250u);
+  EXPECT_LT(near, 600u);
+}
+
+TEST(TerrainsLidar, JitteredHasOnePointPerCell) {
+  const tt::Extent e{0, 0, 100, 50};
+  const auto pts = tt::sample_lidar(e, 200, tt::LidarPattern::Jittered, 1, [](double, double) { return 0.0; });
+  ASSERT_EQ(pts.size(), 200u);  // 20 x 10 cells of 5 m
+  std::vector<int> cells(200, 0);
+  for (const Vec3& q : pts) ++cells[static_cast<std::size_t>(q.y / 5) * 20 + static_cast<std::size_t>(q.x / 5)];
+  EXPECT_TRUE(std::all_of(cells.begin(), cells.end(), [](int n) { return n == 1; }));
+}
+
+// ---------------------------------------------------------------------------------------------------
 
 std::vector<Vec3> read_xyz(const std::filesystem::path& path, std::string* first_line) {
   std::ifstream f(path);
