@@ -35,6 +35,8 @@ void add_point_options(CLI::App* cmd, PointArgs& a) {
   cmd->add_option("--stride", a.read.raster.stride, "Rasters: keep every Kth pixel in both directions")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_flag("--raster-hull{false}", a.read.raster.outline,
+                "Rasters: triangulate the convex hull of the valid pixels (default: clip to their outline in the grid)");
   cmd->add_option("--z-field", a.read.vector.z_field, "Vector layers: numeric attribute holding the height");
   cmd->add_option("--layer", a.read.vector.layer, "Vector datasets: the layer to read (default: the first point layer)");
   cmd->add_option("--breaklines", a.constraints.breaklines,

@@ -12,6 +12,7 @@ add_executable(tinopt_tests
   core/test_holes.cpp
   core/test_energy.cpp
   core/test_fork_join.cpp
+  core/test_grid_outline.cpp
   core/test_rasterize.cpp
   core/test_reorder.cpp
   core/test_tin.cpp
@@ -32,6 +33,7 @@ add_executable(tinopt_tests
   optimize/test_optimize.cpp
   optimize/test_swap.cpp
   optimize/test_truth.cpp
+  pipeline/test_outline.cpp
   pipeline/test_run.cpp
   pipeline/test_stages.cpp
   render/test_render.cpp

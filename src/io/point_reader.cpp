@@ -31,6 +31,7 @@ PointCloud read_raster(const std::string& path, const RasterReadOptions& options
   file.records = st.pixels;
   file.dropped["nodata"] = st.nodata;
   if (st.masked) file.dropped["mask"] = st.masked;
+  if (st.isolated) file.dropped["isolated"] = st.isolated;
   return cloud;
 }
 
@@ -83,6 +84,11 @@ PointCloud read_points(const std::vector<std::string>& paths, const PointReadOpt
       throw Error(path + ": its CRS differs from that of " + paths.front());
     if (all.crs.empty()) all.crs = cloud.crs;
     all.lonlat_named = all.lonlat_named || cloud.lonlat_named;
+    // One outline per input: the rings of several rasters could overlap, so only a single input keeps its own.
+    if (paths.size() == 1)
+      all.outline = std::move(cloud.outline);
+    else if (!cloud.outline.empty())
+      file.warnings.push_back("several inputs: the TIN covers the hull of all their points, not this raster's outline");
     file.points = cloud.points.size();
     if (file.records == 0) file.records = file.points;
     file.crs = cloud.crs;

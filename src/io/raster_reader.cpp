@@ -9,6 +9,7 @@
 
 #include "crs/crs.h"
 #include "core/error.h"
+#include "core/grid_outline.h"
 #include "crs/gdal_util.h"
 
 namespace tinopt {
@@ -18,6 +19,40 @@ struct DatasetCloser {
   void operator()(GDALDataset* d) const { GDALClose(d); }
 };
 using DatasetPtr = std::unique_ptr<GDALDataset, DatasetCloser>;
+
+// The outline of the valid nodes as rings of the cloud's points (which are the valid nodes in row order),
+// and the isolated ones removed from the cloud.
+void add_outline(const std::string& path, const std::vector<char>& valid, std::size_t w, std::size_t h,
+                 PointCloud& cloud, RasterReadStats& st) {
+  GridOutline g = grid_outline(valid, w, h);
+  if (g.rings.empty()) return;  // no cell of three valid pixels: nothing to clip to, the hull it is
+  // Point index of each node we need: one walk over the grid, counting valid nodes.
+  std::vector<std::size_t> wanted = g.isolated;
+  for (const auto& ring : g.rings) wanted.insert(wanted.end(), ring.begin(), ring.end());
+  std::sort(wanted.begin(), wanted.end());
+  wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+  std::vector<std::size_t> point_of(wanted.size());
+  std::size_t count = 0, j = 0;
+  for (std::size_t v = 0; v < valid.size() && j < wanted.size(); count += valid[v] != 0, ++v)
+    if (v == wanted[j]) point_of[j++] = count;
+  auto point = [&](std::size_t v) { return point_of[static_cast<std::size_t>(std::lower_bound(wanted.begin(), wanted.end(), v) - wanted.begin())]; };
+  for (std::size_t k = 0; k < g.rings.size(); ++k) {
+    ConstraintLine ring;
+    ring.where = path + ": outline of the valid pixels, ring " + std::to_string(k + 1);
+    ring.points.reserve(g.rings[k].size());
+    for (std::size_t v : g.rings[k]) ring.points.push_back(cloud.points[point(v)]);
+    cloud.outline.push_back(std::move(ring));
+  }
+  st.outline_rings = g.rings.size();
+  st.isolated = g.isolated.size();
+  if (g.isolated.empty()) return;
+  std::vector<char> drop(cloud.points.size(), 0);
+  for (std::size_t v : g.isolated) drop[point(v)] = 1;
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < cloud.points.size(); ++i)
+    if (!drop[i]) cloud.points[out++] = cloud.points[i];
+  cloud.points.resize(out);
+}
 
 }  // namespace
 
@@ -73,6 +108,7 @@ PointCloud read_raster_points(const std::string& path, const RasterReadOptions& 
       k > 1 ? 1 : std::max(block_h, static_cast<int>(std::max<std::size_t>(1, (1u << 20) / std::max(1, w))) / block_h * block_h);
   std::vector<double> values;
   std::vector<GByte> valid;
+  std::vector<char> node_valid(options.outline ? out_w * out_h : 0, 0);  // the strided grid's valid nodes
   RasterReadStats st;
   st.width = w, st.height = h;
   for (int row0 = 0; row0 < h; row0 += k * rows_per_chunk) {
@@ -101,12 +137,14 @@ PointCloud read_raster_points(const std::string& path, const RasterReadOptions& 
           ++st.masked;
           continue;
         }
+        if (options.outline) node_valid[static_cast<std::size_t>((row0 + r) / k) * out_w + static_cast<std::size_t>(c / k)] = 1;
         const double pc = c + 0.5;
         cloud.points.push_back({gt[0] + pc * gt[1] + pr * gt[2], gt[3] + pc * gt[4] + pr * gt[5], v * scale + offset});
       }
     }
     if (progress) progress(std::min(1.0, static_cast<double>(row0 + k * rows) / h));
   }
+  if (options.outline) add_outline(path, node_valid, out_w, out_h, cloud, st);
   if (stats) *stats = st;
   return cloud;
 }

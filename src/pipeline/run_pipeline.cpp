@@ -310,7 +310,7 @@ RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   r["tinopt_version"] = TINOPT_VERSION;
   r["command_line"] = o.command_line;
   r["input"] = input_json(points.read, points.triangulation, o.triangulate, points.crs, points.frame);
-  if (!o.constraints.empty() || o.triangulate.max_edge > 0) r["constraints"] = constraints_json(points, o.triangulate);
+  if (!points.breaklines.empty() || !points.boundary.empty() || o.triangulate.max_edge > 0) r["constraints"] = constraints_json(points, o.triangulate);
   stages.begin("stats", "Checking");
   r["tins"] = {{"delaunay", tin_json(tins.delaunay, tins.delaunay_name, o.optimize.energy.gamma)},
                {"optimized", tin_json(tins.optimized, tins.optimized_name, o.optimize.energy.gamma)}};

@@ -68,6 +68,29 @@ Constraints read_constraints(const ConstraintFiles& files, PointsTin& out, const
   return c;
 }
 
+// The input's own outline (a raster's valid pixels) as the boundary, unless --boundary gives one.
+void use_outline(std::vector<ConstraintLine> outline, const std::string& input, Constraints& c, PointsTin& out,
+                 const StageHooks& hooks) {
+  if (outline.empty()) return;
+  if (!c.boundary.empty()) {
+    if (hooks.message) hooks.message(input + ": clipped to --boundary instead of the outline of its valid pixels");
+    return;
+  }
+  ConstraintFileReport report;
+  report.path = input;
+  report.layer = "outline of the valid pixels";
+  report.features = report.lines = outline.size();
+  for (ConstraintLine& ring : outline) {
+    report.points += ring.points.size();
+    to_frame(out.frame, ring.points);
+  }
+  c.boundary = std::move(outline);
+  if (hooks.message)
+    hooks.message(input + ": clipped to the outline of its valid pixels (" + std::to_string(report.lines) + " ring" +
+                  (report.lines == 1 ? "" : "s") + " of " + std::to_string(report.points) + " pixel centres)");
+  out.boundary.push_back(std::move(report));
+}
+
 // One line for what the constraints and --max-edge changed, or nothing.
 void tell_constraints(const TriangulateResult& r, const std::function<void(const std::string&)>& message) {
   std::string s;
@@ -111,7 +134,8 @@ PointsTin points_to_tin(const std::vector<std::string>& inputs, const PointReadO
   if (hooks.message && !out.frame.note.empty()) hooks.message(out.frame.note);
   if (hooks.message && !out.frame.units_note.empty()) hooks.message("note: " + out.frame.units_note);
 
-  const Constraints constraints = read_constraints(constraint_files, out, hooks);
+  Constraints constraints = read_constraints(constraint_files, out, hooks);
+  use_outline(std::move(cloud.outline), inputs.front(), constraints, out, hooks);
 
   t = std::chrono::steady_clock::now();
   try {

@@ -196,7 +196,9 @@ TEST(RasterPoints, AsciiGridWrittenAsText) {
                            "ncols 3\nnrows 2\nxllcorner 100\nyllcorner 200\ncellsize 5\nNODATA_value -9999\n"
                            "1 2 3\n4 -9999 6\n");
   tinopt::PointReadReport report;
-  const PointCloud cloud = tinopt::read_points({path}, {}, &report);
+  tinopt::PointReadOptions options;
+  options.raster.outline = false;  // its two triangles touch at one pixel: the outline would drop one
+  const PointCloud cloud = tinopt::read_points({path}, options, &report);
   ASSERT_EQ(report.files.size(), 1u);
   EXPECT_EQ(report.files[0].format, "raster");
   EXPECT_EQ(report.files[0].records, 6u);
@@ -207,6 +209,25 @@ TEST(RasterPoints, AsciiGridWrittenAsText) {
   EXPECT_EQ(cloud.points[2], (Vec3{112.5, 207.5, 3}));
   EXPECT_EQ(cloud.points[3], (Vec3{102.5, 202.5, 4}));
   EXPECT_EQ(cloud.points[4], (Vec3{112.5, 202.5, 6}));
+}
+
+TEST(RasterPoints, OutlineRingsOfPixelCentresAndIsolatedPixelsDropped) {
+  TempDir tmp;
+  const std::string path = tmp / "dem.asc";
+  tinopt::test::write_file(path,
+                           "ncols 4\nnrows 3\nxllcorner 100\nyllcorner 200\ncellsize 5\nNODATA_value -9999\n"
+                           "1 2 -9999 9\n4 5 -9999 -9999\n7 8 -9999 -9999\n");
+  tinopt::PointReadReport report;
+  const PointCloud cloud = tinopt::read_points({path}, {}, &report);
+  EXPECT_EQ(report.files[0].dropped.at("isolated"), 1u);  // the 9, alone in its corner
+  ASSERT_EQ(cloud.points.size(), 6u);
+  ASSERT_EQ(cloud.outline.size(), 1u);
+  EXPECT_EQ(cloud.outline[0].points.size(), 6u);  // every pixel centre of the 2 x 3 block is on its border
+  EXPECT_EQ(cloud.outline[0].points[0], (Vec3{102.5, 212.5, 1}));  // starts at the first pixel
+  EXPECT_TRUE(cloud.outline[0].has_z);
+  tinopt::PointReadOptions hull;
+  hull.raster.outline = false;
+  EXPECT_TRUE(tinopt::read_points({path}, hull).outline.empty());
 }
 
 TEST(RasterPoints, CrsOverrideReplacesTheFiles) {
