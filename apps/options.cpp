@@ -53,6 +53,10 @@ void add_point_options(CLI::App* cmd, PointArgs& a) {
                   "Remove triangles with an edge longer than this (XY units; 0: none), so bays and voids open up")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  cmd->add_option("--sliver-ratio", a.triangulate.sliver_ratio,
+                  "Remove hull triangles whose height is below this fraction of their boundary edge (0: keep the convex hull)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
 }
 
 PointReadOptions to_read_options(const PointArgs& a) {

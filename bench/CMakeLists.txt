@@ -25,3 +25,7 @@ target_link_libraries(tinopt_quality PRIVATE tinopt_lib tinopt_terrains)
 add_executable(tinopt_holdout holdout.cpp)
 target_link_libraries(tinopt_holdout PRIVATE tinopt_lib tinopt_terrains)
 target_compile_definitions(tinopt_holdout PRIVATE TINOPT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+
+# The measurement behind the default hull-sliver rule (docs/architecture.md, "Hull slivers").
+add_executable(tinopt_hull_slivers hull_slivers.cpp)
+target_link_libraries(tinopt_hull_slivers PRIVATE tinopt_lib)

@@ -41,6 +41,7 @@ add_executable(tinopt_tests
   tools/test_terrains.cpp
   triangulate/test_constrained.cpp
   triangulate/test_delaunay.cpp
+  triangulate/test_hull_slivers.cpp
 )
 target_link_libraries(tinopt_tests PRIVATE tinopt_lib tinopt_cli tinopt_terrains tinopt_fuzz_targets GTest::gtest_main)
 target_link_libraries(tinopt_tests PRIVATE tinopt_laz)  # test_laz_*.cpp call the LAZ decoder directly

@@ -96,6 +96,7 @@ json input_json(const PointReadReport& read, const TriangulateResult& tri, const
           {"points_read", read.points},
           {"duplicates_merged", tri.duplicates_merged},
           {"duplicate_policy", to_string(options.duplicates)},
+          {"hull_slivers_removed", tri.slivers_removed},
           {"tin_vertices", tri.tin.vertices.size()},
           {"crs", crs},
           {"crs_name", crs_name(crs)},

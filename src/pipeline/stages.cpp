@@ -105,6 +105,7 @@ void tell_constraints(const TriangulateResult& r, const std::function<void(const
   add(r.points_outside, "points outside the boundary dropped");
   add(r.max_edge_removed, "triangles removed by --max-edge");
   add(r.max_edge_kept, "longer ones kept to keep every point in a manifold TIN");
+  add(r.slivers_removed, "hull slivers removed (--sliver-ratio)");
   if (!s.empty()) message(s);
 }
 

@@ -305,6 +305,7 @@ TriangulateResult triangulate(std::vector<Vec3> points, const Constraints& const
   const TrimResult trim = trim_long_triangles(r.tin, options.max_edge, &r.constrained_edges);
   r.max_edge_removed = trim.removed;
   r.max_edge_kept = trim.kept;
+  r.slivers_removed = trim_hull_slivers(r.tin, options.sliver_ratio, &r.constrained_edges);
   return r;
 }
 

@@ -17,6 +17,11 @@ struct TriangulateOptions {
   // Triangles with an edge longer than this are removed (0: none), so that bays and voids open up;
   // triangulate/trim.h says which ones stay. Constraint segments longer than this are split first.
   double max_edge = 0;
+  // Boundary triangles whose apex lies closer to their boundary edge than this × its length are hull
+  // slivers of nearly collinear outline points, removed (triangulate/trim.h; 0: the convex hull stays).
+  // 1e-3 is the smallest that gives every measured grid exactly its own triangles (lon/lat DEMs, a rotated
+  // grid rounded to mm), and below every hull triangle of the analytic terrains' samplings (docs/architecture.md).
+  double sliver_ratio = 1e-3;
 };
 
 struct TriangulateResult {
@@ -41,6 +46,7 @@ struct TriangulateResult {
   std::size_t points_outside = 0;           // input points outside the boundary: dropped (vertex_of_input kNone)
   std::size_t max_edge_removed = 0;         // triangles removed by max_edge
   std::size_t max_edge_kept = 0;            // longer than max_edge but kept (triangulate/trim.h)
+  std::size_t slivers_removed = 0;          // hull slivers removed (sliver_ratio)
 };
 
 // Delaunay triangulation of the XY projection. Throws Error when fewer than 3 distinct points remain,
@@ -49,7 +55,7 @@ struct TriangulateResult {
 TriangulateResult triangulate(std::vector<Vec3> points, const TriangulateOptions& options = {},
                               const ProgressFn& progress = {});
 
-// As above, with the constraints: without any (and max_edge 0) exactly the Delaunay TIN above. Crossing
+// As above, with the constraints: without any (and max_edge and sliver_ratio 0) exactly the Delaunay TIN above. Crossing
 // constraints meet at a new vertex. Throws Error naming the line (`where`) for a 2D line point outside the
 // points' hull (no height to drape), and for a boundary that leaves no triangle.
 TriangulateResult triangulate(std::vector<Vec3> points, const Constraints& constraints,

@@ -1,6 +1,7 @@
 #include "triangulate/trim.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 namespace tinopt {
@@ -24,23 +25,16 @@ double longest_edge_squared(const Tin& tin, const Triangle& t, const std::vector
   return m;
 }
 
-}  // namespace
-
-TrimResult trim_long_triangles(Tin& tin, double max_edge, std::vector<std::array<Index, 2>>* constrained) {
-  TrimResult r;
-  if (!(max_edge > 0)) return r;
+// Removes the triangles `goes(t)` names (asked again whenever a neighbour went), repeatedly, unless that
+// would leave a corner without a triangle or pinch the TIN; `candidates` are the ones to ask first.
+// Returns the triangles removed; compacts the TIN and `constrained` when any went.
+template <class Goes>
+std::size_t peel(Tin& tin, std::vector<Index> candidates, Goes&& goes, std::vector<std::array<Index, 2>>* constrained) {
   const std::size_t nt = tin.triangles.size();
-  const double limit = max_edge * max_edge;
-  std::vector<std::uint64_t> keys;
-  if (constrained)
-    for (const auto& e : *constrained) keys.push_back(edge_key(e[0], e[1]));
-  std::sort(keys.begin(), keys.end());
-  std::vector<char> is_long(nt, 0), removed(nt, 0), boundary(tin.vertices.size(), 0);
-  for (std::size_t t = 0; t < nt; ++t) {
-    is_long[t] = longest_edge_squared(tin, tin.triangles[t], keys) > limit;
+  std::vector<char> removed(nt, 0), boundary(tin.vertices.size(), 0);
+  for (std::size_t t = 0; t < nt; ++t)
     for (Index i = 0; i < 3; ++i)
       if (tin.neighbours[t][i] == kNone) boundary[tin.triangles[t][next3(i)]] = boundary[tin.triangles[t][prev3(i)]] = 1;
-  }
   // Corner i of t may go when its fan stays one fan with t gone: t is one end of it (exactly one of
   // t's two edges at the corner is on the boundary), or the corner is interior (its fan is closed).
   auto removable = [&](std::size_t t) {
@@ -51,32 +45,29 @@ TrimResult trim_long_triangles(Tin& tin, double max_edge, std::vector<std::array
     }
     return true;
   };
-  std::vector<Index> work;
-  for (std::size_t t = nt; t-- > 0;)
-    if (is_long[t]) work.push_back(static_cast<Index>(t));
+  std::vector<Index>& work = candidates;
+  std::reverse(work.begin(), work.end());  // taken from the back: the lowest-numbered first
+  std::size_t count = 0;
   while (!work.empty()) {
     const Index t = work.back();
     work.pop_back();
-    if (removed[t] || !removable(t)) continue;
+    if (removed[t] || !goes(static_cast<std::size_t>(t)) || !removable(t)) continue;
     removed[t] = 1;
-    ++r.removed;
+    ++count;
     for (Index i = 0; i < 3; ++i) {
       boundary[tin.triangles[t][i]] = 1;
       const Index n = tin.neighbours[t][i];
       if (n == kNone) continue;
       tin.neighbours[n][neighbour_slot(tin.neighbours[n], t)] = kNone;
-      // Refused before only for a pinch, which an edge gone at the corner can lift: look again.
-      if (is_long[n]) work.push_back(n);
+      // Refused before for a pinch, which an edge gone at the corner can lift, or not on the boundary yet.
+      work.push_back(n);
     }
   }
-  if (r.removed == 0) {
-    r.kept = static_cast<std::size_t>(std::count(is_long.begin(), is_long.end(), 1));
-    return r;
-  }
+  if (count == 0) return 0;
   std::vector<Index> id(nt, kNone);
   Index m = 0;
   for (std::size_t t = 0; t < nt; ++t)
-    if (!removed[t]) id[t] = m++, r.kept += is_long[t];
+    if (!removed[t]) id[t] = m++;
   std::size_t out = 0;
   for (std::size_t t = 0; t < nt; ++t) {
     if (removed[t]) continue;
@@ -98,7 +89,60 @@ TrimResult trim_long_triangles(Tin& tin, double max_edge, std::vector<std::array
       return !std::binary_search(present.begin(), present.end(), edge_key(e[0], e[1]));
     });
   }
+  return count;
+}
+
+std::vector<std::uint64_t> sorted_keys(const std::vector<std::array<Index, 2>>* constrained) {
+  std::vector<std::uint64_t> keys;
+  if (constrained)
+    for (const auto& e : *constrained) keys.push_back(edge_key(e[0], e[1]));
+  std::sort(keys.begin(), keys.end());
+  return keys;
+}
+
+// The smallest height over base of t over its boundary edges that are not constrained (HUGE_VAL: none).
+double sliver_ratio(const Tin& tin, std::size_t t, const std::vector<std::uint64_t>& constrained) {
+  double r = HUGE_VAL;
+  const Triangle& tri = tin.triangles[t];
+  for (Index i = 0; i < 3; ++i) {
+    if (tin.neighbours[t][i] != kNone) continue;
+    const Index ia = tri[next3(i)], ib = tri[prev3(i)];
+    if (!constrained.empty() && std::binary_search(constrained.begin(), constrained.end(), edge_key(ia, ib))) continue;
+    const Vec3 &a = tin.vertices[ia], &b = tin.vertices[ib], &c = tin.vertices[tri[i]];
+    const double bx = b.x - a.x, by = b.y - a.y, cx = c.x - a.x, cy = c.y - a.y;
+    r = std::min(r, std::abs(bx * cy - by * cx) / (bx * bx + by * by));  // height over base
+  }
   return r;
+}
+
+}  // namespace
+
+double hull_sliver_ratio(const Tin& tin, std::size_t t) { return sliver_ratio(tin, t, {}); }
+
+TrimResult trim_long_triangles(Tin& tin, double max_edge, std::vector<std::array<Index, 2>>* constrained) {
+  TrimResult r;
+  if (!(max_edge > 0)) return r;
+  const std::size_t nt = tin.triangles.size();
+  const double limit = max_edge * max_edge;
+  const std::vector<std::uint64_t> keys = sorted_keys(constrained);
+  std::vector<char> is_long(nt, 0);
+  std::vector<Index> candidates;
+  for (std::size_t t = 0; t < nt; ++t)
+    if ((is_long[t] = longest_edge_squared(tin, tin.triangles[t], keys) > limit)) candidates.push_back(static_cast<Index>(t));
+  const std::size_t long_ones = candidates.size();
+  r.removed = peel(tin, std::move(candidates), [&](std::size_t t) { return is_long[t] != 0; }, constrained);
+  r.kept = long_ones - r.removed;
+  return r;
+}
+
+std::size_t trim_hull_slivers(Tin& tin, double max_ratio, std::vector<std::array<Index, 2>>* constrained) {
+  if (!(max_ratio > 0)) return 0;
+  const std::vector<std::uint64_t> keys = sorted_keys(constrained);
+  std::vector<Index> candidates;
+  for (std::size_t t = 0; t < tin.triangles.size(); ++t)
+    if (sliver_ratio(tin, t, keys) < max_ratio) candidates.push_back(static_cast<Index>(t));
+  return peel(tin, std::move(candidates), [&](std::size_t t) { return sliver_ratio(tin, t, keys) < max_ratio; },
+              constrained);
 }
 
 }  // namespace tinopt

@@ -22,4 +22,14 @@ struct TrimResult {
 // their order; `constrained` (vertex pairs) loses the edges no triangle has any more.
 TrimResult trim_long_triangles(Tin& tin, double max_edge, std::vector<std::array<Index, 2>>* constrained = nullptr);
 
+// Hull slivers: a triangle on the boundary whose apex lies within max_ratio × the length of its boundary
+// edge from that edge (height over base) exists only because the outline points there are nearly, not
+// exactly, collinear. Removes them, repeatedly (each removal puts two more edges on the boundary), under
+// the same rule as above: no corner left without a triangle, no pinch; constrained edges never count as
+// a base. Returns how many went. docs/architecture.md ("Hull slivers") has the measurement behind the default.
+std::size_t trim_hull_slivers(Tin& tin, double max_ratio, std::vector<std::array<Index, 2>>* constrained = nullptr);
+
+// Triangle t's smallest height over base over its boundary edges (HUGE_VAL when it has none).
+double hull_sliver_ratio(const Tin& tin, std::size_t t);
+
 }  // namespace tinopt

@@ -91,10 +91,13 @@ double contour_length_along(const Tin& tin, const std::vector<Segment>& outline,
   return along;
 }
 
+// outline false: the convex hull as it was before the outline and the hull-sliver rule.
 PointsTin dem_tin(const std::string& path, bool outline) {
   PointReadOptions read;
   read.raster.outline = outline;
-  return points_to_tin({path}, read, {}, {});
+  TriangulateOptions triangulate;
+  if (!outline) triangulate.sliver_ratio = 0;
+  return points_to_tin({path}, read, triangulate, {});
 }
 
 TEST(RasterOutline, LonLatDemGivesExactlyTheGridsTrianglesAndNoContourAlongItsBorder) {

@@ -50,7 +50,9 @@ void expect_chains(const TriangulateResult& r, const std::vector<Vec3>& line) {
 
 TEST(Constrained, WithoutConstraintsItIsTheDelaunayTin) {
   const std::vector<Vec3> pts = field(2000, 1);
-  const TriangulateResult d = triangulate(pts), c = triangulate(pts, Constraints{});
+  TriangulateOptions keep_hull;
+  keep_hull.sliver_ratio = 0;  // hull slivers are test_hull_slivers.cpp's
+  const TriangulateResult d = triangulate(pts), c = triangulate(pts, Constraints{}, keep_hull);
   EXPECT_EQ(c.tin.triangles, d.tin.triangles);
   EXPECT_EQ(c.tin.neighbours, d.tin.neighbours);
   EXPECT_TRUE(c.constrained_edges.empty());
