@@ -38,7 +38,7 @@ void run_triangulate(const TriangulateArgs& a) {
                                    a.points.constraints);
   const TriangulateResult& result = points.triangulation;
   const Tin tin = tin_for_output(points, std::move(points.triangulation.tin), target_crs);
-  write_tin(tin, a.output, {.ascii = a.ascii, .overwrite = a.overwrite});
+  write_tin(tin, a.output, {.ascii = a.ascii, .overwrite = a.overwrite, .source = source_lines(points)});
   if (!a.quiet) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::fprintf(stderr, "tinopt: %zu points read from %zu file(s), %zu duplicates merged (%s); ", points.read.points,

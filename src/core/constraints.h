@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/tin.h"
 #include "core/vec3.h"
 
 namespace tinopt {
@@ -21,6 +22,13 @@ struct Constraints {
   std::vector<ConstraintLine> breaklines;
   std::vector<ConstraintLine> boundary;  // rings
   bool empty() const { return breaklines.empty() && boundary.empty(); }
+};
+
+// The lines a TIN was built with, by its vertex indices, for the writers that keep them (LandXML <SourceData>).
+struct SourceLines {
+  std::vector<std::vector<Index>> breaklines;  // chains of vertices along TIN edges
+  bool boundary = false;                       // write the TIN's boundary loops (outer rings and voids)
+  bool empty() const { return breaklines.empty() && !boundary; }
 };
 
 }  // namespace tinopt

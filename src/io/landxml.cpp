@@ -12,7 +12,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <map>
+#include <set>
 #include <unordered_map>
+#include <vector>
 
 #include "crs/crs.h"
 #include "core/error.h"
@@ -357,9 +360,77 @@ std::size_t drop_unused_points(Tin& tin) {
   return dropped;
 }
 
+// The TIN's boundary loops, each in the order that keeps its triangles on the left: outer rings
+// counter-clockwise, holes clockwise; each starts at its lowest vertex, loops ordered by it.
+std::vector<std::vector<Index>> boundary_loops(const Tin& tin) {
+  std::map<Index, Index> next;
+  for (std::size_t t = 0; t < tin.triangles.size(); ++t)
+    for (Index i = 0; i < 3; ++i)
+      if (tin.neighbours.size() == tin.triangles.size() && tin.neighbours[t][i] == kNone)
+        next[tin.triangles[t][next3(i)]] = tin.triangles[t][prev3(i)];
+  std::vector<std::vector<Index>> loops;
+  std::set<Index> seen;
+  for (const auto& [start, unused] : next) {
+    if (seen.count(start)) continue;
+    std::vector<Index> loop;
+    for (Index v = start; seen.insert(v).second; v = next.at(v)) loop.push_back(v);
+    loops.push_back(std::move(loop));
+  }
+  return loops;
+}
+
+void put_point_list(OutputBuffer& out, const Tin& tin, const std::vector<Index>& vs, bool close) {
+  out.put("<PntList3D>");
+  for (std::size_t i = 0; i < vs.size() + (close ? 1 : 0); ++i) {
+    const Vec3& v = tin.vertices[vs[i % vs.size()]];
+    if (i > 0) out.put(' ');
+    out.put_double(v.y);
+    out.put(' ');
+    out.put_double(v.x);
+    out.put(' ');
+    out.put_double(v.z);
+  }
+  out.put("</PntList3D>");
+}
+
+void put_source_data(OutputBuffer& out, const Tin& tin, const SourceLines& source) {
+  out.put("      <SourceData>\n");
+  if (source.boundary) {
+    out.put("        <Boundaries>\n");
+    std::int64_t k = 1;
+    for (const std::vector<Index>& loop : boundary_loops(tin)) {
+      double area2 = 0;  // twice the signed area: > 0 counter-clockwise, an outer ring
+      for (std::size_t i = 0; i < loop.size(); ++i) {
+        const Vec3 &a = tin.vertices[loop[i]], &b = tin.vertices[loop[(i + 1) % loop.size()]];
+        area2 += a.x * b.y - b.x * a.y;
+      }
+      out.put("<Boundary name=\"boundary ");
+      out.put_int(k++);
+      out.put(area2 > 0 ? "\" bndType=\"outer\"" : "\" bndType=\"void\"");
+      out.put(" edgeTrim=\"true\">");
+      put_point_list(out, tin, loop, true);
+      out.put("</Boundary>\n");
+    }
+    out.put("        </Boundaries>\n");
+  }
+  if (!source.breaklines.empty()) {
+    out.put("        <Breaklines>\n");
+    std::int64_t k = 1;
+    for (const std::vector<Index>& line : source.breaklines) {
+      out.put("<Breakline name=\"breakline ");
+      out.put_int(k++);
+      out.put("\" brkType=\"standard\">");
+      put_point_list(out, tin, line, false);
+      out.put("</Breakline>\n");
+    }
+    out.put("        </Breaklines>\n");
+  }
+  out.put("      </SourceData>\n");
+}
+
 }  // namespace
 
-void write_landxml(const Tin& tin, OutputBuffer& out, std::string_view surface_name) {
+void write_landxml(const Tin& tin, OutputBuffer& out, std::string_view surface_name, const SourceLines& source) {
   const CrsFacts crs = crs_facts(tin.crs);
   out.put("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
   out.put("<LandXML xmlns=\"http://www.landxml.org/schema/LandXML-1.2\" "
@@ -395,7 +466,9 @@ void write_landxml(const Tin& tin, OutputBuffer& out, std::string_view surface_n
   out.put("  <Application name=\"tinopt\" version=\"" TINOPT_VERSION "\"/>\n");
   out.put("  <Surfaces>\n    <Surface name=\"");
   put_escaped(out, surface_name);
-  out.put("\">\n      <Definition surfType=\"TIN\">\n        <Pnts>\n");
+  out.put("\">\n");
+  if (!source.empty()) put_source_data(out, tin, source);
+  out.put("      <Definition surfType=\"TIN\">\n        <Pnts>\n");
   std::int64_t id = 1;
   for (const Vec3& v : tin.vertices) {
     out.put("<P id=\"");

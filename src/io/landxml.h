@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "core/constraints.h"
 #include "core/tin.h"
 
 namespace tinopt {
@@ -33,6 +34,10 @@ void read_landxml(InputBuffer& in, Tin& tin, LandXmlInfo* info = nullptr);
 
 // Writes a whole LandXML document with one surface. Date and time are UTC now, or SOURCE_DATE_EPOCH.
 // Metric units, unless the CRS's linear unit is the international or US survey foot (then Imperial).
-void write_landxml(const Tin& tin, OutputBuffer& out, std::string_view surface_name);
+// With `source`, the surface starts with <SourceData> (LandXML 1.2): <Boundaries> holds each boundary loop of
+// the TIN as a <Boundary bndType="outer"> (counter-clockwise) or "void" (a hole) with edgeTrim="true", and
+// <Breaklines> each breakline as a <Breakline brkType="standard">, both as closed or open <PntList3D> of
+// "northing easting elevation". The reader skips them: the faces are the surface.
+void write_landxml(const Tin& tin, OutputBuffer& out, std::string_view surface_name, const SourceLines& source = {});
 
 }  // namespace tinopt

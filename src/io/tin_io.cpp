@@ -57,7 +57,7 @@ void write_stream(const Tin& tin, std::ostream& out, TinFormat format, const Tin
     case TinFormat::LandXml: {
       std::string surface = options.name;
       if (surface.empty()) surface = name == "TIN output" ? "TIN" : std::filesystem::path(name).stem().string();
-      write_landxml(tin, buffer, surface);
+      write_landxml(tin, buffer, surface, options.source);
       break;
     }
     case TinFormat::OgrPolygons: throw Error(name + ": polygon layers are written to a path by GDAL, not to a stream");

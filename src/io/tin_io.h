@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "core/enum_table.h"
+#include "core/constraints.h"
 #include "core/tin.h"
 
 namespace tinopt {
@@ -46,6 +47,7 @@ struct TinWriteOptions {
   bool ascii = false;      // PLY only: ASCII instead of binary little-endian
   bool overwrite = false;  // replace an existing file
   std::string name = {};   // LandXML surface name; empty = the output file's stem ("TIN" for a stream)
+  SourceLines source = {};  // LandXML: breaklines and the surface's boundary in <SourceData>; other formats: unused
 };
 
 // Writes atomically (temporary file + rename). The CRS, when known, goes into a PLY comment / OBJ and

@@ -198,8 +198,9 @@ OutputTins write_tins(const PointsTin& points, const Tin& optimized, const std::
   t.optimized.crs = t.delaunay.crs;
   t.delaunay_name = "delaunay" + extension;
   t.optimized_name = "optimized" + extension;
-  write_tin(t.delaunay, out.staged(t.delaunay_name), {.overwrite = true});
-  write_tin(t.optimized, out.staged(t.optimized_name), {.overwrite = true});
+  const TinWriteOptions options{.overwrite = true, .source = source_lines(points)};
+  write_tin(t.delaunay, out.staged(t.delaunay_name), options);
+  write_tin(t.optimized, out.staged(t.optimized_name), options);
   return t;
 }
 

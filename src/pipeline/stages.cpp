@@ -151,6 +151,12 @@ PointsTin points_to_tin(const std::vector<std::string>& inputs, const PointReadO
   return out;
 }
 
+SourceLines source_lines(const PointsTin& points) {
+  const TriangulateResult& t = points.triangulation;
+  return {.breaklines = t.breakline_vertices,
+          .boundary = !points.breaklines.empty() || !points.boundary.empty() || t.max_edge_removed > 0};
+}
+
 Tin tin_for_output(const PointsTin& points, Tin tin, const std::string& target_crs) {
   if (points.frame.geographic)
     restore_exact(points.frame, tin, points.original, points.triangulation.vertex_of_input, target_crs);

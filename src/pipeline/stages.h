@@ -52,6 +52,10 @@ PointsTin points_to_tin(const std::vector<std::string>& inputs, const PointReadO
 // when it is not empty.
 Tin tin_for_output(const PointsTin& points, Tin tin, const std::string& target_crs = "");
 
+// The breaklines (as TIN vertex chains) and, when the TIN was clipped or trimmed, its boundary, for the
+// writers that keep them (LandXML); the vertex numbers hold for every TIN of these points.
+SourceLines source_lines(const PointsTin& points);
+
 // A TIN read from a file, with its vertices moved into the geometry frame; the originals are kept.
 struct FramedTin {
   Tin tin;

@@ -80,8 +80,8 @@ class Builder {
     vertex_of_input_ = std::move(merged.vertex_of_input);
     data_vertices_ = vertices_.size();
 
-    for (std::size_t k = 0; k < c_.breaklines.size(); ++k) insert_line(c_.breaklines[k], z_lines[k], false);
-    for (std::size_t k = 0; k < c_.boundary.size(); ++k) insert_line(c_.boundary[k], z_rings[k], true);
+    for (std::size_t k = 0; k < c_.breaklines.size(); ++k) insert_line(c_.breaklines[k], z_lines[k], false, k);
+    for (std::size_t k = 0; k < c_.boundary.size(); ++k) insert_line(c_.boundary[k], z_rings[k], true, k);
     if (progress) progress(0.9);
     interpolate_crossings();
     r_.input_points = n;
@@ -128,7 +128,7 @@ class Builder {
     return v;
   }
 
-  void insert_line(const ConstraintLine& l, const std::vector<double>& z, bool ring) {
+  void insert_line(const ConstraintLine& l, const std::vector<double>& z, bool ring, std::size_t line) {
     std::vector<Vertex> vs;
     const std::size_t n = l.points.size(), segments = ring ? n : n - 1;
     for (std::size_t i = 0; i < segments + 1; ++i) {
@@ -140,7 +140,7 @@ class Builder {
     for (std::size_t i = 0; i + 1 < vs.size(); ++i) {
       const Vertex a = vs[i], b = vs[i + 1];
       if (a == b) continue;  // repeated point
-      segments_.push_back({t_.insert_constraint(a, b), a, b, ring, l.has_z});
+      segments_.push_back({t_.insert_constraint(a, b), a, b, ring, l.has_z, line});
     }
   }
 
@@ -268,14 +268,37 @@ class Builder {
       of_input[i] = new_id[vertex_of_input_.empty() ? i : static_cast<std::size_t>(vertex_of_input_[i])];
       r_.points_outside += of_input[i] == kNone;
     }
+    breakline_chains(new_id);
     const bool identity = r_.points_outside == 0 && r_.duplicates_merged == 0 && r_.tin.vertices.size() == n;
     if (!identity) r_.vertex_of_input = std::move(of_input);
+  }
+
+  // Each breakline as the chain of TIN vertices along it (segments_ hold the lines in order), split where
+  // it leaves the boundary.
+  void breakline_chains(const std::vector<Index>& new_id) {
+    std::vector<Index> chain;
+    std::size_t line = 0;
+    auto flush = [&] {
+      if (chain.size() >= 2) r_.breakline_vertices.push_back(chain);
+      chain.clear();
+    };
+    for (const Segment& s : segments_) {
+      if (s.ring) continue;
+      if (s.line != line) flush(), line = s.line;
+      for (Vertex v : t_.vertices_in_constraint(s.cid)) {
+        const Index id = new_id[v->info().id];
+        if (id == kNone) flush();
+        else if (chain.empty() || chain.back() != id) chain.push_back(id);
+      }
+    }
+    flush();
   }
 
   struct Segment {
     Cdtp::Constraint_id cid;
     Vertex a, b;
     bool ring, has_z;
+    std::size_t line;  // index into breaklines or boundary
   };
 
   std::vector<Vec3>& points_;

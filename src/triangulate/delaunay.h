@@ -36,6 +36,8 @@ struct TriangulateResult {
   // With constraints (all zero or empty without). tin.vertices holds the kept data points first, in
   // input order, then the vertices the constraints added.
   std::vector<std::array<Index, 2>> constrained_edges;  // TIN edges on a breakline or ring (vertex pairs, a < b)
+  std::vector<std::vector<Index>> breakline_vertices;  // each breakline as its chain of TIN vertices (split where
+                                                      // it leaves the boundary), for writers that keep them
   std::size_t constraint_vertices = 0;      // vertices added by breakline and ring points
   std::size_t split_vertices = 0;           // of them, added to split segments longer than max_edge
   std::size_t constraint_on_points = 0;     // breakline/ring points at the XY of a data point (a 3D one sets its z)

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <regex>
+#include <set>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -15,6 +17,7 @@
 #include "test_util.h"
 #include "io/tin_formats.h"
 #include "io/tin_io.h"
+#include "triangulate/delaunay.h"
 
 using namespace tinopt;
 
@@ -125,6 +128,68 @@ TEST(LandXml, RoundTripIsBitIdentical) {
   EXPECT_NE(text.find("<F>" + std::to_string(t0[0] + 1) + " " + std::to_string(t0[1] + 1) + " " +
                       std::to_string(t0[2] + 1) + "</F>"),
             std::string::npos);
+}
+
+// The numbers of each <PntList3D> inside elements whose start tag matches `tag`, as (northing, easting, z).
+std::vector<std::vector<Vec3>> point_lists(const std::string& xml, const std::string& tag) {
+  std::vector<std::vector<Vec3>> out;
+  const std::regex re("<" + tag + "[^>]*><PntList3D>([^<]*)</PntList3D>");
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), re); it != std::sregex_iterator(); ++it) {
+    std::istringstream in((*it)[1].str());
+    std::vector<Vec3> pts;
+    for (Vec3 p; in >> p.x >> p.y >> p.z;) pts.push_back(p);
+    out.push_back(pts);
+  }
+  return out;
+}
+
+TEST(LandXml, ConstrainedTinKeepsItsBreaklinesAndBoundaryInSourceData) {
+  Rng rng(5);
+  std::vector<Vec3> pts;
+  for (int i = 0; i < 1500; ++i) {
+    const double x = rng.uniform(0, 100), y = rng.uniform(0, 100);
+    pts.push_back({x, y, 0.1 * x + 0.05 * y});
+  }
+  Constraints c;
+  c.boundary.push_back({{{5, 5, 0}, {95, 5, 0}, {95, 95, 0}, {5, 95, 0}}, false, "site"});
+  c.boundary.push_back({{{40, 40, 0}, {40, 60, 0}, {60, 60, 0}, {60, 40, 0}}, false, "pond"});
+  c.breaklines.push_back({{{10, 10, 7}, {30, 20, 9}, {90, 30, 12}}, true, "kerb"});
+  const TriangulateResult r = triangulate(pts, c);
+  ASSERT_EQ(r.breakline_vertices.size(), 1u);
+  test::TempDir tmp;
+  const std::string path = tmp / "site.xml";
+  write_tin(r.tin, path, {.source = {.breaklines = r.breakline_vertices, .boundary = true}});
+  const std::string xml = test::read_file(path);
+  ASSERT_NE(xml.find("<SourceData>"), std::string::npos);
+  EXPECT_LT(xml.find("<SourceData>"), xml.find("<Definition"));  // LandXML 1.2: SourceData, then Definition
+
+  const auto outer = point_lists(xml, "Boundary [^>]*bndType=\"outer\""), voids = point_lists(xml, "Boundary [^>]*bndType=\"void\"");
+  ASSERT_EQ(outer.size(), 1u);
+  ASSERT_EQ(voids.size(), 1u);
+  for (const auto* ring : {&outer[0], &voids[0]}) {
+    ASSERT_GE(ring->size(), 5u);
+    EXPECT_EQ(ring->front(), ring->back());  // closed
+  }
+  for (const Vec3& p : outer[0])  // northing easting: on the square's sides
+    EXPECT_TRUE(p.x == 5 || p.x == 95 || p.y == 5 || p.y == 95) << p.y << " " << p.x;
+  for (const Vec3& p : voids[0]) EXPECT_TRUE(p.x == 40 || p.x == 60 || p.y == 40 || p.y == 60) << p.y << " " << p.x;
+
+  const auto lines = point_lists(xml, "Breakline");
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0].size(), r.breakline_vertices[0].size());
+  EXPECT_EQ(lines[0].front(), (Vec3{10, 10, 7}));
+  EXPECT_EQ(lines[0].back(), (Vec3{30, 90, 12}));
+  std::set<std::pair<Index, Index>> edges;  // every step of the breakline is a TIN edge
+  for (const Triangle& t : r.tin.triangles)
+    for (Index i = 0; i < 3; ++i) edges.insert(std::minmax(t[i], t[(i + 1) % 3]));
+  for (std::size_t i = 0; i + 1 < r.breakline_vertices[0].size(); ++i)
+    EXPECT_TRUE(edges.count(std::minmax(r.breakline_vertices[0][i], r.breakline_vertices[0][i + 1])));
+
+  const Tin back = read_tin(path);  // the reader takes the faces and passes the source data over
+  EXPECT_EQ(back.vertices, r.tin.vertices);
+  EXPECT_EQ(back.triangles, r.tin.triangles);
+  write_tin(r.tin, tmp / "plain.xml");
+  EXPECT_EQ(test::read_file(tmp / "plain.xml").find("<SourceData>"), std::string::npos);
 }
 
 TEST(LandXml, StreamWriteNamesTheSurfaceAndHonoursSourceDateEpoch) {
