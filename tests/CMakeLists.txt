@@ -35,6 +35,7 @@ add_executable(tinopt_tests
   optimize/test_truth.cpp
   pipeline/test_outline.cpp
   pipeline/test_run.cpp
+  pipeline/test_voids.cpp
   pipeline/test_stages.cpp
   render/test_render.cpp
   report/test_report_pieces.cpp
