@@ -149,11 +149,22 @@ struct Pictures {
   json info;
 };
 
+// The maps show the constraints: breaklines as lines, the boundary of a clipped or trimmed TIN.
+MapOptions constraint_map(const Tin& tin, const SourceLines& source) {
+  MapOptions m;
+  m.boundary = source.boundary;
+  for (const std::vector<Index>& chain : source.breaklines) {
+    std::vector<Vec3>& line = m.breaklines.emplace_back();
+    for (Index v : chain) line.push_back(tin.vertices[v]);
+  }
+  return m;
+}
+
 Pictures draw(const Tin& del, const Tin& opt, const FrameCurves& del_curves, const FrameCurves& opt_curves,
-              const ContourLevels& spec, int px) {
+              const ContourLevels& spec, int px, const SourceLines& source) {
   Pictures p;
   const Window inset = most_changed_window(del, opt);
-  MapOptions wire;
+  MapOptions wire = constraint_map(del, source);
   wire.size_px = px;
   wire.wireframe = true;
   wire.highlight = {inset};
@@ -161,14 +172,14 @@ Pictures draw(const Tin& del, const Tin& opt, const FrameCurves& del_curves, con
   p.images.wire_delaunay = render_map_png(del, {}, wire, &info);
   p.info["overview_wireframe_skipped"] = info.wireframe_skipped;
   p.images.wire_optimized = render_map_png(opt, {}, wire);
-  MapOptions zoom;
+  MapOptions zoom = constraint_map(del, source);
   zoom.size_px = px;
   zoom.wireframe = true;
   zoom.window = inset;
   p.images.inset_delaunay = render_map_png(del, {}, zoom);
   p.images.inset_optimized = render_map_png(opt, {}, zoom);
   p.info["inset"] = {{"xmin", inset.xmin}, {"ymin", inset.ymin}, {"xmax", inset.xmax}, {"ymax", inset.ymax}};
-  MapOptions curves;
+  MapOptions curves = constraint_map(del, source);
   curves.size_px = px;
   curves.hillshade = false;
   curves.index_interval = spec.interval > 0 ? 5 * spec.interval : 0;
@@ -324,7 +335,7 @@ RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   Pictures pictures;
   if (o.html) {
     stages.begin("render", "Drawing");
-    pictures = draw(delaunay, optimized, curves.delaunay, curves.optimized, curves.spec, o.image_px);
+    pictures = draw(delaunay, optimized, curves.delaunay, curves.optimized, curves.spec, o.image_px, source_lines(points));
     r["pictures"] = pictures.info;
     stages.end();
   }

@@ -19,6 +19,8 @@ inline constexpr Rgb kWireColour{0.11, 0.11, 0.13};
 inline constexpr Rgb kContourColour{0.55, 0.32, 0.08};
 inline constexpr Rgb kHighlightColour{0.84, 0.15, 0.16};
 inline constexpr Rgb kOutlineColour{0.45, 0.45, 0.45};
+inline constexpr Rgb kBreaklineColour{0.0, 0.42, 0.85};  // constraints on maps: blue lines,
+inline constexpr Rgb kBoundaryColour{0.5, 0.1, 0.62};     // a purple boundary (red is the highlight's)
 inline constexpr Rgb kTextColour{0.13, 0.13, 0.13};
 
 // Value of t in [0, 1] (clamped; NaN as 0) on a ramp of equally spaced stops.

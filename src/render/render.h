@@ -79,6 +79,10 @@ struct MapOptions {
                                // 0: every 5th level by ContourLine::level_index
   std::vector<Window> highlight;  // rectangles outlined on top (the zoom inset's place on the overview)
   bool scale_bar = true;
+  // A constrained TIN's lines on top of the layers: breaklines (polylines, kBreaklineColour) and the TIN's
+  // boundary loops (kBoundaryColour).
+  std::vector<std::vector<Vec3>> breaklines;
+  bool boundary = false;
 };
 
 // The map of `tin` with `contours` (drawn when not empty) on top of the chosen layers.

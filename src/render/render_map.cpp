@@ -233,11 +233,29 @@ void draw_contours(cairo_t* cr, const Frame& f, const std::vector<ContourLine>& 
   cairo_restore(cr);
 }
 
+void draw_constraints(cairo_t* cr, const Frame& f, const Tin& tin, const MapOptions& o) {
+  const double u = ui_scale(std::max(f.width, f.height));
+  cairo_save(cr);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  if (o.boundary && tin.neighbours.size() == tin.triangles.size()) draw_boundary(cr, f, tin, kBoundaryColour, 1.6 * u);
+  set_colour(cr, kBreaklineColour);
+  cairo_set_line_width(cr, 1.6 * u);
+  for (const std::vector<Vec3>& line : o.breaklines) {
+    if (line.size() < 2) continue;
+    cairo_move_to(cr, f.px(line[0].x), f.py(line[0].y));
+    for (std::size_t k = 1; k < line.size(); ++k) cairo_line_to(cr, f.px(line[k].x), f.py(line[k].y));
+    cairo_stroke(cr);
+  }
+  cairo_restore(cr);
+}
+
 void draw_map(cairo_t* cr, const Frame& f, const Tin& tin, const std::vector<ContourLine>& contours,
               const MapOptions& o, RenderInfo& info) {
   if ((o.hillshade || o.tint) && !tin.triangles.empty()) draw_surface(cr, f, tin, o);
   if (o.wireframe) draw_wireframe(cr, f, tin, o, info);
   if (!contours.empty()) draw_contours(cr, f, contours, o, info);
+  if (o.boundary || !o.breaklines.empty()) draw_constraints(cr, f, tin, o);
   draw_highlights(cr, f, o.highlight);
   if (o.scale_bar) draw_scale_bar(cr, f);
 }

@@ -166,6 +166,8 @@ std::string report_html(const json& r, const ReportImages& im) {
        ", so that they follow creases (road edges, embankments, ridges) instead of cutting across them.</p>\n";
   h += "<h2>Input</h2>\n" + input_summary(r);
   h += "<h2>TINs over a hillshade (Figure 7)</h2>\n";
+  if (r.contains("constraints"))
+    h += "<p class=\"note\">Breaklines are drawn in blue, the boundary of the TIN in purple, on every map.</p>\n";
   h += figure_pair(im.wire_delaunay, im.wire_optimized, "Delaunay", "optimised");
   h += figure_pair(im.inset_delaunay, im.inset_optimized, "Delaunay, zoomed on the area that changed most",
                    "optimised, the same area");

@@ -308,6 +308,28 @@ TEST(RenderMap, ContoursAreDrawnAlongTheirPoints) {
   EXPECT_TRUE(same_colour(im.at(40, 40), kBackground));
 }
 
+TEST(RenderMap, BreaklinesAndTheBoundaryAreDrawnInTheirColours) {
+  // The unit square in a window with a margin; a breakline across it at y = 0.5.
+  const Tin tin = unit_square();
+  MapOptions o;
+  o.window = {-0.25, -0.25, 1.25, 1.25};
+  o.size_px = 300;
+  o.hillshade = false;
+  o.scale_bar = false;
+  const Image plain = decode_png(render_map_png(tin, {}, o));
+  o.breaklines = {{{0.1, 0.5, 0}, {0.9, 0.5, 0}}};
+  o.boundary = true;
+  const Image im = decode_png(render_map_png(tin, {}, o));
+  // x = 0.5 is column 150, y = 0.5 rows 149/150; the square's left side x = 0 column 50, bottom y = 0 row 250.
+  auto blue = [](const Rgb& c) { return c.b > c.r + 0.3 && c.b > c.g + 0.2; };
+  auto purple = [](const Rgb& c) { return c.r > c.g + 0.2 && c.b > c.g + 0.3; };
+  EXPECT_TRUE(blue(im.at(150, 149)) || blue(im.at(150, 150)));
+  EXPECT_TRUE(purple(im.at(49, 150)) || purple(im.at(50, 150)));
+  EXPECT_TRUE(purple(im.at(150, 249)) || purple(im.at(150, 250)));
+  EXPECT_TRUE(same_colour(plain.at(150, 149), kBackground) && same_colour(plain.at(50, 150), kBackground));
+  EXPECT_TRUE(same_colour(im.at(100, 100), kBackground));  // nothing else drawn
+}
+
 TEST(RenderDifference, IdenticalTinsAreAllZeroColour) {
   const Tin a = test::random_terrain(1500, 9);
   Tin b = a;
