@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -124,6 +125,30 @@ TEST(RasterOutline, LonLatDemGivesExactlyTheGridsTrianglesAndNoContourAlongItsBo
   EXPECT_GT(along_hull, 0.01 * total);
   EXPECT_EQ(contour_length_along(tin, outline, tol, &total), 0.0);
   EXPECT_GT(total, 0.0);
+}
+
+TEST(RasterOutline, FromTheCommandLineSameBytesEveryTimeAndTheOldHullOnRequest) {
+  test::TempDir tmp;
+  const std::string dem = tmp / "lonlat.tif";
+  write_lonlat_dem(dem, 60, 50);
+  auto faces = [&](const std::string& ply) {
+    const test::RunResult s = test::run_tinopt("stats --json '" + ply + "'", tmp);
+    const std::size_t at = s.out.find("\"faces\":");
+    return at == std::string::npos ? -1L : std::stol(s.out.substr(at + 8));
+  };
+  for (const char* name : {"a.ply", "b.ply"}) {
+    const test::RunResult r = test::run_tinopt("triangulate '" + dem + "' -q -o '" + (tmp / name) + "'", tmp);
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  EXPECT_EQ(faces(tmp / "a.ply"), 2L * 59 * 49);
+  EXPECT_EQ(test::read_file(tmp / "a.ply"), test::read_file(tmp / "b.ply"));
+  const test::RunResult hull =
+      test::run_tinopt("triangulate '" + dem + "' --raster-hull --sliver-ratio 0 -q -o '" + (tmp / "hull.ply") + "'", tmp);
+  ASSERT_EQ(hull.status, 0) << hull.err;
+  EXPECT_GT(faces(tmp / "hull.ply"), 2L * 59 * 49);
+  const test::RunResult bad = test::run_tinopt("triangulate '" + dem + "' --sliver-ratio -1 -o '" + (tmp / "x.ply") + "'", tmp);
+  EXPECT_NE(bad.status, 0);
+  EXPECT_FALSE(std::filesystem::exists(tmp / "x.ply"));
 }
 
 TEST(RasterOutline, NodataHolesStayOpenAndTheirPixelsGetNoTriangle) {
