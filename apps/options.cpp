@@ -35,6 +35,8 @@ void add_point_options(CLI::App* cmd, PointArgs& a) {
   cmd->add_option("--stride", a.read.raster.stride, "Rasters: keep every Kth pixel in both directions")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  cmd->add_flag("--raster-hull{false}", a.read.raster.outline,
+                "Rasters: triangulate the convex hull of the valid pixels (default: clip to their outline in the grid)");
   cmd->add_option("--z-field", a.read.vector.z_field, "Vector layers: numeric attribute holding the height");
   cmd->add_option("--layer", a.read.vector.layer, "Vector datasets: the layer to read (default: the first point layer)");
   cmd->add_option("--breaklines", a.constraints.breaklines,
@@ -49,6 +51,10 @@ void add_point_options(CLI::App* cmd, PointArgs& a) {
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   cmd->add_option("--max-edge", a.triangulate.max_edge,
                   "Remove triangles with an edge longer than this (XY units; 0: none), so bays and voids open up")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--sliver-ratio", a.triangulate.sliver_ratio,
+                  "Remove hull triangles whose height is below this fraction of their boundary edge (0: keep the convex hull)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
 }

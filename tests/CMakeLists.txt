@@ -12,6 +12,7 @@ add_executable(tinopt_tests
   core/test_holes.cpp
   core/test_energy.cpp
   core/test_fork_join.cpp
+  core/test_grid_outline.cpp
   core/test_rasterize.cpp
   core/test_reorder.cpp
   core/test_tin.cpp
@@ -32,13 +33,16 @@ add_executable(tinopt_tests
   optimize/test_optimize.cpp
   optimize/test_swap.cpp
   optimize/test_truth.cpp
+  pipeline/test_outline.cpp
   pipeline/test_run.cpp
+  pipeline/test_voids.cpp
   pipeline/test_stages.cpp
   render/test_render.cpp
   report/test_report_pieces.cpp
   tools/test_terrains.cpp
   triangulate/test_constrained.cpp
   triangulate/test_delaunay.cpp
+  triangulate/test_hull_slivers.cpp
 )
 target_link_libraries(tinopt_tests PRIVATE tinopt_lib tinopt_cli tinopt_terrains tinopt_fuzz_targets GTest::gtest_main)
 target_link_libraries(tinopt_tests PRIVATE tinopt_laz)  # test_laz_*.cpp call the LAZ decoder directly
