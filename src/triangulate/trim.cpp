@@ -64,6 +64,15 @@ std::size_t peel(Tin& tin, std::vector<Index> candidates, Goes&& goes, std::vect
     }
   }
   if (count == 0) return 0;
+  // A constrained edge can only be lost with a removed triangle: only those triangles' edges are checked.
+  std::vector<std::uint64_t> lost;
+  if (constrained) {
+    for (std::size_t t = 0; t < nt; ++t)
+      if (removed[t])
+        for (Index i = 0; i < 3; ++i) lost.push_back(edge_key(tin.triangles[t][i], tin.triangles[t][next3(i)]));
+    std::sort(lost.begin(), lost.end());
+    lost.erase(std::unique(lost.begin(), lost.end()), lost.end());
+  }
   std::vector<Index> id(nt, kNone);
   Index m = 0;
   for (std::size_t t = 0; t < nt; ++t)
@@ -80,13 +89,15 @@ std::size_t peel(Tin& tin, std::vector<Index> candidates, Goes&& goes, std::vect
   tin.triangles.resize(out);
   tin.neighbours.resize(out);
   if (constrained) {
-    std::vector<std::uint64_t> present;
-    present.reserve(3 * out);
+    std::vector<char> still(lost.size(), 0);  // an edge of a removed triangle that a kept one also has
     for (const Triangle& t : tin.triangles)
-      for (Index i = 0; i < 3; ++i) present.push_back(edge_key(t[i], t[next3(i)]));
-    std::sort(present.begin(), present.end());
+      for (Index i = 0; i < 3; ++i) {
+        const auto it = std::lower_bound(lost.begin(), lost.end(), edge_key(t[i], t[next3(i)]));
+        if (it != lost.end() && *it == edge_key(t[i], t[next3(i)])) still[it - lost.begin()] = 1;
+      }
     std::erase_if(*constrained, [&](const std::array<Index, 2>& e) {
-      return !std::binary_search(present.begin(), present.end(), edge_key(e[0], e[1]));
+      const auto it = std::lower_bound(lost.begin(), lost.end(), edge_key(e[0], e[1]));
+      return it != lost.end() && *it == edge_key(e[0], e[1]) && !still[it - lost.begin()];
     });
   }
   return count;
