@@ -258,6 +258,13 @@ std::vector<RoadCreaseLine> road_crease_lines(const RoadParams& p, double spacin
   clip(f.p0x, f.tx, p.size_x);
   clip(f.p0y, f.ty, p.size_y);
   require(s_lo < s_hi, "the road does not cross the extent");
+  const double step = 0.25;
+  double corner_margin = 0;  // how far the corners' stations reach beyond the centreline's
+  for (const double u : {0.0, p.size_x})
+    for (const double v : {0.0, p.size_y}) {
+      const double s = (u - f.p0x) * f.tx + (v - f.p0y) * f.ty;
+      corner_margin = std::max({corner_margin, s_lo - s, s - s_hi});
+    }
 
   std::vector<RoadCreaseLine> lines;
   const RoadCrease kinds[4] = {RoadCrease::LeftEdge, RoadCrease::RightEdge, RoadCrease::LeftEmbankment,
@@ -289,8 +296,9 @@ std::vector<RoadCreaseLine> road_crease_lines(const RoadParams& p, double spacin
       return std::pair{s_in, q};
     };
 
-    // The offset curves stay within a few tens of metres of the centreline, hence the margin.
-    const double margin = 50.0, step = 0.25;
+    // Every point of the extent has its station within the corners' range, so scanning that finds
+    // every crossing at any size; never below 50 m, so the existing testdata keep their scan grid and bytes.
+    const double margin = std::max(50.0, corner_margin + step);
     const int n_scan = static_cast<int>(std::ceil((s_hi - s_lo + 2 * margin) / step));
     int first = -1, last = -1;
     for (int k = 0; k <= n_scan; ++k)

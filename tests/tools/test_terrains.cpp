@@ -349,6 +349,34 @@ TEST(TerrainsRoad, SampleIsCompleteAndClean) {
     EXPECT_TRUE(std::any_of(pts.begin(), pts.end(), [&](const Vec3& q) { return q.x == x && q.y == y; }));
 }
 
+// make_testdata --road 10000000 grows the extent 47-fold: the embankments then reach hundreds of metres
+// from the centreline and cross the extent's edges far beyond its stations (a fixed scan margin failed).
+TEST(TerrainsRoad, LargeExtentHasItsCreaseLines) {
+  tt::RoadParams p = local_road();
+  p.size_x *= 47.2;
+  p.size_y *= 47.2;
+  const auto e = tt::extent(p);
+  auto on_edge = [&](const Vec3& q) { return q.x == e.x0 || q.x == e.x1 || q.y == e.y0 || q.y == e.y1; };
+  const auto lines = tt::road_crease_lines(p, 100.0);
+  ASSERT_EQ(lines.size(), 4u);
+  for (const auto& line : lines) {
+    ASSERT_GT(line.points.size(), 80u);  // > 9 km of road at 100 m
+    EXPECT_TRUE(on_edge(line.points.front()));
+    EXPECT_TRUE(on_edge(line.points.back()));
+    for (const Vec3& q : line.points) {
+      EXPECT_TRUE(tt::contains(e, q.x, q.y));
+      EXPECT_NEAR(tt::distance_to_crease(p, q.x, q.y), 0.0, 1e-6);
+    }
+  }
+  auto few = tt::kRoadSampling;
+  few.n_random = 300;
+  few.crease_spacing = 100.0;
+  few.boundary_spacing = 100.0;
+  const auto pts = tt::sample_road(p, few);
+  EXPECT_GT(pts.size(), 300u + 4 * 80);
+  for (const Vec3& q : pts) EXPECT_TRUE(tt::contains(e, q.x, q.y));
+}
+
 TEST(TerrainsRoad, RejectsBadParameters) {
   auto p = local_road();
   p.width = 0;
