@@ -16,6 +16,7 @@ add_executable(tinopt_tests
   core/test_reorder.cpp
   core/test_tin.cpp
   core/test_validate.cpp
+  core/test_validate_halves.cpp
   crs/test_crs.cpp
   io/test_constraint_reader.cpp
   io/test_corpus.cpp

@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 
+#include "core/fork_join.h"
 #include "core/predicates.h"
 
 namespace tinopt {
@@ -13,9 +14,28 @@ namespace {
 
 constexpr std::size_t kMaxListed = 10;
 
+// Problems in the order a pass meets them: the first kMaxListed and how many. A two-thread pass fills one
+// per half; the first half's, then the second's, list exactly what one thread would have.
+struct Problems {
+  std::vector<std::string> listed;
+  std::size_t count = 0;
+  void add(const std::string& what) {
+    if (listed.size() < kMaxListed) listed.push_back(what);
+    ++count;
+  }
+};
+
+// Vertex v is written by thread k only when it lies in k's half of the vertices: every per-vertex value
+// is then built in triangle order by one thread, so its bits do not depend on the thread count.
+struct VertexHalf {
+  Index lo, hi;
+  bool owns(Index v) const { return v >= lo && v < hi; }
+};
+
 class Checker {
  public:
-  Checker(const Tin& tin, const ValidateOptions& o) : tin_(tin), opt_(o) {}
+  Checker(const Tin& tin, const ValidateOptions& o)
+      : tin_(tin), opt_(o), split_(o.threads >= 2 && worth_two_threads(tin.triangles.size())) {}
 
   Validation run() {
     if (!check_indices()) return std::move(v_);
@@ -33,6 +53,26 @@ class Checker {
     if (v_.problems.size() < kMaxListed) v_.problems.push_back(what);
     ++v_.problem_count;
   }
+  void add(const Problems& p) {
+    for (const std::string& what : p.listed)
+      if (v_.problems.size() < kMaxListed) v_.problems.push_back(what);
+    v_.problem_count += p.count;
+  }
+  // work(k, begin, end, problems) over half k of [0, n) (or all of it), then the problems in order.
+  template <class W>
+  void in_order(std::size_t n, W&& work) {
+    Problems part[2];
+    in_halves(split_, [&](int k) {
+      const HalfRange r = half_of(n, k, split_);
+      work(k, r.begin, r.end, part[k]);
+    });
+    add(part[0]);
+    add(part[1]);
+  }
+  VertexHalf vertex_half(int k) const {
+    const HalfRange r = half_of(tin_.vertices.size(), k, split_);
+    return {static_cast<Index>(r.begin), static_cast<Index>(r.end)};
+  }
   static std::string tri_name(std::size_t t) { return "triangle " + std::to_string(t); }
 
   bool check_indices() {
@@ -43,61 +83,91 @@ class Checker {
       v_.ok = false;
       return false;
     }
-    for (std::size_t t = 0; t < tin_.triangles.size(); ++t) {
-      const Triangle& tri = tin_.triangles[t];
-      for (Index v : tri)
-        if (v < 0 || static_cast<std::size_t>(v) >= nv) {
-          problem(tri_name(t) + " refers to vertex " + std::to_string(v) + " of " + std::to_string(nv));
-          v_.ok = false;
-          return false;
-        }
-      if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) problem(tri_name(t) + " repeats a vertex");
+    // Each half stops at its first index out of range; the second half's findings count only when the
+    // first half had none, as when one thread stops there.
+    Problems part[2];
+    bool bad[2] = {false, false};
+    in_halves(split_, [&](int k) {
+      const HalfRange r = half_of(tin_.triangles.size(), k, split_);
+      for (std::size_t t = r.begin; t < r.end && !bad[k]; ++t) {
+        const Triangle& tri = tin_.triangles[t];
+        for (Index v : tri)
+          if (v < 0 || static_cast<std::size_t>(v) >= nv) {
+            part[k].add(tri_name(t) + " refers to vertex " + std::to_string(v) + " of " + std::to_string(nv));
+            bad[k] = true;
+            break;
+          }
+        if (!bad[k] && (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]))
+          part[k].add(tri_name(t) + " repeats a vertex");
+      }
+    });
+    add(part[0]);
+    if (!bad[0]) add(part[1]);
+    if (bad[0] || bad[1]) {
+      v_.ok = false;
+      return false;
     }
     return true;
   }
 
   void check_neighbours() {
     const std::size_t nt = tin_.triangles.size();
-    for (std::size_t t = 0; t < nt; ++t)
-      for (Index i = 0; i < 3; ++i) {
-        const Index n = tin_.neighbours[t][i];
-        if (n == kNone) continue;
-        if (n < 0 || static_cast<std::size_t>(n) >= nt || static_cast<std::size_t>(n) == t) {
-          problem(tri_name(t) + " edge " + std::to_string(i) + " has invalid neighbour " + std::to_string(n));
-          continue;
+    in_order(nt, [&](int, std::size_t lo, std::size_t hi, Problems& found) {
+      for (std::size_t t = lo; t < hi; ++t)
+        for (Index i = 0; i < 3; ++i) {
+          const Index n = tin_.neighbours[t][i];
+          if (n == kNone) continue;
+          if (n < 0 || static_cast<std::size_t>(n) >= nt || static_cast<std::size_t>(n) == t) {
+            found.add(tri_name(t) + " edge " + std::to_string(i) + " has invalid neighbour " + std::to_string(n));
+            continue;
+          }
+          const Index j = neighbour_slot(tin_.neighbours[n], static_cast<Index>(t));
+          if (j == kNone) {
+            found.add(tri_name(t) + " names " + tri_name(n) + " as neighbour, but not the other way round");
+            continue;
+          }
+          const Triangle &a = tin_.triangles[t], &b = tin_.triangles[n];
+          if (a[next3(i)] != b[prev3(j)] || a[prev3(i)] != b[next3(j)])
+            found.add(tri_name(t) + " and " + tri_name(n) +
+                      " are neighbours but do not share that edge in opposite directions");
         }
-        const Index j = neighbour_slot(tin_.neighbours[n], static_cast<Index>(t));
-        if (j == kNone) {
-          problem(tri_name(t) + " names " + tri_name(n) + " as neighbour, but not the other way round");
-          continue;
-        }
-        const Triangle &a = tin_.triangles[t], &b = tin_.triangles[n];
-        if (a[next3(i)] != b[prev3(j)] || a[prev3(i)] != b[next3(j)])
-          problem(tri_name(t) + " and " + tri_name(n) + " are neighbours but do not share that edge in opposite directions");
-      }
+    });
   }
 
   // Every directed half-edge once; a boundary half-edge has no reversed twin anywhere.
   void check_edges() {
     const std::size_t nt = tin_.triangles.size();
-    half_.clear();
-    half_.reserve(3 * nt);
-    for (std::size_t t = 0; t < nt; ++t)
-      for (Index i = 0; i < 3; ++i) half_.push_back(key(tin_.triangles[t][next3(i)], tin_.triangles[t][prev3(i)]));
-    std::sort(half_.begin(), half_.end());
-    for (std::size_t k = 1; k < half_.size(); ++k)
-      if (half_[k] == half_[k - 1])
-        problem("edge (" + std::to_string(half_[k] >> 32) + ", " + std::to_string(half_[k] & 0xffffffffu) +
-                ") is used twice in the same direction (non-manifold or inconsistently oriented)");
-    for (std::size_t t = 0; t < nt; ++t)
-      for (Index i = 0; i < 3; ++i) {
-        if (tin_.neighbours[t][i] != kNone) continue;
-        ++v_.boundary_edges;
-        const Index a = tin_.triangles[t][next3(i)], b = tin_.triangles[t][prev3(i)];
-        if (std::binary_search(half_.begin(), half_.end(), key(b, a)))
-          problem("edge (" + std::to_string(a) + ", " + std::to_string(b) + ") of " + tri_name(t) +
-                  " is marked boundary but another triangle shares it");
-      }
+    half_.resize(3 * nt);
+    // Each half sorted on its thread, then merged: the same sorted keys as one sort.
+    in_halves(split_, [&](int k) {
+      const HalfRange r = half_of(nt, k, split_);
+      for (std::size_t t = r.begin; t < r.end; ++t)
+        for (Index i = 0; i < 3; ++i)
+          half_[3 * t + i] = key(tin_.triangles[t][next3(i)], tin_.triangles[t][prev3(i)]);
+      std::sort(half_.begin() + 3 * r.begin, half_.begin() + 3 * r.end);
+    });
+    if (split_) std::inplace_merge(half_.begin(), half_.begin() + 3 * half_of(nt, 1, true).begin, half_.end());
+    in_order(half_.size(), [&](int, std::size_t lo, std::size_t hi, Problems& found) {
+      for (std::size_t k = std::max<std::size_t>(lo, 1); k < hi; ++k)
+        if (half_[k] == half_[k - 1])
+          found.add("edge (" + std::to_string(half_[k] >> 32) + ", " + std::to_string(half_[k] & 0xffffffffu) +
+                    ") is used twice in the same direction (non-manifold or inconsistently oriented)");
+    });
+    std::size_t boundary[2] = {0, 0};
+    in_order(nt, [&](int k, std::size_t lo, std::size_t hi, Problems& found) {
+      std::size_t& count = boundary[k];
+      for (std::size_t t = lo; t < hi; ++t)
+        for (Index i = 0; i < 3; ++i) {
+          if (tin_.neighbours[t][i] != kNone) continue;
+          ++count;
+          const Index a = tin_.triangles[t][next3(i)], b = tin_.triangles[t][prev3(i)];
+          if (std::binary_search(half_.begin(), half_.end(), key(b, a)))
+            found.add("edge (" + std::to_string(a) + ", " + std::to_string(b) + ") of " + tri_name(t) +
+                      " is marked boundary but another triangle shares it");
+        }
+    });
+    v_.boundary_edges = boundary[0] + boundary[1];
+    half_ = {};  // hundreds of megabytes for a large TIN, not needed after this
   }
 
   static std::uint64_t key(Index a, Index b) {
@@ -109,34 +179,42 @@ class Checker {
     const std::size_t nv = tin_.vertices.size(), nt = tin_.triangles.size();
     std::vector<Index> incident(nv, 0), some_triangle(nv, kNone), boundary_out(nv, kNone);
     std::vector<int> boundary_out_count(nv, 0);
-    for (std::size_t t = 0; t < nt; ++t)
-      for (Index i = 0; i < 3; ++i) {
-        const Index v = tin_.triangles[t][i];
-        ++incident[v];
-        some_triangle[v] = static_cast<Index>(t);
-        if (tin_.neighbours[t][i] == kNone) {
+    in_halves(split_, [&](int k) {
+      const VertexHalf mine = vertex_half(k);
+      for (std::size_t t = 0; t < nt; ++t)
+        for (Index i = 0; i < 3; ++i) {
+          const Index v = tin_.triangles[t][i];
+          if (mine.owns(v)) {
+            ++incident[v];
+            some_triangle[v] = static_cast<Index>(t);
+          }
           const Index a = tin_.triangles[t][next3(i)];
-          boundary_out[a] = tin_.triangles[t][prev3(i)];
-          ++boundary_out_count[a];
+          if (tin_.neighbours[t][i] == kNone && mine.owns(a)) {
+            boundary_out[a] = tin_.triangles[t][prev3(i)];
+            ++boundary_out_count[a];
+          }
         }
+    });
+    std::size_t used[2] = {0, 0}, unused[2] = {0, 0};
+    in_order(nv, [&](int k, std::size_t lo, std::size_t hi, Problems& found) {
+      for (std::size_t v = lo; v < hi; ++v) {
+        if (incident[v] == 0) {
+          ++unused[k];
+          continue;
+        }
+        ++used[k];
+        if (boundary_out_count[v] > 1) {
+          found.add("vertex " + std::to_string(v) + " lies on " + std::to_string(boundary_out_count[v]) +
+                    " boundary fans (not vertex-manifold)");
+          continue;
+        }
+        const Index seen = fan_size(static_cast<Index>(v), some_triangle[v]);
+        if (seen != incident[v])
+          found.add("vertex " + std::to_string(v) + ": its " + std::to_string(incident[v]) +
+                    " triangles do not form a single fan (not vertex-manifold)");
       }
-    std::size_t used = 0;
-    for (std::size_t v = 0; v < nv; ++v) {
-      if (incident[v] == 0) {
-        ++v_.unused_vertices;
-        continue;
-      }
-      ++used;
-      if (boundary_out_count[v] > 1) {
-        problem("vertex " + std::to_string(v) + " lies on " + std::to_string(boundary_out_count[v]) +
-                " boundary fans (not vertex-manifold)");
-        continue;
-      }
-      const Index seen = fan_size(static_cast<Index>(v), some_triangle[v]);
-      if (seen != incident[v])
-        problem("vertex " + std::to_string(v) + ": its " + std::to_string(incident[v]) +
-                " triangles do not form a single fan (not vertex-manifold)");
-    }
+    });
+    v_.unused_vertices = unused[0] + unused[1];
     if (v_.unused_vertices > 0)
       problem(std::to_string(v_.unused_vertices) + " vertices are not used by any triangle");
 
@@ -150,7 +228,7 @@ class Checker {
     v_.components = count_components();
     if (opt_.terrain && v_.boundary_loops > v_.components) v_.holes = v_.boundary_loops - v_.components;
     const long long edges = (3 * static_cast<long long>(nt) + static_cast<long long>(v_.boundary_edges)) / 2;
-    v_.euler = static_cast<long long>(used) - edges + static_cast<long long>(nt);
+    v_.euler = static_cast<long long>(used[0] + used[1]) - edges + static_cast<long long>(nt);
     if (opt_.require_single_boundary && v_.boundary_loops != 1)
       problem("boundary has " + std::to_string(v_.boundary_loops) + " loops, expected one closed loop");
     if (opt_.terrain) {
@@ -213,14 +291,28 @@ class Checker {
   }
 
   void check_orientation() {
-    std::size_t down = 0, flat = 0;
-    for (std::size_t t = 0; t < tin_.triangles.size(); ++t) {
-      const Triangle& tri = tin_.triangles[t];
-      const int o = orient2d(tin_.vertices[tri[0]], tin_.vertices[tri[1]], tin_.vertices[tri[2]]);
-      if (o > 0) continue;
-      if (o < 0 ? down++ : flat++) continue;  // list only the first of each kind
-      problem(tri_name(t) + (o < 0 ? " faces down (clockwise in XY)" : " is degenerate (zero area in XY)"));
-    }
+    constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
+    struct Count {
+      std::size_t down = 0, flat = 0, first_down = none, first_flat = none;
+    } half[2];
+    in_halves(split_, [&](int k) {
+      const HalfRange r = half_of(tin_.triangles.size(), k, split_);
+      Count& c = half[k];
+      for (std::size_t t = r.begin; t < r.end; ++t) {
+        const Triangle& tri = tin_.triangles[t];
+        const int o = orient2d(tin_.vertices[tri[0]], tin_.vertices[tri[1]], tin_.vertices[tri[2]]);
+        if (o > 0) continue;
+        if (o < 0 && c.down++ == 0) c.first_down = t;
+        if (o == 0 && c.flat++ == 0) c.first_flat = t;
+      }
+    });
+    const std::size_t down = half[0].down + half[1].down, flat = half[0].flat + half[1].flat;
+    const std::size_t first_down = std::min(half[0].first_down, half[1].first_down);
+    const std::size_t first_flat = std::min(half[0].first_flat, half[1].first_flat);
+    // Only the first of each kind is listed, in triangle order.
+    if (first_down < first_flat) problem(tri_name(first_down) + " faces down (clockwise in XY)");
+    if (first_flat != none) problem(tri_name(first_flat) + " is degenerate (zero area in XY)");
+    if (first_down > first_flat && first_down != none) problem(tri_name(first_down) + " faces down (clockwise in XY)");
     if (down > 1) problem(std::to_string(down) + " triangles face down in all");
     if (flat > 1) problem(std::to_string(flat) + " triangles have zero XY area in all");
   }
@@ -233,18 +325,23 @@ class Checker {
     const std::size_t nv = tin_.vertices.size();
     std::vector<double> angle(nv, 0.0);
     std::vector<char> on_boundary(nv, 0);
-    for (std::size_t t = 0; t < tin_.triangles.size(); ++t) {
-      const Triangle& tri = tin_.triangles[t];
-      for (Index i = 0; i < 3; ++i) {
-        if (tin_.neighbours[t][i] == kNone) {
-          edges_.push_back({tri[next3(i)], tri[prev3(i)], static_cast<Index>(t)});
-          on_boundary[tri[next3(i)]] = on_boundary[tri[prev3(i)]] = 1;
+    in_halves(split_, [&](int k) {
+      const VertexHalf mine = vertex_half(k);
+      for (std::size_t t = 0; t < tin_.triangles.size(); ++t) {
+        const Triangle& tri = tin_.triangles[t];
+        for (Index i = 0; i < 3; ++i) {
+          if (tin_.neighbours[t][i] == kNone) {
+            if (k == 0) edges_.push_back({tri[next3(i)], tri[prev3(i)], static_cast<Index>(t)});
+            for (const Index v : {tri[next3(i)], tri[prev3(i)]})
+              if (mine.owns(v)) on_boundary[v] = 1;
+          }
+          if (!mine.owns(tri[i])) continue;
+          const Vec3& p = tin_.vertices[tri[i]];
+          const Vec3 u = tin_.vertices[tri[next3(i)]] - p, w = tin_.vertices[tri[prev3(i)]] - p;
+          angle[tri[i]] += std::atan2(u.x * w.y - u.y * w.x, u.x * w.x + u.y * w.y);
         }
-        const Vec3& p = tin_.vertices[tri[i]];
-        const Vec3 u = tin_.vertices[tri[next3(i)]] - p, w = tin_.vertices[tri[prev3(i)]] - p;
-        angle[tri[i]] += std::atan2(u.x * w.y - u.y * w.x, u.x * w.x + u.y * w.y);
       }
-    }
+    });
     for (std::size_t v = 0; v < nv; ++v)
       if (!on_boundary[v] && angle[v] > 3 * std::numbers::pi) {
         problem("interior vertex " + std::to_string(v) + " is wrapped " +
@@ -356,6 +453,7 @@ class Checker {
 
   const Tin& tin_;
   const ValidateOptions& opt_;
+  const bool split_;  // the linear passes in two halves on two threads
   Validation v_;
   std::vector<std::uint64_t> half_;
   std::vector<BoundaryEdge> edges_;

@@ -13,6 +13,9 @@ struct ValidateOptions {
   // A Delaunay TIN of the convex hull has one boundary loop; a clipped or constrained TIN may have holes
   // and several components, which are valid unless this asks for exactly one loop.
   bool require_single_boundary = false;
+  // 2: a TIN of kTwoThreadItems triangles or more is checked in halves on two threads (core/fork_join.h);
+  // the Validation is the same, to the bit, for any count.
+  int threads = 2;
 };
 
 struct Validation {
