@@ -195,26 +195,28 @@ class Checker {
           }
         }
     });
-    std::size_t used[2] = {0, 0}, unused[2] = {0, 0};
-    in_order(nv, [&](int k, std::size_t lo, std::size_t hi, Problems& found) {
-      for (std::size_t v = lo; v < hi; ++v) {
-        if (incident[v] == 0) {
-          ++unused[k];
-          continue;
+    std::size_t used = 0;
+    for (std::size_t v = 0; v < nv; ++v) (incident[v] == 0 ? v_.unused_vertices : used) += 1;
+    // Each fan is walked from its vertex's some_triangle, in triangle order: the walks then follow the
+    // triangles' memory order, not the vertices' (input order, often random). Listed by vertex, as before.
+    std::vector<Index> bad[2];
+    in_halves(split_, [&](int k) {
+      const HalfRange r = half_of(nt, k, split_);
+      for (std::size_t t = r.begin; t < r.end; ++t)
+        for (const Index v : tin_.triangles[t]) {
+          if (some_triangle[v] != static_cast<Index>(t)) continue;
+          if (boundary_out_count[v] > 1 || fan_size(v, static_cast<Index>(t)) != incident[v]) bad[k].push_back(v);
         }
-        ++used[k];
-        if (boundary_out_count[v] > 1) {
-          found.add("vertex " + std::to_string(v) + " lies on " + std::to_string(boundary_out_count[v]) +
-                    " boundary fans (not vertex-manifold)");
-          continue;
-        }
-        const Index seen = fan_size(static_cast<Index>(v), some_triangle[v]);
-        if (seen != incident[v])
-          found.add("vertex " + std::to_string(v) + ": its " + std::to_string(incident[v]) +
-                    " triangles do not form a single fan (not vertex-manifold)");
-      }
     });
-    v_.unused_vertices = unused[0] + unused[1];
+    bad[0].insert(bad[0].end(), bad[1].begin(), bad[1].end());
+    std::sort(bad[0].begin(), bad[0].end());
+    for (const Index v : bad[0])
+      if (boundary_out_count[v] > 1)
+        problem("vertex " + std::to_string(v) + " lies on " + std::to_string(boundary_out_count[v]) +
+                " boundary fans (not vertex-manifold)");
+      else
+        problem("vertex " + std::to_string(v) + ": its " + std::to_string(incident[v]) +
+                " triangles do not form a single fan (not vertex-manifold)");
     if (v_.unused_vertices > 0)
       problem(std::to_string(v_.unused_vertices) + " vertices are not used by any triangle");
 
@@ -228,7 +230,7 @@ class Checker {
     v_.components = count_components();
     if (opt_.terrain && v_.boundary_loops > v_.components) v_.holes = v_.boundary_loops - v_.components;
     const long long edges = (3 * static_cast<long long>(nt) + static_cast<long long>(v_.boundary_edges)) / 2;
-    v_.euler = static_cast<long long>(used[0] + used[1]) - edges + static_cast<long long>(nt);
+    v_.euler = static_cast<long long>(used) - edges + static_cast<long long>(nt);
     if (opt_.require_single_boundary && v_.boundary_loops != 1)
       problem("boundary has " + std::to_string(v_.boundary_loops) + " loops, expected one closed loop");
     if (opt_.terrain) {

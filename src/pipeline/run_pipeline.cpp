@@ -71,11 +71,11 @@ json to_json(const CurveStats& c) {
   return {{"features", c.features}, {"closed", c.closed}, {"vertices", c.vertices}, {"total_length", c.length_m}};
 }
 
-json tin_json(const Tin& tin, const std::string& file, double gamma) {
+json tin_json(const Tin& tin, const std::string& file, const EnergyTable& energies) {
   json j = to_json(compute_stats(tin));
   j["file"] = file;
   j["validation"] = to_json(validate(tin, {.terrain = true, .require_single_boundary = false}));
-  j["energies"] = to_json(energy_table(tin, gamma));
+  j["energies"] = to_json(energies);
   const MetreAreas m = metre_areas(tin);
   if (m.converted) j["metres"] = to_json(m);
   return j;
@@ -181,24 +181,40 @@ Pictures draw(const Tin& del, const Tin& opt, const FrameCurves& del_curves, con
   return p;
 }
 
-// The two TINs as they are written: the same vertices, bit for bit; only the connectivity differs.
+// Whether the output CRS puts the vertices somewhere else than the geometry frame (contour_frame.cpp's rule).
+bool output_moves_vertices(const GeometryFrame& frame, const std::string& target_crs) {
+  return frame.geographic || frame.z_scale != 1 || !target_crs.empty();
+}
+
+// The two TINs as they are written: the same vertices, bit for bit; only the connectivity differs. When the
+// output CRS moves nothing they are the frame's own TINs (with its CRS), not copies: 72 bytes a point each.
 struct OutputTins {
-  Tin delaunay, optimized;
+  Tin moved_delaunay, moved_optimized;  // only when output_moves_vertices
+  const Tin* delaunay = nullptr;
+  const Tin* optimized = nullptr;
   std::string delaunay_name, optimized_name;
 };
 
-OutputTins write_tins(const PointsTin& points, const Tin& optimized, const std::string& target_crs,
+OutputTins write_tins(const PointsTin& points, Tin& delaunay, Tin& optimized, const std::string& target_crs,
                       const std::string& extension, OutputDir& out) {
   OutputTins t;
-  t.delaunay = tin_for_output(points, points.triangulation.tin, target_crs);
-  t.optimized.vertices = t.delaunay.vertices;
-  t.optimized.triangles = optimized.triangles;
-  t.optimized.neighbours = optimized.neighbours;
-  t.optimized.crs = t.delaunay.crs;
+  if (output_moves_vertices(points.frame, target_crs)) {
+    t.moved_delaunay = tin_for_output(points, delaunay, target_crs);
+    t.moved_optimized.vertices = t.moved_delaunay.vertices;
+    t.moved_optimized.triangles = optimized.triangles;
+    t.moved_optimized.neighbours = optimized.neighbours;
+    t.moved_optimized.crs = t.moved_delaunay.crs;
+    t.delaunay = &t.moved_delaunay;
+    t.optimized = &t.moved_optimized;
+  } else {
+    delaunay.crs = optimized.crs = points.frame.crs;  // what restore() would set
+    t.delaunay = &delaunay;
+    t.optimized = &optimized;
+  }
   t.delaunay_name = "delaunay" + extension;
   t.optimized_name = "optimized" + extension;
-  write_tin(t.delaunay, out.staged(t.delaunay_name), {.overwrite = true});
-  write_tin(t.optimized, out.staged(t.optimized_name), {.overwrite = true});
+  write_tin(*t.delaunay, out.staged(t.delaunay_name), {.overwrite = true});
+  write_tin(*t.optimized, out.staged(t.optimized_name), {.overwrite = true});
   return t;
 }
 
@@ -277,29 +293,37 @@ RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   OutputDir out(o.outdir, o.overwrite);
   Stages stages(hooks);
 
-  const PointsTin points =
+  PointsTin points =
       points_to_tin(o.inputs, o.read, o.triangulate, {.verb = "triangulated and optimised"}, hooks, o.constraints);
   stages.add("read", points.read_seconds);
   stages.add("triangulate", points.triangulate_seconds);
-  const Tin& delaunay = points.triangulation.tin;  // in the geometry frame, like `optimized`
+  Tin& delaunay = points.triangulation.tin;  // in the geometry frame, like `optimized`
 
-  Tin optimized = delaunay;
   OptimizeOptions optimize_options = o.optimize;
   const auto& constrained = points.triangulation.constrained_edges;
   optimize_options.locked_edges.insert(optimize_options.locked_edges.end(), constrained.begin(), constrained.end());
   stages.begin("optimize", "");  // the optimiser shows its temperature levels instead of a bar
+  // The optimisation is the run's memory peak: meanwhile the Delaunay TIN lends its vertices to the
+  // optimised one (optimize keeps them, in their order) and gets a copy back after. Its neighbours stay:
+  // rebuilding them would cost more than a second per million points.
+  Tin optimized;
+  optimized.vertices = std::move(delaunay.vertices);
+  optimized.triangles = delaunay.triangles;
+  optimized.neighbours = delaunay.neighbours;
+  optimized.crs = delaunay.crs;
   const OptimizeReport opt_report = optimize(optimized, optimize_options, hooks.on_level);
+  delaunay.vertices = optimized.vertices;
   stages.end();
 
   stages.begin("write_tins", "Writing TINs");
-  const OutputTins tins = write_tins(points, optimized, target_crs, tin_ext, out);
+  const OutputTins tins = write_tins(points, delaunay, optimized, target_crs, tin_ext, out);
   stages.end();
 
   const ProgressFn contour_bar = stages.begin("contour", "Contouring");
-  const Curves curves = contour_both(delaunay, optimized, tins.delaunay, points.frame, o, target_crs, contour_bar);
+  const Curves curves = contour_both(delaunay, optimized, *tins.delaunay, points.frame, o, target_crs, contour_bar);
   stages.end();
   stages.begin("write_contours", "Writing contours");
-  const auto curve_files = write_curves(curves, o, tins.delaunay.crs, contour_ext, out);
+  const auto curve_files = write_curves(curves, o, tins.delaunay->crs, contour_ext, out);
   stages.end();
 
   stages.begin("difference", "Comparing");
@@ -312,11 +336,17 @@ RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   r["input"] = input_json(points.read, points.triangulation, o.triangulate, points.crs, points.frame);
   if (!o.constraints.empty() || o.triangulate.max_edge > 0) r["constraints"] = constraints_json(points, o.triangulate);
   stages.begin("stats", "Checking");
-  r["tins"] = {{"delaunay", tin_json(tins.delaunay, tins.delaunay_name, o.optimize.energy.gamma)},
-               {"optimized", tin_json(tins.optimized, tins.optimized_name, o.optimize.energy.gamma)}};
+  // The optimiser's Table 1 is of these very TINs unless the output CRS moved the vertices.
+  const bool moved = output_moves_vertices(points.frame, target_crs);
+  const double gamma = o.optimize.energy.gamma;
+  r["tins"] = {
+      {"delaunay", tin_json(*tins.delaunay, tins.delaunay_name,
+                            moved ? energy_table(*tins.delaunay, gamma) : opt_report.before)},
+      {"optimized", tin_json(*tins.optimized, tins.optimized_name,
+                             moved ? energy_table(*tins.optimized, gamma) : opt_report.after)}};
   stages.end();
   r["optimize"] = to_json(opt_report);
-  r["contours"] = contours_json(curves, o, tins.delaunay.crs, curve_files);
+  r["contours"] = contours_json(curves, o, tins.delaunay->crs, curve_files);
   r["difference"] = difference_json(diff, points.frame.z_scale);
 
   Pictures pictures;

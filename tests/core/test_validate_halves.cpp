@@ -110,6 +110,20 @@ TEST(ValidateHalves, DownwardAndFlatTrianglesInBothHalves) {
   EXPECT_TRUE(mentions(v, "triangles face down in all"));
 }
 
+TEST(ValidateHalves, BowtieVerticesInBothHalvesListedByVertex) {
+  // Two cells taken out beside each other's corner leave that corner on two fans that touch only there.
+  Tin tin;
+  test::add_grid(tin, 0, 0, kCells, 1.0, [](int i, int j) {
+    return (i == 181 && j == 180) || (i == 180 && j == 181) || (i == 31 && j == 20) || (i == 30 && j == 21);
+  });
+  build_neighbours(tin, "grid");
+  const Validation v = same_on_one_and_two_threads(tin);
+  EXPECT_FALSE(v.ok);
+  ASSERT_EQ(v.problem_count, 2u);
+  EXPECT_EQ(v.problems[0], "vertex " + std::to_string(grid_id(31, 21)) + " lies on 2 boundary fans (not vertex-manifold)");
+  EXPECT_EQ(v.problems[1], "vertex " + std::to_string(grid_id(181, 181)) + " lies on 2 boundary fans (not vertex-manifold)");
+}
+
 TEST(ValidateHalves, UnusedVertexAndOverlappingComponentAtTheEnd) {
   Tin tin = big_grid();
   tin.vertices.push_back({-5, -5, 0});

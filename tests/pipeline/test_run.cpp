@@ -103,7 +103,9 @@ TEST_F(RunOnRoad, ReportAgreesWithStatsOfTheWrittenTins) {
     EXPECT_EQ(t["vertices"], st["vertices"]);
     EXPECT_EQ(t["faces"], st["faces"]);
     EXPECT_DOUBLE_EQ(t["xy_area"].get<double>(), st["xy_area"].get<double>());
-    EXPECT_DOUBLE_EQ(t["energies"]["Fc"].get<double>(), st["energies"]["Fc"].get<double>());
+    // run takes the energies from the optimiser and validates on two threads: the same figures, to the bit.
+    EXPECT_EQ(t["energies"], st["energies"]);
+    EXPECT_EQ(t["validation"], st["validation"]);
     EXPECT_TRUE(st["validation"]["ok"].get<bool>());
   }
   // Table 1: the optimiser's own figures match the TINs' energies at the chosen gamma.
