@@ -325,31 +325,38 @@ class Checker {
   // inside every loop, each point of the plane is covered at most once, whatever the holes and components.
   void check_plan_overlap() {
     const std::size_t nv = tin_.vertices.size();
-    std::vector<double> angle(nv, 0.0);
+    // Each half of the triangles sums its corner angles into its own array (the second only when split).
+    // A sum differs from another order's in its last bits, but an interior fan's is 2 pi times its
+    // wrapping number up to rounding, far from the 3 pi the test draws the line at: the same answer.
+    std::vector<double> angle[2];
+    angle[0].assign(nv, 0.0);
+    if (split_) angle[1].assign(nv, 0.0);
     std::vector<char> on_boundary(nv, 0);
+    std::vector<BoundaryEdge> edges[2];
     in_halves(split_, [&](int k) {
-      const VertexHalf mine = vertex_half(k);
-      for (std::size_t t = 0; t < tin_.triangles.size(); ++t) {
+      const HalfRange r = half_of(tin_.triangles.size(), k, split_);
+      std::vector<double>& sum = angle[k];
+      for (std::size_t t = r.begin; t < r.end; ++t) {
         const Triangle& tri = tin_.triangles[t];
         for (Index i = 0; i < 3; ++i) {
-          if (tin_.neighbours[t][i] == kNone) {
-            if (k == 0) edges_.push_back({tri[next3(i)], tri[prev3(i)], static_cast<Index>(t)});
-            for (const Index v : {tri[next3(i)], tri[prev3(i)]})
-              if (mine.owns(v)) on_boundary[v] = 1;
-          }
-          if (!mine.owns(tri[i])) continue;
+          if (tin_.neighbours[t][i] == kNone) edges[k].push_back({tri[next3(i)], tri[prev3(i)], static_cast<Index>(t)});
           const Vec3& p = tin_.vertices[tri[i]];
           const Vec3 u = tin_.vertices[tri[next3(i)]] - p, w = tin_.vertices[tri[prev3(i)]] - p;
-          angle[tri[i]] += std::atan2(u.x * w.y - u.y * w.x, u.x * w.x + u.y * w.y);
+          sum[tri[i]] += std::atan2(u.x * w.y - u.y * w.x, u.x * w.x + u.y * w.y);
         }
       }
     });
-    for (std::size_t v = 0; v < nv; ++v)
-      if (!on_boundary[v] && angle[v] > 3 * std::numbers::pi) {
+    edges_ = std::move(edges[0]);
+    edges_.insert(edges_.end(), edges[1].begin(), edges[1].end());
+    for (const BoundaryEdge& e : edges_) on_boundary[e.a] = on_boundary[e.b] = 1;
+    for (std::size_t v = 0; v < nv; ++v) {
+      const double a = split_ ? angle[0][v] + angle[1][v] : angle[0][v];
+      if (!on_boundary[v] && a > 3 * std::numbers::pi) {
         problem("interior vertex " + std::to_string(v) + " is wrapped " +
-                std::to_string(std::lround(angle[v] / (2 * std::numbers::pi))) + " times: triangles overlap in plan");
+                std::to_string(std::lround(a / (2 * std::numbers::pi))) + " times: triangles overlap in plan");
         return;
       }
+    }
     if (check_boundary_crossings()) check_loop_winding();
   }
 
