@@ -30,7 +30,8 @@ Grid grid_over(const Tin& tin, std::size_t target_nodes) {
 TinDifference tin_difference(const Tin& a, const Tin& b, const Grid& grid, bool keep_diff) {
   TinDifference d;
   d.grid = grid;
-  const std::vector<double> za = sample_grid(a, grid), zb = sample_grid(b, grid);
+  const GridPair z = sample_grids(a, b, grid);
+  const std::vector<double>&za = z.a, &zb = z.b;
   const auto [zmin, zmax] = height_range(a);
   const double changed_tol = 1e-9 * std::max(zmax - zmin, 1e-300);
   if (keep_diff) d.diff.assign(za.size(), std::numeric_limits<float>::quiet_NaN());

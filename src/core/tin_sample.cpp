@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/fork_join.h"
+
 namespace tinopt {
 
 namespace {
@@ -98,6 +100,24 @@ std::vector<double> sample_grid(const Tin& tin, const Grid& g) {
   const auto last = static_cast<std::ptrdiff_t>(g.ny) - 1;
   for (std::size_t t = 0; t < tin.triangles.size(); ++t) scan_triangle(tin, static_cast<Index>(t), g, 0, last, z.data(), 0);
   return z;
+}
+
+std::vector<double> sample_grid(const Tin& tin, const Grid& g, std::span<const Index> triangles) {
+  std::vector<double> z(g.nx * g.ny, std::numeric_limits<double>::quiet_NaN());
+  if (g.nx == 0 || g.ny == 0) return z;
+  const auto last = static_cast<std::ptrdiff_t>(g.ny) - 1;
+  for (const Index t : triangles) scan_triangle(tin, t, g, 0, last, z.data(), 0);
+  return z;
+}
+
+GridPair sample_grids(const Tin& a, const Tin& b, const Grid& g) {
+  GridPair p;
+  const bool split = worth_two_threads(a.triangles.size() + b.triangles.size());
+  in_halves(split, [&](int k) {
+    if (k == 0) p.a = sample_grid(a, g);
+    if (k == 1 || !split) p.b = sample_grid(b, g);  // one thread: both here
+  });
+  return p;
 }
 
 void sample_rows(const Tin& tin, const Grid& g, std::span<const Index> triangles, std::size_t row0,

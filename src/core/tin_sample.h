@@ -20,6 +20,15 @@ struct Grid {
 // z of the TIN at every node; NaN outside the TIN. A node on an edge shared by two triangles gets the
 // value from either (they agree up to rounding).
 std::vector<double> sample_grid(const Tin& tin, const Grid& grid);
+// The same from the listed triangles only (in increasing order: the same values as from all of them when
+// the list holds every triangle that covers a node).
+std::vector<double> sample_grid(const Tin& tin, const Grid& grid, std::span<const Index> triangles);
+
+// sample_grid of two TINs (a comparison's two sides), each on its own thread when they are large.
+struct GridPair {
+  std::vector<double> a, b;
+};
+GridPair sample_grids(const Tin& a, const Tin& b, const Grid& grid);
 
 // The rows of the grid triangle t covers nodes of, as [first, last]; first > last when it covers none of
 // them (or is degenerate in XY).

@@ -15,6 +15,7 @@
 #include "render/render.h"
 #include "report/report_html.h"
 #include "report/stats_json.h"
+#include "core/fork_join.h"
 #include "core/tin_diff.h"
 #include "io/tin_io.h"
 #include "core/tin_stats.h"
@@ -156,28 +157,34 @@ Pictures draw(const Tin& del, const Tin& opt, const FrameCurves& del_curves, con
   wire.size_px = px;
   wire.wireframe = true;
   wire.highlight = {inset};
-  RenderInfo info;
-  p.images.wire_delaunay = render_map_png(del, {}, wire, &info);
-  p.info["overview_wireframe_skipped"] = info.wireframe_skipped;
-  p.images.wire_optimized = render_map_png(opt, {}, wire);
   MapOptions zoom;
   zoom.size_px = px;
   zoom.wireframe = true;
   zoom.window = inset;
-  p.images.inset_delaunay = render_map_png(del, {}, zoom);
-  p.images.inset_optimized = render_map_png(opt, {}, zoom);
-  p.info["inset"] = {{"xmin", inset.xmin}, {"ymin", inset.ymin}, {"xmax", inset.xmax}, {"ymax", inset.ymax}};
   MapOptions curves;
   curves.size_px = px;
   curves.hillshade = false;
   curves.index_interval = spec.interval > 0 ? 5 * spec.interval : 0;
-  p.images.contours_delaunay = render_map_png(del, del_curves.frame, curves);
-  p.images.contours_optimized = render_map_png(opt, opt_curves.frame, curves);
+  // The Delaunay TIN's pictures on this thread, the optimised one's on a second: each picture is drawn by
+  // one thread from start to end, so its bytes do not depend on the other.
+  RenderInfo info;
+  DihedralHistogram histogram[2];
+  in_halves(true, [&](int k) {
+    const Tin& tin = k == 0 ? del : opt;
+    ReportImages& im = p.images;
+    (k == 0 ? im.wire_delaunay : im.wire_optimized) = render_map_png(tin, {}, wire, k == 0 ? &info : nullptr);
+    (k == 0 ? im.inset_delaunay : im.inset_optimized) = render_map_png(tin, {}, zoom);
+    (k == 0 ? im.contours_delaunay : im.contours_optimized) =
+        render_map_png(tin, (k == 0 ? del_curves : opt_curves).frame, curves);
+    histogram[k] = dihedral_histogram(tin);
+  });
+  p.info["overview_wireframe_skipped"] = info.wireframe_skipped;
+  p.info["inset"] = {{"xmin", inset.xmin}, {"ymin", inset.ymin}, {"xmax", inset.xmax}, {"ymax", inset.ymax}};
   DifferenceOptions diff;
   diff.size_px = px;
   diff.highlight = {inset};
   p.images.difference = render_difference_png(del, opt, diff);
-  p.images.histogram = render_histogram_chart_png(dihedral_histogram(del), dihedral_histogram(opt), {});
+  p.images.histogram = render_histogram_chart_png(histogram[0], histogram[1], {});
   return p;
 }
 

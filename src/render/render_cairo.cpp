@@ -100,23 +100,44 @@ void Raster::paint(cairo_t* cr, double x, double y) const {
   cairo_restore(cr);
 }
 
-std::vector<Index> triangle_ids(const Tin& tin, const Frame& f) {
-  std::vector<Index> ids(static_cast<std::size_t>(f.width) * f.height, kNone);
+TriangleSet triangles_meeting(const Tin& tin, const Window& w) {
+  enum : std::uint8_t { kLeft = 1, kRight = 2, kBelow = 4, kAbove = 8 };
+  std::vector<std::uint8_t> side(tin.vertices.size());
+  bool any_outside = false;
+  for (std::size_t v = 0; v < side.size(); ++v) {
+    const Vec3& p = tin.vertices[v];
+    side[v] = static_cast<std::uint8_t>((p.x < w.xmin ? kLeft : 0) | (p.x > w.xmax ? kRight : 0) |
+                                        (p.y < w.ymin ? kBelow : 0) | (p.y > w.ymax ? kAbove : 0));
+    any_outside |= side[v] != 0;
+  }
+  TriangleSet set;
+  if (!any_outside) return set;
+  set.all = false;
+  // All three corners beyond the same side of w: exactly when the bounding box misses it.
   for (std::size_t t = 0; t < tin.triangles.size(); ++t) {
+    const Triangle& tri = tin.triangles[t];
+    if ((side[tri[0]] & side[tri[1]] & side[tri[2]]) == 0) set.some.push_back(static_cast<Index>(t));
+  }
+  return set;
+}
+
+std::vector<Index> triangle_ids(const Tin& tin, const Frame& f, const TriangleSet& set) {
+  std::vector<Index> ids(static_cast<std::size_t>(f.width) * f.height, kNone);
+  set.for_each(tin, [&](Index t) {
     const Triangle& tri = tin.triangles[t];
     const Vec3 &a = tin.vertices[tri[0]], &b = tin.vertices[tri[1]], &c = tin.vertices[tri[2]];
     // Pixel-space corners; pixel centres are at integer + 0.5.
     const double ax = f.px(a.x), ay = f.py(a.y), bx = f.px(b.x) - ax, by = f.py(b.y) - ay;
     const double cx = f.px(c.x) - ax, cy = f.py(c.y) - ay;
     const double det = bx * cy - by * cx;
-    if (det == 0) continue;
+    if (det == 0) return;
     const double lo_x = std::min({0.0, bx, cx}) + ax, hi_x = std::max({0.0, bx, cx}) + ax;
     const double lo_y = std::min({0.0, by, cy}) + ay, hi_y = std::max({0.0, by, cy}) + ay;
     const long i0 = std::max(0L, static_cast<long>(std::ceil(lo_x - 0.5)));
     const long i1 = std::min(static_cast<long>(f.width) - 1, static_cast<long>(std::floor(hi_x - 0.5)));
     const long j0 = std::max(0L, static_cast<long>(std::ceil(lo_y - 0.5)));
     const long j1 = std::min(static_cast<long>(f.height) - 1, static_cast<long>(std::floor(hi_y - 0.5)));
-    if (i0 > i1 || j0 > j1) continue;
+    if (i0 > i1 || j0 > j1) return;
     const double eps = 1e-9;  // pixel centres exactly on an edge are not lost between triangles
     for (long j = j0; j <= j1; ++j) {
       const double py = static_cast<double>(j) + 0.5 - ay;
@@ -124,10 +145,10 @@ std::vector<Index> triangle_ids(const Tin& tin, const Frame& f) {
         const double px = static_cast<double>(i) + 0.5 - ax;
         const double u = (px * cy - py * cx) / det, v = (bx * py - by * px) / det;
         if (u < -eps || v < -eps || u + v > 1 + eps) continue;
-        ids[static_cast<std::size_t>(j) * f.width + static_cast<std::size_t>(i)] = static_cast<Index>(t);
+        ids[static_cast<std::size_t>(j) * f.width + static_cast<std::size_t>(i)] = t;
       }
     }
-  }
+  });
   return ids;
 }
 

@@ -45,9 +45,29 @@ struct Raster {
   void paint(cairo_t* cr, double x = 0, double y = 0) const;
 };
 
+// Some of a TIN's triangles, in increasing order, or all of them.
+struct TriangleSet {
+  bool all = true;
+  std::vector<Index> some;  // when !all
+  template <class F>
+  void for_each(const Tin& tin, F&& f) const {
+    if (!all) {
+      for (const Index t : some) f(t);
+      return;
+    }
+    for (std::size_t t = 0; t < tin.triangles.size(); ++t) f(static_cast<Index>(t));
+  }
+};
+
+// The triangles whose XY bounding box meets `w`; all of them when w holds every vertex. A zoomed view then
+// scans a few of millions: one pass over the vertices (which side of w each lies beyond, one byte) and
+// one over the triangles with those bytes instead of three random vertex reads.
+TriangleSet triangles_meeting(const Tin& tin, const Window& w);
+
 // Triangle index of every pixel centre of the frame (kNone where no triangle covers it), by scan
-// conversion of each triangle over the pixels its bounding box covers.
-std::vector<Index> triangle_ids(const Tin& tin, const Frame& f);
+// conversion of each triangle over the pixels its bounding box covers; only the triangles of `set`,
+// which must hold every triangle that covers a pixel centre.
+std::vector<Index> triangle_ids(const Tin& tin, const Frame& f, const TriangleSet& set = {});
 
 void set_colour(cairo_t* cr, const Rgb& c, double alpha = 1);
 enum class Align { Left, Centre, Right };

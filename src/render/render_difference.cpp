@@ -27,7 +27,8 @@ std::vector<double> difference_pixels(const Tin& a, const Tin& b, const Frame& f
   g.dx = g.dy = 1 / f.scale;
   g.nx = static_cast<std::size_t>(f.width);
   g.ny = static_cast<std::size_t>(f.height);
-  const std::vector<double> za = sample_grid(a, g), zb = sample_grid(b, g);
+  const GridPair z = sample_grids(a, b, g);
+  const std::vector<double>&za = z.a, &zb = z.b;
   std::vector<double> d(za.size());
   for (std::size_t j = 0; j < g.ny; ++j)
     for (std::size_t i = 0; i < g.nx; ++i) {
@@ -135,7 +136,8 @@ Window most_changed_window(const Tin& a, const Tin& b, double fraction, std::siz
   g.ny = static_cast<std::size_t>(std::ceil(box.height() / g.dy)) + 1;
   g.x0 = box.xmin;
   g.y0 = box.ymin;
-  const std::vector<double> za = sample_grid(a, g), zb = sample_grid(b, g);
+  const GridPair z = sample_grids(a, b, g);
+  const std::vector<double>&za = z.a, &zb = z.b;
   const double noise = 1e-9 * std::max(height_span(a), height_span(b));
   // Summed-area table of |z_b - z_a| (0 outside), so every window's sum costs four look-ups.
   const std::size_t nx = g.nx, ny = g.ny;

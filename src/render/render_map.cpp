@@ -46,31 +46,36 @@ struct PixelSurface {
 };
 
 // Exact flat shading: each pixel takes the shade of the triangle under its centre.
-PixelSurface flat_shaded(const Tin& tin, const Frame& f, const MapOptions& o, const Vec3& light) {
-  const std::vector<Index> ids = triangle_ids(tin, f);
-  std::vector<Plane> planes(tin.triangles.size());
-  std::vector<float> shades(tin.triangles.size());
-  for (std::size_t t = 0; t < tin.triangles.size(); ++t) {
-    planes[t] = plane_of(tin, tin.triangles[t]);
-    shades[t] = static_cast<float>(shade(planes[t], o.z_factor, light));
-  }
+PixelSurface flat_shaded(const Tin& tin, const Frame& f, const TriangleSet& near, const MapOptions& o,
+                         const Vec3& light) {
+  const std::vector<Index> ids = triangle_ids(tin, f, near);
   PixelSurface ps{std::vector<float>(ids.size(), NAN), std::vector<float>(ids.size(), 0.0f)};
+  // Planes of the triangles the pixels show, not of the whole TIN: a zoomed view shows a few of millions.
+  Index last = kNone;
+  Plane plane;
+  float last_shade = 0;
   for (int j = 0; j < f.height; ++j)
     for (int i = 0; i < f.width; ++i) {
       const std::size_t k = static_cast<std::size_t>(j) * f.width + i;
       const Index t = ids[k];
       if (t == kNone) continue;
+      if (t != last) {
+        last = t;
+        plane = plane_of(tin, tin.triangles[t]);
+        last_shade = static_cast<float>(shade(plane, o.z_factor, light));
+      }
       const Vec3& a = tin.vertices[tin.triangles[t][0]];
       const double dx = f.wx(i + 0.5) - a.x, dy = f.wy(j + 0.5) - a.y;
-      ps.z[k] = static_cast<float>(a.z + (planes[t].ok ? planes[t].gx * dx + planes[t].gy * dy : 0));
-      ps.shade[k] = shades[t];
+      ps.z[k] = static_cast<float>(a.z + (plane.ok ? plane.gx * dx + plane.gy * dy : 0));
+      ps.shade[k] = last_shade;
     }
   return ps;
 }
 
 // Triangles smaller than pixels would alias into speckle: shade the surface as sampled at the pixel
 // centres instead, gradient by central differences (one-sided at the TIN's edge), like a DEM hillshade.
-PixelSurface grid_shaded(const Tin& tin, const Frame& f, const MapOptions& o, const Vec3& light) {
+PixelSurface grid_shaded(const Tin& tin, const Frame& f, const TriangleSet& near, const MapOptions& o,
+                         const Vec3& light) {
   const std::size_t w = static_cast<std::size_t>(f.width), h = static_cast<std::size_t>(f.height);
   Grid g;  // the pixel centres plus a one-pixel border; rows go up from the bottom border
   g.dx = g.dy = 1 / f.scale;
@@ -78,7 +83,7 @@ PixelSurface grid_shaded(const Tin& tin, const Frame& f, const MapOptions& o, co
   g.y0 = f.wy(f.height + 0.5);
   g.nx = w + 2;
   g.ny = h + 2;
-  const std::vector<double> z = sample_grid(tin, g);
+  const std::vector<double> z = near.all ? sample_grid(tin, g) : sample_grid(tin, g, near.some);
   auto at = [&](std::size_t c, std::size_t r) { return z[r * g.nx + c]; };
   // Derivative from the two neighbours, or one of them and the centre.
   auto slope = [](double lo, double mid, double hi, double step) {
@@ -104,21 +109,23 @@ PixelSurface grid_shaded(const Tin& tin, const Frame& f, const MapOptions& o, co
 }
 
 // More triangles than a quarter of the pixels in the window: the triangles are smaller than 2 x 2 pixels.
-bool dense(const Tin& tin, const Frame& f) {
+bool dense(const Tin& tin, const Frame& f, const TriangleSet& near) {
   const Window w = f.window();
   std::size_t n = 0;
-  for (const Triangle& t : tin.triangles) {
+  near.for_each(tin, [&](Index i) {
+    const Triangle& t = tin.triangles[i];
     const Vec3 &a = tin.vertices[t[0]], &b = tin.vertices[t[1]], &c = tin.vertices[t[2]];
     n += std::max({a.x, b.x, c.x}) >= w.xmin && std::min({a.x, b.x, c.x}) <= w.xmax &&
          std::max({a.y, b.y, c.y}) >= w.ymin && std::min({a.y, b.y, c.y}) <= w.ymax;
-  }
+  });
   return static_cast<double>(n) > 0.25 * f.width * f.height;
 }
 
-void draw_surface(cairo_t* cr, const Frame& f, const Tin& tin, const MapOptions& o) {
+void draw_surface(cairo_t* cr, const Frame& f, const Tin& tin, const TriangleSet& near, const MapOptions& o) {
   const Vec3 light{std::cos(o.altitude_deg * kDeg) * std::sin(o.azimuth_deg * kDeg),
                    std::cos(o.altitude_deg * kDeg) * std::cos(o.azimuth_deg * kDeg), std::sin(o.altitude_deg * kDeg)};
-  const PixelSurface ps = dense(tin, f) ? grid_shaded(tin, f, o, light) : flat_shaded(tin, f, o, light);
+  const PixelSurface ps =
+      dense(tin, f, near) ? grid_shaded(tin, f, near, o, light) : flat_shaded(tin, f, near, o, light);
   const auto [zmin, zmax] = height_range(tin);
   const double zrange = zmax > zmin ? zmax - zmin : 1;
   const double flat = light.z;  // shade of level ground
@@ -148,23 +155,25 @@ bool overlaps(const Window& w, double x0, double y0, double x1, double y1) {
          std::min(y0, y1) <= w.ymax;
 }
 
-// Calls f(p, q) once for every edge of the TIN (interior edges from their lower-numbered triangle).
+// Calls f(p, q) once for every edge of the set's triangles (interior edges from their lower-numbered
+// triangle, whether or not the other one is in the set: the same edges in the same order as from all).
 template <class F>
-void for_each_edge(const Tin& tin, F&& f) {
+void for_each_edge(const Tin& tin, const TriangleSet& set, F&& f) {
   const bool have_neighbours = tin.neighbours.size() == tin.triangles.size();
-  for (std::size_t t = 0; t < tin.triangles.size(); ++t)
+  set.for_each(tin, [&](Index t) {
     for (Index i = 0; i < 3; ++i) {
       const Index n = have_neighbours ? tin.neighbours[t][i] : kNone;
-      if (n == kNone || n > static_cast<Index>(t))
-        f(tin.vertices[tin.triangles[t][next3(i)]], tin.vertices[tin.triangles[t][prev3(i)]]);
+      if (n == kNone || n > t) f(tin.vertices[tin.triangles[t][next3(i)]], tin.vertices[tin.triangles[t][prev3(i)]]);
     }
+  });
 }
 
-void draw_wireframe(cairo_t* cr, const Frame& f, const Tin& tin, const MapOptions& o, RenderInfo& info) {
+void draw_wireframe(cairo_t* cr, const Frame& f, const Tin& tin, const TriangleSet& near, const MapOptions& o,
+                    RenderInfo& info) {
   const Window w = f.window();
   std::size_t visible = 0;
   double length_px = 0;
-  for_each_edge(tin, [&](const Vec3& p, const Vec3& q) {
+  for_each_edge(tin, near, [&](const Vec3& p, const Vec3& q) {
     if (!overlaps(w, p.x, p.y, q.x, q.y)) return;
     ++visible;
     length_px += std::hypot(q.x - p.x, q.y - p.y) * f.scale;
@@ -185,7 +194,7 @@ void draw_wireframe(cairo_t* cr, const Frame& f, const Tin& tin, const MapOption
   cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
   set_colour(cr, kWireColour, alpha);
   std::size_t in_path = 0;
-  for_each_edge(tin, [&](const Vec3& p, const Vec3& q) {
+  for_each_edge(tin, near, [&](const Vec3& p, const Vec3& q) {
     if (!overlaps(w, p.x, p.y, q.x, q.y)) return;
     cairo_move_to(cr, f.px(p.x), f.py(p.y));
     cairo_line_to(cr, f.px(q.x), f.py(q.y));
@@ -235,8 +244,16 @@ void draw_contours(cairo_t* cr, const Frame& f, const std::vector<ContourLine>& 
 
 void draw_map(cairo_t* cr, const Frame& f, const Tin& tin, const std::vector<ContourLine>& contours,
               const MapOptions& o, RenderInfo& info) {
-  if ((o.hillshade || o.tint) && !tin.triangles.empty()) draw_surface(cr, f, tin, o);
-  if (o.wireframe) draw_wireframe(cr, f, tin, o, info);
+  const bool surface = (o.hillshade || o.tint) && !tin.triangles.empty();
+  // Every triangle that can reach a pixel of the surface (whose grid has a one-pixel border) or an edge
+  // of the window: the layers scan these only.
+  const Window w = f.window();
+  const double border = 2 / f.scale;
+  const TriangleSet near = surface || o.wireframe
+                               ? triangles_meeting(tin, {w.xmin - border, w.ymin - border, w.xmax + border, w.ymax + border})
+                               : TriangleSet{};
+  if (surface) draw_surface(cr, f, tin, near, o);
+  if (o.wireframe) draw_wireframe(cr, f, tin, near, o, info);
   if (!contours.empty()) draw_contours(cr, f, contours, o, info);
   draw_highlights(cr, f, o.highlight);
   if (o.scale_bar) draw_scale_bar(cr, f);

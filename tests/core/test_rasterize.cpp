@@ -9,6 +9,7 @@
 #include <ogrsf_frmts.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -342,4 +343,36 @@ TEST(TinPolygons, OgrLayerWithSlopeAndAspect) {
     }
   }
   EXPECT_THROW(read_tin(tmp / "up.gpkg"), Error);
+}
+
+// A comparison's two TINs, sampled on two threads when large, each exactly as sample_grid samples it.
+TEST(SampleGrid, PairIsTheTwoSamplesOnOneOrTwoThreads) {
+  for (const std::size_t n : {std::size_t{300}, std::size_t{60000}}) {  // 60 k points: > 100 k triangles in all
+    const Tin a = test::random_terrain(n, 3), b = test::random_terrain(n, 4);
+    Grid g;
+    g.x0 = 0.5, g.y0 = 0.25, g.dx = 0.7, g.dy = 0.9, g.nx = 140, g.ny = 110;
+    const GridPair p = sample_grids(a, b, g);
+    const std::vector<double> za = sample_grid(a, g), zb = sample_grid(b, g);
+    ASSERT_EQ(p.a.size(), za.size());
+    ASSERT_EQ(p.b.size(), zb.size());
+    EXPECT_EQ(0, std::memcmp(p.a.data(), za.data(), za.size() * sizeof(double))) << n;  // NaN outside: bits
+    EXPECT_EQ(0, std::memcmp(p.b.data(), zb.data(), zb.size() * sizeof(double))) << n;
+    EXPECT_NE(0, std::memcmp(p.a.data(), p.b.data(), za.size() * sizeof(double)));
+  }
+}
+
+// From a list of the triangles that cover nodes, the same values as from all of them.
+TEST(SampleGrid, ListedTrianglesGiveTheSameValues) {
+  const Tin tin = test::random_terrain(2000, 5);
+  Grid g;
+  g.x0 = 20, g.y0 = 30, g.dx = 0.5, g.dy = 0.5, g.nx = 40, g.ny = 30;  // a window of the 100 x 100 TIN
+  std::vector<Index> listed;
+  for (std::size_t t = 0; t < tin.triangles.size(); ++t) {
+    const RowSpan rows = triangle_rows(tin, static_cast<Index>(t), g);
+    if (rows.first <= rows.last) listed.push_back(static_cast<Index>(t));
+  }
+  ASSERT_LT(listed.size(), tin.triangles.size() / 4);
+  const std::vector<double> all = sample_grid(tin, g), some = sample_grid(tin, g, listed);
+  EXPECT_EQ(0, std::memcmp(all.data(), some.data(), all.size() * sizeof(double)));
+  EXPECT_FALSE(std::isnan(some[g.nx * g.ny / 2]));
 }

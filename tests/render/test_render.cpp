@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "mesh_fixtures.h"
 #include "render/render.h"
+#include "render/render_cairo.h"
 #include "test_util.h"
 #include "core/tin_stats.h"
 
@@ -463,6 +464,26 @@ TEST(RenderCli, ErrorsLeaveNoFile) {
   std::size_t files = 0;
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(tmp.path)) ++files;
   EXPECT_EQ(files, 4u);  // t.ply, old.png, stdout.txt, stderr.txt: no temporaries left
+}
+
+// A zoomed map scans only the triangles near its window: exactly those whose bounding box meets it.
+TEST(RenderMap, TrianglesMeetingAWindowAreTheBoundingBoxTest) {
+  const Tin tin = test::random_terrain(3000, 8);
+  const Window w{30, 40, 45, 52};
+  const render_detail::TriangleSet set = render_detail::triangles_meeting(tin, w);
+  ASSERT_FALSE(set.all);
+  std::vector<Index> brute;
+  for (std::size_t t = 0; t < tin.triangles.size(); ++t) {
+    const Vec3 &a = tin.vertices[tin.triangles[t][0]], &b = tin.vertices[tin.triangles[t][1]],
+               &c = tin.vertices[tin.triangles[t][2]];
+    if (std::max({a.x, b.x, c.x}) >= w.xmin && std::min({a.x, b.x, c.x}) <= w.xmax &&
+        std::max({a.y, b.y, c.y}) >= w.ymin && std::min({a.y, b.y, c.y}) <= w.ymax)
+      brute.push_back(static_cast<Index>(t));
+  }
+  EXPECT_EQ(set.some, brute);
+  EXPECT_GT(brute.size(), 50u);
+  EXPECT_LT(brute.size(), tin.triangles.size() / 10);
+  EXPECT_TRUE(render_detail::triangles_meeting(tin, tin_window(tin)).all);  // nothing to leave out
 }
 
 }  // namespace
