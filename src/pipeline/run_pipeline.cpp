@@ -168,7 +168,6 @@ Pictures draw(const Tin& del, const Tin& opt, const FrameCurves& del_curves, con
   // The Delaunay TIN's pictures on this thread, the optimised one's on a second: each picture is drawn by
   // one thread from start to end, so its bytes do not depend on the other.
   RenderInfo info;
-  DihedralHistogram histogram[2];
   in_halves(true, [&](int k) {
     const Tin& tin = k == 0 ? del : opt;
     ReportImages& im = p.images;
@@ -176,7 +175,6 @@ Pictures draw(const Tin& del, const Tin& opt, const FrameCurves& del_curves, con
     (k == 0 ? im.inset_delaunay : im.inset_optimized) = render_map_png(tin, {}, zoom);
     (k == 0 ? im.contours_delaunay : im.contours_optimized) =
         render_map_png(tin, (k == 0 ? del_curves : opt_curves).frame, curves);
-    histogram[k] = dihedral_histogram(tin);
   });
   p.info["overview_wireframe_skipped"] = info.wireframe_skipped;
   p.info["inset"] = {{"xmin", inset.xmin}, {"ymin", inset.ymin}, {"xmax", inset.xmax}, {"ymax", inset.ymax}};
@@ -184,7 +182,9 @@ Pictures draw(const Tin& del, const Tin& opt, const FrameCurves& del_curves, con
   diff.size_px = px;
   diff.highlight = {inset};
   p.images.difference = render_difference_png(del, opt, diff);
-  p.images.histogram = render_histogram_chart_png(histogram[0], histogram[1], {});
+  // One after the other: each holds the normals of a whole TIN (24 bytes a triangle) and uses both cores.
+  const DihedralHistogram before = dihedral_histogram(del);
+  p.images.histogram = render_histogram_chart_png(before, dihedral_histogram(opt), {});
   return p;
 }
 
@@ -310,16 +310,10 @@ RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   const auto& constrained = points.triangulation.constrained_edges;
   optimize_options.locked_edges.insert(optimize_options.locked_edges.end(), constrained.begin(), constrained.end());
   stages.begin("optimize", "");  // the optimiser shows its temperature levels instead of a bar
-  // The optimisation is the run's memory peak: meanwhile the Delaunay TIN lends its vertices to the
-  // optimised one (optimize keeps them, in their order) and gets a copy back after. Its neighbours stay:
-  // rebuilding them would cost more than a second per million points.
-  Tin optimized;
-  optimized.vertices = std::move(delaunay.vertices);
-  optimized.triangles = delaunay.triangles;
-  optimized.neighbours = delaunay.neighbours;
-  optimized.crs = delaunay.crs;
+  // A whole copy: lending the Delaunay TIN's vertices to it during the optimisation (the run's memory peak)
+  // and copying them back after raised that peak at 1 M points (461 MB against 448: the heap's layout).
+  Tin optimized = delaunay;
   const OptimizeReport opt_report = optimize(optimized, optimize_options, hooks.on_level);
-  delaunay.vertices = optimized.vertices;
   stages.end();
 
   stages.begin("write_tins", "Writing TINs");
