@@ -111,11 +111,19 @@ std::vector<double> sample_grid(const Tin& tin, const Grid& g, std::span<const I
 }
 
 GridPair sample_grids(const Tin& a, const Tin& b, const Grid& g) {
-  GridPair p;
+  // Both allocated here: memory a second thread allocates comes from an arena of its own, not from what
+  // the earlier stages freed, and would add to the peak.
+  GridPair p{std::vector<double>(g.nx * g.ny, std::numeric_limits<double>::quiet_NaN()),
+             std::vector<double>(g.nx * g.ny, std::numeric_limits<double>::quiet_NaN())};
+  if (g.nx == 0 || g.ny == 0) return p;
+  const auto last = static_cast<std::ptrdiff_t>(g.ny) - 1;
+  auto fill = [&](const Tin& tin, std::vector<double>& z) {
+    for (std::size_t t = 0; t < tin.triangles.size(); ++t) scan_triangle(tin, static_cast<Index>(t), g, 0, last, z.data(), 0);
+  };
   const bool split = worth_two_threads(a.triangles.size() + b.triangles.size());
   in_halves(split, [&](int k) {
-    if (k == 0) p.a = sample_grid(a, g);
-    if (k == 1 || !split) p.b = sample_grid(b, g);  // one thread: both here
+    if (k == 0) fill(a, p.a);
+    if (k == 1 || !split) fill(b, p.b);  // one thread: both here
   });
   return p;
 }
