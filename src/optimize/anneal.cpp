@@ -32,6 +32,9 @@ struct EvalCache {
   std::vector<double> delta;
   std::vector<std::uint8_t> stamp;  // the sweep that last listed or woke the edge (sweep_region)
   int next_stamp = 1;
+  // Two regions: the region whose list holds the edge this level (kBorder: neither). One byte read
+  // where owned_by() would read the edge's triangle and both ends' owners.
+  std::vector<std::uint8_t> region;
   explicit EvalCache(std::size_t edges) : code(edges, kStale), delta(edges, 0), stamp(edges, 0) {}
   std::uint8_t get(Index e) { return std::atomic_ref<std::uint8_t>(code[e]).load(std::memory_order_relaxed); }
   void set(Index e, std::uint8_t c) { std::atomic_ref<std::uint8_t>(code[e]).store(c, std::memory_order_relaxed); }
@@ -86,7 +89,7 @@ RegionLevel sweep_region(OptMesh& m, const std::vector<Index>& edges, const std:
   std::uint8_t now = 0;
   auto wake = [&](Index a, bool quad_changed) {
     cache.touch(a, quad_changed);
-    if (cache.get(a) != kStale || cache.stamp[a] == now || (owner && !owned_by(m, owner, region, a))) return;
+    if (cache.get(a) != kStale || cache.stamp[a] == now || (owner && cache.region[a] != region)) return;
     cache.stamp[a] = now;
     woken.push_back(a);
   };
@@ -204,6 +207,11 @@ class Regions {
 void run_level(OptMesh& m, const OptimizeOptions& o, double floor, Regions& regions, int level, double temperature,
                EvalCache& cache, std::vector<double>* trace, RegionLevel (&parts)[2]) {
   regions.place(m, level);
+  if (regions.two()) {
+    cache.region.assign(m.edges(), kBorder);
+    for (int r = 0; r < 2; ++r)
+      for (Index e : regions.edges(r)) cache.region[e] = static_cast<std::uint8_t>(r);
+  }
   const int sweeps = effective_sweeps_per_level(o);
   // Both regions stamp a sweep with the same value; stamps start afresh before they would repeat.
   if (cache.next_stamp + sweeps > 255) {

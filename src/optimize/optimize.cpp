@@ -54,13 +54,13 @@ void lock_edges(OptMesh& m, const std::vector<Index>& old_of_new, const std::vec
 
 }  // namespace
 
-ChainStart chain_start(const OptimizeOptions& o, int chain) {
+ChainStart chain_start(const OptimizeOptions& o, int chain, int chains) {
   if (o.t0_factor > 0) return {o.t0_factor, false};
   if (o.schedule == Schedule::Paper) return {2.0, false};
-  if (chain % 2 == 0) return {kHotStart, true};
+  if (chains > 1 && chain % 2 == 0) return {kHotStart, true};
   return {kColdStart, false};
 }
-double effective_t0_factor(const OptimizeOptions& o) { return chain_start(o, 0).t0_factor; }
+double effective_t0_factor(const OptimizeOptions& o) { return chain_start(o, 0, 1).t0_factor; }
 int effective_sweeps_per_level(const OptimizeOptions& o) {
   return o.sweeps_per_level > 0 ? o.sweeps_per_level : o.schedule == Schedule::Paper ? 5 : 2;
 }
@@ -81,7 +81,7 @@ struct ChainResult {
 };
 
 // Anneals and then settles (greedy) one chain; chain 0 uses the seed itself, so one chain is the plain run.
-ChainResult run_chain(OptMesh& m, const OptimizeOptions& o, int k, double floor, const LevelFn& on_level) {
+ChainResult run_chain(OptMesh& m, const OptimizeOptions& o, int k, int chains, double floor, const LevelFn& on_level) {
   OptimizeOptions ok = o;
   if (k > 0) {
     // Not seed + k: then chain k of seed s would be chain k - 1 of seed s + 1, and near seeds would share chains.
@@ -89,7 +89,7 @@ ChainResult run_chain(OptMesh& m, const OptimizeOptions& o, int k, double floor,
     ok.seed = Rng::splitmix64(x);
   }
   ChainResult c;
-  c.anneal = anneal(m, ok, chain_start(o, k), floor, c.counters, c.log, on_level);
+  c.anneal = anneal(m, ok, chain_start(o, k, chains), floor, c.counters, c.log, on_level);
   greedy(m, floor, c.counters, o.threads);  // settle into the local minimum the cooling left us near
   c.energy = cached_energy(m);
   return c;
@@ -109,7 +109,7 @@ int anneal_chains(OptMesh& m, const OptimizeOptions& o, int chains, double floor
   // In parallel, this thread runs the even chains and the other the odd ones; only chain 0 reports levels.
   in_halves(parallel, [&](int first) {
     for (int k = first; k < chains; k += parallel ? 2 : 1)
-      runs[k] = run_chain(mesh(k), o, k, floor, k == 0 ? on_level : LevelFn{});
+      runs[k] = run_chain(mesh(k), o, k, chains, floor, k == 0 ? on_level : LevelFn{});
   });
   int best = 0;
   for (int k = 0; k < chains; ++k) {
@@ -199,7 +199,7 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
     case Strategy::Anneal:
       rep.chains = effective_chains(o, tin.triangles.size());
       rep.chain = anneal_chains(m, o, rep.chains, floor, rep, counters, on_level);
-      rep.t0_factor = chain_start(o, rep.chain).t0_factor;
+      rep.t0_factor = chain_start(o, rep.chain, rep.chains).t0_factor;
       rep.sweeps_per_level = effective_sweeps_per_level(o);
       rep.cooling = o.cooling;
       break;

@@ -88,17 +88,19 @@ using LevelFn = std::function<void(const LevelLog&)>;
 // The schedule parameters actually used (the zero "defaults" of OptimizeOptions resolved).
 //
 // How an annealing chain sets its first temperature. Adaptive schedule without a t0_factor of its own:
-// the chains alternate a hot start (chain 0 and every even chain) and a cold one (odd chains), and the
-// lowest F is kept. Cold is the calibration of "Schedules" in docs/optimizer.md over every uphill swap;
-// hot is kHotStart times it over the uphill swaps that are not rounding noise. Hot wins on dense data
-// without points on the creases and on planar facets, cold where broad planar areas are sparsely sampled.
+// with several chains they alternate a hot start (chain 0 and every even chain) and a cold one (odd
+// chains), and the lowest F is kept; a single chain (400 k triangles and more) starts cold, since a hot
+// start costs it 2-4x the time. Cold is the calibration of "Schedules" in docs/optimizer.md over every
+// uphill swap; hot is kHotStart times it over the uphill swaps that are not rounding noise. Hot wins on
+// dense data without points on the creases and on planar facets, cold where broad planar areas are
+// sparsely sampled.
 inline constexpr double kHotStart = 10, kColdStart = 1;
 struct ChainStart {
   double t0_factor = kColdStart;
   bool hot = false;  // calibrate on the uphill swaps above the noise only
 };
-ChainStart chain_start(const OptimizeOptions& o, int chain);
-double effective_t0_factor(const OptimizeOptions& o);  // chain 0's
+ChainStart chain_start(const OptimizeOptions& o, int chain, int chains);
+double effective_t0_factor(const OptimizeOptions& o);  // that of a single chain
 int effective_sweeps_per_level(const OptimizeOptions& o);
 int effective_chains(const OptimizeOptions& o, std::size_t triangles);
 
