@@ -69,7 +69,7 @@ TEST(TruthRoad, AnnealingRecoversTheRoadOfTestdata) {
   const Tin delaunay = triangulate(read_text_points(std::string(TINOPT_SOURCE_DIR) + "/testdata/road.xyz", {}).points).tin;
   const Rmse d = road_rmse(delaunay, p);
   const Rmse a = road_rmse(optimised(delaunay, Strategy::Anneal, 4), p);
-  // Measured: Delaunay 11.1 mm overall, 36.6 mm near creases; annealed 4.7 and 3.1 mm.
+  // Measured (docs/optimizer.md, "Quality"): Delaunay 36.6 mm near creases, annealed 2.78 (2.75-2.88 over seeds 1-3).
   EXPECT_LT(a.near, 0.2 * d.near);
   EXPECT_LT(a.all, 0.6 * d.all);
 }
@@ -86,8 +86,8 @@ TEST(TruthRoad, OnAFinerRoadAnnealingBeatsGreedy) {
   for (std::uint64_t seed : {1, 2, 3}) runs.push_back(road_rmse(optimised(delaunay, Strategy::Anneal, 4, seed), p));
   std::sort(runs.begin(), runs.end(), [](const Rmse& x, const Rmse& y) { return x.near < y.near; });
   const Rmse a = runs[1];
-  // Measured: Delaunay 50.2 mm near creases, greedy 6.2 mm (stuck), annealed 1.3-5.1 mm over 8 seeds
-  // (median 2.0; seeds 1-3: 5.1, 1.6, 2.4).
+  // Measured (docs/optimizer.md, "Quality"): Delaunay 50.2 mm near creases, greedy 6.91 (stuck), annealed
+  // median 1.10 (1.08-1.11 over seeds 1-3).
   EXPECT_LT(g.near, 0.25 * d.near);
   EXPECT_LT(a.near, 0.1 * d.near);
   EXPECT_LT(a.near, 0.7 * g.near);
@@ -113,8 +113,9 @@ TEST(TruthRoad, OnASparseRoadThinTrianglesMustNotBeCreated) {
   const Rmse d = measure(delaunay);
   const Rmse a = median_of_three_seeds(delaunay, measure);
   const Rmse paper = median_of_three_seeds(delaunay, measure, 0);  // thin triangles allowed
-  // Measured (bench/quality.cpp): Delaunay 18.2 mm near creases, the default 4.7, and 9.6 when thin
-  // triangles may be created: long edges then skip crease points, which the 1/gamma root rewards.
+  // Measured (docs/optimizer.md, "Quality"): Delaunay 18.2 mm near creases, the default 4.86 (4.82-5.06); 9.6
+  // when thin triangles may be created (against 4.7 before the hot chains): long edges then skip crease
+  // points, which the 1/gamma root rewards.
   EXPECT_LT(a.near, 0.3 * d.near);
   EXPECT_GT(paper.near, 1.5 * a.near);
 }
@@ -128,7 +129,8 @@ TEST(TruthRoad, OnTheGentleRoadGammaFourIsNeeded) {
   const Rmse d = road_rmse(delaunay, p);
   const Rmse g1 = road_rmse(optimised(delaunay, Strategy::Anneal, 1), p);
   const Rmse g4 = road_rmse(optimised(delaunay, Strategy::Anneal, 4), p);
-  // Measured: Delaunay 5.0 mm near creases, gamma 1 2.7 mm, gamma 4 0.24-0.57 mm over seeds 1-5.
+  // Measured (docs/optimizer.md, "Quality"): Delaunay 5.02 mm near creases, gamma 1 2.74, gamma 4 0.108
+  // (0.106-0.109 over seeds 1-3).
   EXPECT_GT(g1.near, 0.3 * d.near);
   EXPECT_LT(g4.near, 0.15 * d.near);
   EXPECT_LT(g4.near, 0.3 * g1.near);
