@@ -355,9 +355,8 @@ TEST(OptimizeAnneal, ChainsKeepTheLowestEnergyWhateverTheThreads) {
   EXPECT_EQ(r1.chains, 1);
   EXPECT_EQ(r1.chain_energy, std::vector<double>{r4.chain_energy[0]});
   EXPECT_LE(r4.energy_after, r1.energy_after);
-  if (r4.chain == 0) {
-    EXPECT_TRUE(same_connectivity(a, c));
-  }
+  // The four chains keep chain 0's mesh exactly when chain 0 wins; the chains differ in F (above).
+  EXPECT_EQ(same_connectivity(a, c), r4.chain == 0) << "chain " << r4.chain;
   // Automatic: 4 chains for small TINs, one from 400 k triangles.
   OptimizeOptions automatic;
   EXPECT_EQ(effective_chains(automatic, 1000), 4);
@@ -374,6 +373,9 @@ TEST(OptimizeAnneal, NeverEndsAboveTheInput) {
       OptimizeReport rep;
       run_checked(tin, o, &rep);
       EXPECT_LE(rep.energy_after, rep.energy_before);
+      // Random terrain is far from a local minimum: the annealing itself ends lower, not the fallback.
+      EXPECT_FALSE(rep.restored_input) << "seed " << seed << ", " << to_string(schedule);
+      EXPECT_LT(rep.energy_after, rep.energy_before);
       EXPECT_GT(rep.t0, 0.0);
       EXPECT_FALSE(rep.max_levels_hit);
       EXPECT_EQ(rep.log.size(), static_cast<std::size_t>(rep.levels));
@@ -406,16 +408,27 @@ TEST(OptimizeLocalMinimum, NothingChangesAndNothingIsRestored) {
     EXPECT_EQ(rep.energy_after, rep.energy_before);
   }
   {
-    // The adaptive schedule calibrates from uphill moves and may climb out of the local minimum; it
-    // must end no higher, and if it gives the input back, give it back exactly.
+    // The adaptive schedule calibrates from uphill moves and climbs out of the local minimum to a lower
+    // one by itself (measured F 863 against 899), without the fallback.
     OptimizeReport rep;
     const Tin out = run_checked(tin, options(Strategy::Anneal, Schedule::Adaptive), &rep);
     EXPECT_GT(rep.t0, 0.0);
-    EXPECT_LE(rep.energy_after, rep.energy_before);
-    if (rep.restored_input) {
-      EXPECT_TRUE(same_mesh(tin, out));
-      EXPECT_EQ(rep.energy_after, rep.energy_before);
-    }
+    EXPECT_FALSE(rep.restored_input);
+    EXPECT_LT(rep.energy_after, rep.energy_before);
+    EXPECT_FALSE(same_mesh(tin, out));
+  }
+  {
+    // One hot chain stopped after three levels ends above the local minimum: the input comes back exactly.
+    OptimizeOptions o = options(Strategy::Anneal, Schedule::Adaptive);
+    o.chains = 1;
+    o.t0_factor = 100;
+    o.max_levels = 3;
+    OptimizeReport rep;
+    const Tin out = run_checked(tin, o, &rep);
+    ASSERT_TRUE(rep.restored_input);
+    EXPECT_GT(rep.swaps, 0u);
+    EXPECT_TRUE(same_connectivity(tin, out));
+    EXPECT_EQ(rep.energy_after, rep.energy_before);
   }
 }
 
