@@ -284,14 +284,13 @@ TEST(Rasterize, Cli) {
     EXPECT_EQ(gt[0], 500010);
     EXPECT_EQ(gt[3], 5400041);
     EXPECT_EQ(ds->GetRasterYSize(), 11);
-    // The pixel at column 3, row 4 holds the TIN's z at its centre.
+    // The pixel at column 3, row 4 holds the TIN's z at its centre (which lies inside one triangle).
     float v = 0;
     ASSERT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Read, 3, 4, 1, 1, &v, 1, 1, GDT_Float32, 0, 0, nullptr), CE_None);
     const Tin tin = read_tin(xml);
-    double z;
-    if (locate(tin, 500010 + 3.5 * 2, 5400041 - 4.5 * 2, z) == Where::Inside) {
-      EXPECT_NEAR(v, z, 1e-3);
-    }
+    double z = NAN;
+    ASSERT_EQ(locate(tin, 500010 + 3.5 * 2, 5400041 - 4.5 * 2, z), Where::Inside);
+    EXPECT_NEAR(v, z, 1e-3);
   }
   r = test::run_tinopt("rasterize '" + xml + "' -o '" + tif + "' --res 2", tmp);
   EXPECT_EQ(r.status, 1);
