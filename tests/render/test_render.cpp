@@ -4,6 +4,7 @@
 
 #include <cairo.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -80,6 +81,22 @@ double non_background_fraction(const Image& im, int width) {
   for (int j = 0; j < im.height; ++j)
     for (int i = 0; i < width; ++i) n += !same_colour(im.at(i, j), kBackground);
   return static_cast<double>(n) / (static_cast<double>(width) * im.height);
+}
+
+// Fraction of all pixels that are not grey (channels more than 0.05 apart), and of those where green leads.
+struct Colouring {
+  double coloured = 0, green = 0;
+};
+Colouring colouring(const Image& im) {
+  std::size_t coloured = 0, green = 0;
+  for (int j = 0; j < im.height; ++j)
+    for (int i = 0; i < im.width; ++i) {
+      const Rgb c = im.at(i, j);
+      coloured += std::max({c.r, c.g, c.b}) - std::min({c.r, c.g, c.b}) > 0.05;
+      green += c.g > c.r + 0.05 && c.g > c.b + 0.05;
+    }
+  const double n = static_cast<double>(im.width) * im.height;
+  return {static_cast<double>(coloured) / n, static_cast<double>(green) / n};
 }
 
 // The unit square split along its diagonal (0,0)-(1,1) into two CCW triangles.
@@ -179,14 +196,20 @@ TEST(RenderMap, ImagesHaveTheExpectedSizeAndHeaders) {
 
 TEST(RenderMap, HillshadeAndTintAreNotBlank) {
   const Tin tin = test::random_terrain(2000, 11);
+  std::vector<Image> im;
   for (const bool tint : {false, true}) {
     MapOptions o;
     o.size_px = 256;
     o.tint = tint;
-    const Image im = decode_png(render_map_png(tin, {}, o));
+    im.push_back(decode_png(render_map_png(tin, {}, o)));
     // The TIN covers nearly all of its bounding box; the default window adds 3 % on each side.
-    EXPECT_GT(non_background_fraction(im, im.width), 0.8) << "tint " << tint;
+    EXPECT_GT(non_background_fraction(im.back(), im.back().width), 0.8) << "tint " << tint;
   }
+  // The hillshade alone is grey; the tint colours nearly every pixel of the TIN, green on the low ground.
+  EXPECT_NE(im[0].px, im[1].px);
+  EXPECT_EQ(colouring(im[0]).coloured, 0.0);
+  EXPECT_GT(colouring(im[1]).coloured, 0.75);
+  EXPECT_GT(colouring(im[1]).green, 0.05);
 }
 
 TEST(RenderMap, HillshadeFollowsTheLight) {
@@ -447,6 +470,16 @@ TEST(RenderCli, RendersTheRoadTinAtTheGivenSize) {
   r = test::run_tinopt("render -q '" + tin + "' -o '" + tmp / "c.svg" + "' --tint --hillshade", tmp);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(test::read_file(tmp / "c.svg").find("<svg"), std::string::npos);
+  // --tint colours the same window that --hillshade alone leaves grey.
+  r = test::run_tinopt("render -q '" + tin + "' -o '" + tmp / "d.png" + "' --size 200 --hillshade", tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = test::run_tinopt("render -q '" + tin + "' -o '" + tmp / "e.png" + "' --size 200 --hillshade --tint", tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Image grey = read_png_file(tmp / "d.png"), tinted = read_png_file(tmp / "e.png");
+  ASSERT_EQ(tinted.px.size(), grey.px.size());
+  EXPECT_NE(tinted.px, grey.px);
+  EXPECT_EQ(colouring(grey).coloured, 0.0);
+  EXPECT_GT(colouring(tinted).coloured, 0.75);
 }
 
 TEST(RenderCli, ErrorsLeaveNoFile) {
