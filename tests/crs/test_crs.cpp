@@ -1,12 +1,14 @@
 // Tests of the CRS utilities, the metric frame for lon/lat data, geodesic measures, and lon/lat through the CLI.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <ogr_spatialref.h>
 
 #include <GeographicLib/UTMUPS.hpp>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -126,6 +128,24 @@ std::vector<Vec3> lonlat_grid(double lon0, double lon1, double lat0, double lat1
   return g;
 }
 
+// lon/lat (WGS 84) -> the projection given as a PROJ string, by PROJ through GDAL: an implementation
+// independent of the metric frame's GeographicLib (the two agree to 10 nm on the grids below).
+std::vector<Vec3> proj_forward(const std::string& proj, const std::vector<Vec3>& lonlat) {
+  OGRSpatialReference from, to;
+  EXPECT_EQ(from.SetWellKnownGeogCS("WGS84"), OGRERR_NONE);
+  EXPECT_EQ(to.importFromProj4(proj.c_str()), OGRERR_NONE) << proj;
+  from.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  to.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+  std::unique_ptr<OGRCoordinateTransformation> ct(OGRCreateCoordinateTransformation(&from, &to));
+  std::vector<Vec3> out = lonlat;
+  if (!ct) {
+    ADD_FAILURE() << "no transformation to " << proj;
+    return out;
+  }
+  for (Vec3& p : out) EXPECT_TRUE(ct->Transform(1, &p.x, &p.y)) << p.x << " " << p.y;
+  return out;
+}
+
 // Max round-trip error, in metres, of to_metric then from_metric.
 double round_trip_error(const MetricFrame& f, const std::vector<Vec3>& lonlat) {
   std::vector<Vec3> p = lonlat;
@@ -191,6 +211,15 @@ TEST(MetricFrame, WideDataGetsALocalTransverseMercator) {
   EXPECT_NEAR(f.lon0, 10, 1e-12);
   EXPECT_EQ(tinopt::describe(f), "transverse Mercator at lon0 10");
   EXPECT_LT(round_trip_error(f, g), 1e-6);
+  // Against PROJ's transverse Mercator (Poder/Engsager) at lon0 10, k0 1, no false easting or northing.
+  std::vector<Vec3> p = g;
+  tinopt::to_metric(f, p);
+  const std::vector<Vec3> want = proj_forward("+proj=tmerc +lat_0=0 +lon_0=10 +k=1 +x_0=0 +y_0=0 +datum=WGS84", g);
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    EXPECT_NEAR(p[k].x, want[k].x, 1e-6) << g[k].x << " " << g[k].y;
+    EXPECT_NEAR(p[k].y, want[k].y, 1e-6) << g[k].x << " " << g[k].y;
+    EXPECT_EQ(p[k].z, g[k].z);
+  }
 }
 
 TEST(MetricFrame, PolarCapGetsUps) {
@@ -210,8 +239,18 @@ TEST(MetricFrame, PolarCapGetsUps) {
   }
   // Antarctica, centre below 80°S.
   const auto south = lonlat_grid(0, 90, -88, -81);
-  EXPECT_EQ(tinopt::describe(tinopt::metric_frame_for(south)), "UPS south");
-  EXPECT_LT(round_trip_error(tinopt::metric_frame_for(south), south), 1e-6);
+  const MetricFrame s = tinopt::metric_frame_for(south);
+  EXPECT_EQ(tinopt::describe(s), "UPS south");
+  EXPECT_LT(round_trip_error(s, south), 1e-6);
+  // Against PROJ's polar stereographic with UPS south's parameters (EPSG:32761: k0 0.994, 2000 km false E/N).
+  p = south;
+  tinopt::to_metric(s, p);
+  const std::vector<Vec3> want =
+      proj_forward("+proj=stere +lat_0=-90 +lon_0=0 +k=0.994 +x_0=2000000 +y_0=2000000 +datum=WGS84", south);
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    EXPECT_NEAR(p[k].x, want[k].x, 1e-6) << south[k].x << " " << south[k].y;
+    EXPECT_NEAR(p[k].y, want[k].y, 1e-6) << south[k].x << " " << south[k].y;
+  }
   // Wide in one hemisphere (Canada, 80° of longitude): polar stereographic too.
   EXPECT_EQ(tinopt::describe(tinopt::metric_frame_for(lonlat_grid(-140, -60, 45, 70))), "UPS north");
 }
