@@ -351,11 +351,23 @@ TEST(LonLatRoundTrip, OptimizeAndContourTransformToTSrs) {
   ASSERT_EQ(r.status, 0) << r.err;
   const Layer c = read_layer(tmp / "c.gpkg");
   ASSERT_GT(c.features, 0u);
-  for (const auto& line : c.lines)
-    for (const auto& p : line) {
-      EXPECT_NEAR(p[0], 9.0, 0.1);   // zone 32's central meridian
-      EXPECT_NEAR(p[1], 48.75, 0.1);
+  // The same contours as in UTM, each vertex transformed: compared with GeographicLib's inverse UTM.
+  r = test::run_tinopt("contour '" + (tmp / "utm.ply") + "' -i 2 -o '" + (tmp / "c_utm.gpkg") + "'", tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Layer cu = read_layer(tmp / "c_utm.gpkg");
+  ASSERT_EQ(c.lines.size(), cu.lines.size());
+  EXPECT_EQ(c.elev, cu.elev);
+  std::size_t compared = 0;
+  for (std::size_t j = 0; j < c.lines.size(); ++j) {
+    ASSERT_EQ(c.lines[j].size(), cu.lines[j].size()) << "line " << j;
+    for (std::size_t k = 0; k < c.lines[j].size(); ++k, ++compared) {
+      double lat = 0, lon = 0;
+      GeographicLib::UTMUPS::Reverse(32, true, cu.lines[j][k][0], cu.lines[j][k][1], lat, lon);
+      EXPECT_NEAR(c.lines[j][k][0], lon, 1e-9) << "line " << j << " vertex " << k;  // 1e-9 degrees: 0.1 mm
+      EXPECT_NEAR(c.lines[j][k][1], lat, 1e-9) << "line " << j << " vertex " << k;
     }
+  }
+  EXPECT_GT(compared, 100u);
   r = test::run_tinopt("triangulate '" + kRoad + "' -o '" + (tmp / "nocrs.ply") + "'", tmp);
   ASSERT_EQ(r.status, 0) << r.err;
   r = test::run_tinopt("contour '" + (tmp / "nocrs.ply") + "' -i 2 --t_srs EPSG:4326 -o '" + (tmp / "x.gpkg") + "'", tmp);
