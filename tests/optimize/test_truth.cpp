@@ -69,7 +69,8 @@ TEST(TruthRoad, AnnealingRecoversTheRoadOfTestdata) {
   const Tin delaunay = triangulate(read_text_points(std::string(TINOPT_SOURCE_DIR) + "/testdata/road.xyz", {}).points).tin;
   const Rmse d = road_rmse(delaunay, p);
   const Rmse a = road_rmse(optimised(delaunay, Strategy::Anneal, 4), p);
-  // Measured (docs/optimizer.md, "Quality"): Delaunay 36.6 mm near creases, annealed 2.78 (2.75-2.88 over seeds 1-3).
+  // Measured (docs/optimizer.md, "Quality"; overall from bench/tinopt_quality): Delaunay 11.1 mm overall, 36.6 mm
+  // near creases; annealed 4.7 and 2.78 (2.75-2.88 over seeds 1-3).
   EXPECT_LT(a.near, 0.2 * d.near);
   EXPECT_LT(a.all, 0.6 * d.all);
 }
