@@ -335,6 +335,7 @@ TEST(OptimizeAnneal, ChainsKeepTheLowestEnergyWhateverTheThreads) {
   const Tin tin = test::random_terrain(600, 85);
   OptimizeOptions o = options(Strategy::Anneal);
   o.chains = 4;
+  o.t0_factor = kColdStart;  // one start for all chains: chain 0 is then the one-chain run
   OptimizeReport r4, r4_one_thread, r1;
   const Tin a = run_checked(tin, o, &r4);
   o.threads = 1;  // the chains then run one after the other instead of two at a time
@@ -357,6 +358,14 @@ TEST(OptimizeAnneal, ChainsKeepTheLowestEnergyWhateverTheThreads) {
   EXPECT_LE(r4.energy_after, r1.energy_after);
   // The four chains keep chain 0's mesh exactly when chain 0 wins; the chains differ in F (above).
   EXPECT_EQ(same_connectivity(a, c), r4.chain == 0) << "chain " << r4.chain;
+  // Automatic starts: several chains alternate hot (even) and cold (odd); a single chain is cold.
+  const OptimizeOptions defaults;
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(chain_start(defaults, k, 4).hot, k % 2 == 0) << k;
+    EXPECT_EQ(chain_start(defaults, k, 4).t0_factor, k % 2 == 0 ? kHotStart : kColdStart) << k;
+    EXPECT_FALSE(chain_start(o, k, 4).hot) << "a t0 factor of the user's applies to every chain";
+  }
+  EXPECT_FALSE(chain_start(defaults, 0, 1).hot);
   // Automatic: 4 chains for small TINs, one from 400 k triangles.
   OptimizeOptions automatic;
   EXPECT_EQ(effective_chains(automatic, 1000), 4);
