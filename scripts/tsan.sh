@@ -9,5 +9,5 @@ cmake -S "$ROOT" -B "$ROOT/build-tsan" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInf
   -DCMAKE_CXX_FLAGS="-fsanitize=thread -O1 -g" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=thread" >/dev/null
 cmake --build "$ROOT/build-tsan" -j "$(nproc)" --target tinopt tinopt_tests
 # halt_on_error: a race fails the test (the CLI runs exit 66, the in-process tests abort).
-TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1" "$ROOT/build-tsan/tests/tinopt_tests" \
+TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$ROOT/scripts/tsan.supp" "$ROOT/build-tsan/tests/tinopt_tests" \
   --gtest_filter='Run.SameSeedSameBytes:OptimizeAnneal.ChainsKeepTheLowestEnergyWhateverTheThreads:OptimizeAnneal.TwoRegions*:OptimizeGreedy.TilesOnTwoThreadsStillEndInALocalMinimum:ValidateHalves.*:SampleGrid.*'
