@@ -379,16 +379,20 @@ std::vector<std::vector<Index>> boundary_loops(const Tin& tin) {
   return loops;
 }
 
+// LandXML's coordinate order: northing, easting, elevation.
+void put_northing_easting_z(OutputBuffer& out, const Vec3& v) {
+  out.put_double(v.y);
+  out.put(' ');
+  out.put_double(v.x);
+  out.put(' ');
+  out.put_double(v.z);
+}
+
 void put_point_list(OutputBuffer& out, const Tin& tin, const std::vector<Index>& vs, bool close) {
   out.put("<PntList3D>");
   for (std::size_t i = 0; i < vs.size() + (close ? 1 : 0); ++i) {
-    const Vec3& v = tin.vertices[vs[i % vs.size()]];
     if (i > 0) out.put(' ');
-    out.put_double(v.y);
-    out.put(' ');
-    out.put_double(v.x);
-    out.put(' ');
-    out.put_double(v.z);
+    put_northing_easting_z(out, tin.vertices[vs[i % vs.size()]]);
   }
   out.put("</PntList3D>");
 }
@@ -474,11 +478,7 @@ void write_landxml(const Tin& tin, OutputBuffer& out, std::string_view surface_n
     out.put("<P id=\"");
     out.put_int(id++);
     out.put("\">");
-    out.put_double(v.y);
-    out.put(' ');
-    out.put_double(v.x);
-    out.put(' ');
-    out.put_double(v.z);
+    put_northing_easting_z(out, v);
     out.put("</P>\n");
   }
   out.put("        </Pnts>\n        <Faces>\n");
