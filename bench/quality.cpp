@@ -78,8 +78,14 @@ Case road_case(const std::string& name, double z_scale, std::size_t n_random) {
           [p](double x, double y) { return terrains::distance_to_crease(p, x, y); }, terrains::extent(p)};
 }
 
-Case roof_case(const std::string& name, std::size_t n_random) {
+// The roof with equal half sides: a square pyramid.
+terrains::RoofParams pyramid() {
   terrains::RoofParams p;
+  p.half_length = p.half_width;
+  return p;
+}
+
+Case roof_case(const std::string& name, std::size_t n_random, const terrains::RoofParams& p = {}) {
   terrains::SampleParams s = terrains::kRoofSampling;
   s.n_random = n_random;
   return {name, terrains::sample_roof(p, s), [p](double x, double y) { return terrains::roof_height(p, x, y); },
@@ -99,8 +105,6 @@ Case lidar_case(const std::string& name, const Params& p, Height height, terrain
 std::vector<Case> lidar_cases() {
   terrains::RoadParams gentle;
   gentle.z_scale = 0.1;
-  terrains::RoofParams pyramid;
-  pyramid.half_length = pyramid.half_width;
   const auto road = [](const terrains::RoadParams& p, double x, double y) { return terrains::road_height(p, x, y); };
   const auto terrace = [](const terrains::TerraceParams& p, double x, double y) {
     return terrains::terrace_height(p, x, y);
@@ -112,7 +116,7 @@ std::vector<Case> lidar_cases() {
     out.push_back(lidar_case("road" + how, terrains::RoadParams{}, road, pattern));
     out.push_back(lidar_case("gentle road" + how, gentle, road, pattern));
     out.push_back(lidar_case("terraces" + how, terrains::TerraceParams{}, terrace, pattern));
-    out.push_back(lidar_case("pyramid" + how, pyramid, roof, pattern));
+    out.push_back(lidar_case("pyramid" + how, pyramid(), roof, pattern));
   }
   return out;
 }
@@ -149,15 +153,7 @@ int main(int argc, char** argv) {
       roof_case("roof (testdata)", 1200),        roof_case("roof dense", 4000),
       hill_case("smooth hill, random", false),   hill_case("smooth hill, 4 m grid", true),
   };
-  {
-    terrains::RoofParams pyramid;
-    pyramid.half_length = pyramid.half_width;
-    terrains::SampleParams s = terrains::kRoofSampling;
-    cases.push_back({"pyramid (crease points)", terrains::sample_roof(pyramid, s),
-                     [pyramid](double x, double y) { return terrains::roof_height(pyramid, x, y); },
-                     [pyramid](double x, double y) { return terrains::distance_to_crease(pyramid, x, y); },
-                     terrains::extent(pyramid)});
-  }
+  cases.push_back(roof_case("pyramid (crease points)", terrains::kRoofSampling.n_random, pyramid()));
   for (Case& c : lidar_cases()) cases.push_back(std::move(c));
   const EnergyParams c4{EnergyKind::Cosine, 4}, c1{EnergyKind::Cosine, 1}, curv{EnergyKind::Curvature, 1};
   std::vector<Config> configs = {

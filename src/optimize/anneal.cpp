@@ -49,11 +49,14 @@ struct EvalCache {
     const std::uint8_t c = get(e);
     return c == kStale || (c == kAllowed && delta[e] < kHopeless * temperature);
   }
-  void store(Index e, const SwapEval& ev, double floor) {
-    set(e, !ev.allowed()       ? static_cast<std::uint8_t>(kRejected + static_cast<int>(ev.rejection))
-           : is_tie(ev, floor) ? std::uint8_t{kTie}
-                               : std::uint8_t{kAllowed});
+  // Caches a fresh evaluation; returns its code.
+  std::uint8_t store(Index e, const SwapEval& ev, double floor) {
+    const std::uint8_t c = !ev.allowed()       ? static_cast<std::uint8_t>(kRejected + static_cast<int>(ev.rejection))
+                           : is_tie(ev, floor) ? std::uint8_t{kTie}
+                                               : std::uint8_t{kAllowed};
+    set(e, c);
     delta[e] = ev.delta;
+    return c;
   }
 };
 
@@ -101,8 +104,7 @@ RegionLevel sweep_region(OptMesh& m, const std::vector<Index>& edges, const std:
     if (code == kStale) {
       ev = evaluate_swap(m, e);
       fresh = true;
-      cache.store(e, ev, floor);
-      code = cache.get(e);
+      code = cache.store(e, ev, floor);
       if (code >= kRejected) ++out.counters.rejected[code - kRejected];
     }
     if (code != kAllowed) return;

@@ -92,12 +92,14 @@ std::size_t peel(Tin& tin, std::vector<Index> candidates, Goes&& goes, std::vect
     std::vector<char> still(lost.size(), 0);  // an edge of a removed triangle that a kept one also has
     for (const Triangle& t : tin.triangles)
       for (Index i = 0; i < 3; ++i) {
-        const auto it = std::lower_bound(lost.begin(), lost.end(), edge_key(t[i], t[next3(i)]));
-        if (it != lost.end() && *it == edge_key(t[i], t[next3(i)])) still[it - lost.begin()] = 1;
+        const std::uint64_t k = edge_key(t[i], t[next3(i)]);
+        const auto it = std::lower_bound(lost.begin(), lost.end(), k);
+        if (it != lost.end() && *it == k) still[it - lost.begin()] = 1;
       }
     std::erase_if(*constrained, [&](const std::array<Index, 2>& e) {
-      const auto it = std::lower_bound(lost.begin(), lost.end(), edge_key(e[0], e[1]));
-      return it != lost.end() && *it == edge_key(e[0], e[1]) && !still[it - lost.begin()];
+      const std::uint64_t k = edge_key(e[0], e[1]);
+      const auto it = std::lower_bound(lost.begin(), lost.end(), k);
+      return it != lost.end() && *it == k && !still[it - lost.begin()];
     });
   }
   return count;
