@@ -2,6 +2,7 @@
 // edge to another, and its successor is the segment of level k in the triangle across its exit edge. The
 // segments are never matched by coordinates, so curves cannot fork or break at near-equal points.
 #include "contour/contour.h"
+#include "contour/contour_internal.h"
 
 #include <algorithm>
 #include <cmath>
@@ -54,9 +55,11 @@ Crossings find_crossings(const Tin& tin, const std::vector<double>& levels) {
   return c;
 }
 
-// Drops consecutive repeats and spurs (P, Q, P -> P): both come from levels running exactly through
-// vertices or along edges, where the crossings of several edges coincide.
-void clean(std::vector<Vec3>& p, bool closed) {
+}  // namespace
+
+namespace contour_detail {
+
+void clean(std::vector<Vec3>& p, bool closed, bool keep_point) {
   if (closed && !p.empty()) p.pop_back();  // work on the ring without its closing point
   std::vector<Vec3> s;
   s.reserve(p.size());
@@ -86,18 +89,21 @@ void clean(std::vector<Vec3>& p, bool closed) {
     }
     if (s.size() >= 3) s.push_back(s.front());
     else s.clear();
-  } else if (s.size() < 2) {
+  } else if (s.size() < 2 && !keep_point) {
     s.clear();
   }
   p.swap(s);
 }
 
+}  // namespace contour_detail
+
+namespace {
+
 class Tracer {
  public:
-  Tracer(const Tin& tin, const std::vector<double>& levels, const Crossings& c, bool clockwise)
-      : tin_(tin), levels_(levels), c_(c), clockwise_(clockwise) {}
+  Tracer(const Tin& tin, const std::vector<double>& levels, const Crossings& c, bool clockwise, bool keep_points)
+      : tin_(tin), levels_(levels), c_(c), clockwise_(clockwise), keep_points_(keep_points) {}
 
-  // Every curve of levels [k0, k1), in order.
   // Every curve of levels [k0, k1), in order; visited has one flag per segment id (threads share it:
   // they touch different levels, so different bytes).
   void trace(std::size_t k0, std::size_t k1, std::vector<ContourLine>& out, std::vector<char>& visited) const {
@@ -116,18 +122,25 @@ class Tracer {
           start = p;
         }
         if (closed) start = t0;
-        ContourLine line{level, k, closed, {}};
+        ContourLine line;
+        line.level = level;
+        line.level_index = k;
+        line.closed = closed;
         Edges ed = edges(start, level);
         line.points.push_back(crossing(start, ed.from, level));
+        if (!closed) line.from_edge = edge_key(start, ed.from);
         for (Index t = start;;) {
           visited[id(t, k)] = 1;
           ed = edges(t, level);
           line.points.push_back(crossing(t, ed.to, level));
           const Index n = succ(t, k);
-          if (n == kNone || n == start) break;
+          if (n == kNone || n == start) {
+            if (!closed) line.to_edge = edge_key(t, ed.to);
+            break;
+          }
           t = n;
         }
-        clean(line.points, closed);
+        contour_detail::clean(line.points, closed, keep_points_ && !closed);
         if (!line.points.empty()) out.push_back(std::move(line));
       }
     }
@@ -150,6 +163,13 @@ class Tracer {
     Edges e = lone_high ? Edges{next3(v), prev3(v)} : Edges{prev3(v), next3(v)};
     if (clockwise_) std::swap(e.from, e.to);
     return e;
+  }
+
+  // Edge slot e of triangle t as its vertex pair, smaller index first.
+  std::array<Index, 2> edge_key(Index t, Index e) const {
+    const Triangle& tri = tin_.triangles[t];
+    const Index a = tri[next3(e)], b = tri[prev3(e)];
+    return {std::min(a, b), std::max(a, b)};
   }
 
   bool crosses(Index t, std::size_t k) const { return k - c_.first[t] < c_.count[t]; }
@@ -186,6 +206,7 @@ class Tracer {
   const std::vector<double>& levels_;
   const Crossings& c_;
   bool clockwise_;
+  bool keep_points_;
 };
 
 }  // namespace
@@ -227,8 +248,10 @@ long long contour_level_number(double level, const ContourLevels& spec) {
   return std::llround((level - spec.offset) / spec.interval);
 }
 
-std::vector<ContourLine> contour(const Tin& tin, const std::vector<double>& levels, const ProgressFn& progress,
-                                 int threads) {
+namespace contour_detail {
+
+std::vector<ContourLine> trace_curves(const Tin& tin, const std::vector<double>& levels, const ProgressFn& progress,
+                                      int threads, bool keep_points) {
   if (!std::is_sorted(levels.begin(), levels.end()) ||
       std::adjacent_find(levels.begin(), levels.end()) != levels.end())
     throw Error("contour levels must be strictly ascending");
@@ -240,7 +263,7 @@ std::vector<ContourLine> contour(const Tin& tin, const std::vector<double>& leve
   }
   const Crossings c = find_crossings(tin, levels);
   if (progress) progress(0.3);
-  const Tracer tracer(tin, levels, c, area < 0);
+  const Tracer tracer(tin, levels, c, area < 0, keep_points);
   const std::size_t nl = levels.size();
   // Two threads take the levels below and above the median segment; the output does not depend on it.
   std::size_t split = nl;
@@ -257,6 +280,13 @@ std::vector<ContourLine> contour(const Tin& tin, const std::vector<double>& leve
   part[0].insert(part[0].end(), std::make_move_iterator(part[1].begin()), std::make_move_iterator(part[1].end()));
   if (progress) progress(1.0);
   return std::move(part[0]);
+}
+
+}  // namespace contour_detail
+
+std::vector<ContourLine> contour(const Tin& tin, const std::vector<double>& levels, const ProgressFn& progress,
+                                 int threads) {
+  return contour_detail::trace_curves(tin, levels, progress, threads, false);
 }
 
 }  // namespace tinopt

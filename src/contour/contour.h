@@ -6,6 +6,7 @@
 // z, so both triangles of an edge produce bit-identical points. The high side of every curve is on its
 // right (GDAL's convention).
 #pragma once
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -39,6 +40,13 @@ struct ContourLine {
   std::size_t level_index = 0;  // position of `level` in the levels passed to contour()
   bool closed = false;          // closed: points.front() == points.back()
   std::vector<Vec3> points;     // z == level
+  // The topological ends of an open curve: the edges (vertex pairs of the TIN passed to contour(), smaller
+  // index first) through which it enters its first triangle and leaves its last one. That is a boundary edge
+  // (no neighbour), or the edge to an inconsistently wound neighbour. points.front() is the crossing on
+  // from_edge and points.back() the crossing on to_edge, bit for bit: the clean-up only removes repeats and
+  // spur tips between the ends, never an end itself (a spur at an end, P Q P, keeps the first P, which is the
+  // same point). {kNone, kNone} for closed curves, and in the lines of join_pieces() (contour_pieces.h).
+  std::array<Index, 2> from_edge{kNone, kNone}, to_edge{kNone, kNone};
 };
 
 // All curves of all levels (ascending, as contour_levels() gives them); lines ordered by level, then by
