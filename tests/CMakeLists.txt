@@ -7,6 +7,7 @@ add_executable(tinopt_tests
   apps/test_cli.cpp
   apps/test_options.cpp
   contour/test_contour.cpp
+  contour/test_contour_pieces.cpp
   core/test_duplicates.cpp
   core/test_enum_table.cpp
   core/test_holes.cpp
