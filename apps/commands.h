@@ -12,5 +12,8 @@ void add_contour_command(CLI::App& app);
 void add_render_command(CLI::App& app);
 // run records the whole command line in its report.
 void add_run_command(CLI::App& app, int argc, char** argv);
+// tiles plan | run | merge | list | slurm (merge records the command line too).
+void add_tiles_command(CLI::App& app, int argc, char** argv);
+void add_tiles_slurm_command(CLI::App* tiles);
 
 }  // namespace tinopt::cli

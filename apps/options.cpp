@@ -201,4 +201,53 @@ ContourLevels to_contour_levels(const ContourArgs& a, bool require_levels) {
 
 ContourWriteOptions to_contour_write_options(const ContourArgs& a) { return a.write; }
 
+void add_run_options(CLI::App* cmd, RunArgs& a) {
+  add_point_options(cmd, a.points);
+  add_optimize_options(cmd, a.optimize, false);
+  add_contour_options(cmd, a.contours);
+  cmd->add_option("--t_srs", a.run.t_srs, "Write every output in this CRS (the input's by default)");
+  cmd->add_option("--tin-format", a.run.tin_format, "TIN files: " + kTinFormats.list(" | ", " | "))
+      ->check(choices(kTinFormats))
+      ->capture_default_str();
+  cmd->add_option("--contour-format", a.run.contour_format, "Contour files: " + kVectorFormats.list(" | ", " | "))
+      ->check(choices(kVectorFormats))
+      ->capture_default_str();
+  cmd->add_option("--image-size", a.run.image_px, "Longest side of each picture in report.html (pixels)")
+      ->check(CLI::Range(64, 8192))
+      ->capture_default_str();
+  cmd->add_flag("--no-html", a.no_html, "Skip report.html and its pictures");
+}
+
+RunOptions to_run_options(const RunArgs& a) {
+  RunOptions o = a.run;
+  o.read = to_read_options(a.points);
+  o.triangulate = to_triangulate_options(a.points);
+  o.constraints = a.points.constraints;
+  o.optimize = to_optimize_options(a.optimize);
+  o.levels = to_contour_levels(a.contours, false);
+  o.simplify = a.contours.simplify;
+  o.contour_write = to_contour_write_options(a.contours);
+  o.html = !a.no_html;
+  return o;
+}
+
+void print_run_summary(const RunResult& r, const std::string& outdir, bool levels_shown) {
+  if (levels_shown && r.report["optimize"]["levels"].get<int>() > 0) std::fputc('\n', stderr);
+  const auto& opt = r.report["optimize"];
+  const auto& c = r.report["contours"];
+  std::fprintf(stderr, "tinopt: %zu points, %zu triangles; F^%s %.6g -> %.6g (%+.1f %%) in %.2f s\n",
+               r.report["input"]["points_read"].get<std::size_t>(), opt["faces"].get<std::size_t>(),
+               opt["energy"].get<std::string>().c_str(), opt["F_before"].get<double>(), opt["F_after"].get<double>(),
+               opt["F_before"].get<double>() != 0
+                   ? 100 * (opt["F_after"].get<double>() / opt["F_before"].get<double>() - 1)
+                   : 0.0,
+               opt["seconds"].get<double>());
+  std::fprintf(stderr, "tinopt: %zu contour levels; %zu lines (Delaunay), %zu lines (optimised)\n",
+               c["levels"].get<std::size_t>(), c["delaunay"]["features"].get<std::size_t>(),
+               c["optimized"]["features"].get<std::size_t>());
+  std::fprintf(stderr, "tinopt: %zu files written to %s in %.2f s\n", r.files.size(), outdir.c_str(),
+               r.report["timings"]["total"].get<double>());
+  if (!r.report_html.empty()) std::printf("%s\n", r.report_html.c_str());
+}
+
 }  // namespace tinopt::cli

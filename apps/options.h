@@ -76,4 +76,17 @@ void add_contour_options(CLI::App* cmd, ContourArgs& a);
 ContourLevels to_contour_levels(const ContourArgs& a, bool require_levels);
 ContourWriteOptions to_contour_write_options(const ContourArgs& a);
 
+// Everything `run` takes besides its inputs and output folder (tiles plan records the same set).
+struct RunArgs {
+  RunOptions run;  // inputs, output folder, CRS, formats, picture size, overwrite: bound in place
+  PointArgs points;
+  OptimizeArgs optimize;
+  ContourArgs contours;
+  bool no_html = false, quiet = false;
+};
+void add_run_options(CLI::App* cmd, RunArgs& a);
+RunOptions to_run_options(const RunArgs& a);
+// The lines run (and tiles merge) print on stderr when done; the report's path on stdout.
+void print_run_summary(const RunResult& r, const std::string& outdir, bool levels_shown);
+
 }  // namespace tinopt::cli

@@ -26,4 +26,8 @@ inline int orient2d(const Vec3& a, const Vec3& b, const Vec3& c) {
   return detail::orient2d_exact(a.x, a.y, b.x, b.y, c.x, c.y);
 }
 
+// +1 if d lies inside the circle through a, b, c (counter-clockwise in XY), -1 outside, 0 on it. Exact
+// (CGAL's filtered predicate); the tiles use it to prove a triangle final (pipeline/tiles.h).
+int incircle(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
 }  // namespace tinopt

@@ -37,12 +37,13 @@ PointCloud read_raster(const std::string& path, const RasterReadOptions& options
 
 }  // namespace
 
-PointCloud read_points(const std::vector<std::string>& paths, const PointReadOptions& options,
-                       PointReadReport* report, const ProgressFn& progress) {
+void for_each_point_file(const std::vector<std::string>& paths, const PointReadOptions& options,
+                         const PointFileSink& sink, PointReadReport* report, const ProgressFn& progress) {
   if (paths.empty()) throw Error("no input files given");
-  PointCloud all;
   // --crs replaces whatever the files say.
   const std::string crs_override = options.crs.empty() ? std::string() : crs_from_user_input(options.crs);
+  std::string first_crs;
+  std::size_t total = 0;
   for (std::size_t k = 0; k < paths.size(); ++k) {
     const std::string& path = paths[k];
     const std::string ext = lower_extension(path);
@@ -80,25 +81,39 @@ PointCloud read_points(const std::vector<std::string>& paths, const PointReadOpt
                   " .shp .gpkg .geojson)");
     }
     if (!crs_override.empty()) cloud.crs = crs_override;
-    if (k > 0 && !cloud.crs.empty() && !all.crs.empty() && cloud.crs != all.crs)
+    if (k > 0 && !cloud.crs.empty() && !first_crs.empty() && cloud.crs != first_crs)
       throw Error(path + ": its CRS differs from that of " + paths.front());
-    if (all.crs.empty()) all.crs = cloud.crs;
-    all.lonlat_named = all.lonlat_named || cloud.lonlat_named;
+    if (first_crs.empty()) first_crs = cloud.crs;
     // One outline per input: the rings of several rasters could overlap, so only a single input keeps its own.
-    if (paths.size() == 1)
-      all.outline = std::move(cloud.outline);
-    else if (!cloud.outline.empty())
+    if (paths.size() > 1 && !cloud.outline.empty()) {
       file.warnings.push_back("several inputs: the TIN covers the hull of all their points, not this raster's outline");
+      cloud.outline.clear();
+    }
     file.points = cloud.points.size();
     if (file.records == 0) file.records = file.points;
     file.crs = cloud.crs;
-    if (all.points.empty())
-      all.points = std::move(cloud.points);
-    else
-      all.points.insert(all.points.end(), cloud.points.begin(), cloud.points.end());
-    if (report) report->files.push_back(std::move(file));
+    total += file.points;
+    if (report) report->files.push_back(file);
+    sink(k, std::move(cloud), file);
   }
-  if (report) report->points = all.points.size();
+  if (report) report->points = total;
+}
+
+PointCloud read_points(const std::vector<std::string>& paths, const PointReadOptions& options,
+                       PointReadReport* report, const ProgressFn& progress) {
+  PointCloud all;
+  for_each_point_file(
+      paths, options,
+      [&](std::size_t, PointCloud&& cloud, const InputFileReport&) {
+        if (all.crs.empty()) all.crs = cloud.crs;
+        all.lonlat_named = all.lonlat_named || cloud.lonlat_named;
+        if (paths.size() == 1) all.outline = std::move(cloud.outline);
+        if (all.points.empty())
+          all.points = std::move(cloud.points);
+        else
+          all.points.insert(all.points.end(), cloud.points.begin(), cloud.points.end());
+      },
+      report, progress);
   return all;
 }
 

@@ -1,5 +1,6 @@
 // Reads points from any supported source, chosen by extension, and says what it found.
 #pragma once
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -41,5 +42,11 @@ struct PointReadReport {
 // file or bad record, and when the files disagree on their CRS.
 PointCloud read_points(const std::vector<std::string>& paths, const PointReadOptions& options,
                        PointReadReport* report = nullptr, const ProgressFn& progress = {});
+
+// The same, one file at a time: `sink` gets each file's points (with its CRS, after --crs) and its report
+// entry as soon as it is read, so a caller that spills them (tiles plan) never holds more than one file.
+using PointFileSink = std::function<void(std::size_t file_index, PointCloud&& cloud, const InputFileReport& file)>;
+void for_each_point_file(const std::vector<std::string>& paths, const PointReadOptions& options,
+                         const PointFileSink& sink, PointReadReport* report = nullptr, const ProgressFn& progress = {});
 
 }  // namespace tinopt

@@ -17,10 +17,18 @@ void restore_points(const GeometryFrame& frame, std::vector<Vec3>& points, const
 
 FrameCurves contour_in_frame(const Tin& frame_tin, const GeometryFrame& frame, const std::vector<double>& levels,
                              double simplify, const std::string& target_crs, const ProgressFn& progress) {
-  std::vector<double> scaled = levels;
-  for (double& z : scaled) z *= frame.z_scale;
+  return curves_in_frame(contour(frame_tin, frame_levels(frame, levels), progress), frame, levels, simplify, target_crs);
+}
+
+std::vector<double> frame_levels(const GeometryFrame& frame, std::vector<double> levels) {
+  for (double& z : levels) z *= frame.z_scale;
+  return levels;
+}
+
+FrameCurves curves_in_frame(std::vector<ContourLine> lines, const GeometryFrame& frame,
+                            const std::vector<double>& levels, double simplify, const std::string& target_crs) {
   FrameCurves c;
-  c.frame = contour(frame_tin, scaled, progress);
+  c.frame = std::move(lines);
   if (simplify > 0) c.frame = simplify_contours(std::move(c.frame), simplify);
   c.output = c.frame;
   const bool moved = frame.geographic || frame.z_scale != 1 || !target_crs.empty();

@@ -20,6 +20,14 @@ struct FrameCurves {
 FrameCurves contour_in_frame(const Tin& frame_tin, const GeometryFrame& frame, const std::vector<double>& levels,
                              double simplify, const std::string& target_crs = "", const ProgressFn& progress = {});
 
+// The levels as the frame's TIN holds heights (z scaled).
+std::vector<double> frame_levels(const GeometryFrame& frame, std::vector<double> levels);
+
+// What contour_in_frame does after contouring: `lines` (in the frame, level_index into `levels`) simplified and
+// restored. The tiles' merge calls it on the pieces it joined.
+FrameCurves curves_in_frame(std::vector<ContourLine> lines, const GeometryFrame& frame,
+                            const std::vector<double>& levels, double simplify, const std::string& target_crs = "");
+
 // For a TIN as read from a file: builds its frame from tin.crs and returns the output curves.
 // The curves are in target_crs when it is not empty (--t_srs), else in the TIN's CRS.
 std::vector<ContourLine> contour_tin(const Tin& tin, const std::vector<double>& levels, double simplify,

@@ -1,4 +1,5 @@
 #include "pipeline/run_pipeline.h"
+#include "pipeline/run_outputs.h"
 
 #include <sys/resource.h>
 
@@ -24,37 +25,10 @@
 namespace tinopt {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using Clock = RunClock;
 using nlohmann::json;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-// Stage timer: the wall time of each stage goes into the report's "timings".
-class Stages {
- public:
-  explicit Stages(const RunHooks& hooks) : hooks_(hooks) {}
-  ProgressFn begin(const std::string& name, const std::string& label) {
-    name_ = name;
-    start_ = Clock::now();
-    return hooks_.progress && !label.empty() ? hooks_.progress(label) : ProgressFn{};
-  }
-  void end() {
-    add(name_, seconds_since(start_));
-    if (hooks_.step_done) hooks_.step_done();
-  }
-  void add(const std::string& name, double seconds) { timings_[name] = timings_.value(name, 0.0) + seconds; }
-  json timings(double total) const {
-    json t = timings_;
-    t["total"] = total;
-    return t;
-  }
-
- private:
-  const RunHooks& hooks_;
-  std::string name_;
-  Clock::time_point start_;
-  json timings_ = json::object();
-};
 
 std::size_t peak_memory_bytes() {
   rusage u{};
@@ -238,17 +212,10 @@ OutputTins write_tins(const PointsTin& points, Tin& delaunay, Tin& optimized, co
   return t;
 }
 
-// Height curves of both TINs at the same levels, which the Delaunay TIN's height range decides.
-struct Curves {
-  ContourLevels spec;  // with the interval chosen when none was given
-  std::vector<double> levels;
-  FrameCurves delaunay, optimized;
-};
-
-Curves contour_both(const Tin& delaunay_frame, const Tin& optimized_frame, const Tin& delaunay_out,
+RunCurves contour_both(const Tin& delaunay_frame, const Tin& optimized_frame, const Tin& delaunay_out,
                     const GeometryFrame& frame, const RunOptions& o, const std::string& target_crs,
                     const ProgressFn& bar) {
-  Curves c;
+  RunCurves c;
   const auto [zmin, zmax] = height_range(delaunay_out);
   c.spec = o.levels;
   if (c.spec.fixed.empty() && c.spec.interval == 0) c.spec.interval = auto_contour_interval(zmin, zmax);
@@ -261,7 +228,7 @@ Curves contour_both(const Tin& delaunay_frame, const Tin& optimized_frame, const
   return c;
 }
 
-std::pair<std::string, std::string> write_curves(const Curves& c, const RunOptions& o, const std::string& crs,
+std::pair<std::string, std::string> write_curves(const RunCurves& c, const RunOptions& o, const std::string& crs,
                                                  const std::string& extension, OutputDir& out) {
   const std::string del_name = "contours-delaunay" + extension, opt_name = "contours-optimized" + extension;
   ContourWriteOptions cw = o.contour_write;
@@ -274,7 +241,7 @@ std::pair<std::string, std::string> write_curves(const Curves& c, const RunOptio
   return {del_name, opt_name};
 }
 
-json contours_json(const Curves& c, const RunOptions& o, const std::string& crs,
+json contours_json(const RunCurves& c, const RunOptions& o, const std::string& crs,
                    const std::pair<std::string, std::string>& files) {
   json j = {{"interval", c.spec.interval > 0 ? json(c.spec.interval) : json()},
             {"offset", c.spec.offset},
@@ -304,14 +271,14 @@ json difference_json(const TinDifference& diff, double z_scale) {
 
 RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   const Clock::time_point t0 = Clock::now();
-  // Everything that can be refused is refused before the long work starts.
-  const std::string tin_ext = kTinFormats.at(o.tin_format).extension;
-  const std::string contour_ext = kVectorFormats.at(o.contour_format).extensions[0];
+  // Everything that can be refused is refused before the long work starts (at() throws for a bad name).
+  (void)kTinFormats.at(o.tin_format);
+  (void)kVectorFormats.at(o.contour_format);
   if (o.levels.interval < 0) throw Error("the contour interval must be positive");
   if (o.inputs.empty()) throw Error("no input files given");
   const std::string target_crs = o.t_srs.empty() ? std::string() : crs_from_user_input(o.t_srs);
   OutputDir out(o.outdir, o.overwrite);
-  Stages stages(hooks);
+  RunStages stages(hooks);
 
   PointsTin points =
       points_to_tin(o.inputs, o.read, o.triangulate, {.verb = "triangulated and optimised"}, hooks, o.constraints);
@@ -329,12 +296,24 @@ RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   const OptimizeReport opt_report = optimize(optimized, optimize_options, hooks.on_level);
   stages.end();
 
+  return finish_run(o, points, optimized, opt_report, target_crs, out, stages, t0);
+}
+
+RunResult finish_run(const RunOptions& o, PointsTin& points, Tin& optimized, const OptimizeReport& opt_report,
+                     const std::string& target_crs, OutputDir& out, RunStages& stages, RunClock::time_point t0,
+                     const RunCurves* given_curves, const nlohmann::json& extra) {
+  const std::string tin_ext = kTinFormats.at(o.tin_format).extension;
+  const std::string contour_ext = kVectorFormats.at(o.contour_format).extensions[0];
+  Tin& delaunay = points.triangulation.tin;
   stages.begin("write_tins", "Writing TINs");
   const OutputTins tins = write_tins(points, delaunay, optimized, target_crs, tin_ext, out);
   stages.end();
 
   const ProgressFn contour_bar = stages.begin("contour", "Contouring");
-  const Curves curves = contour_both(delaunay, optimized, *tins.delaunay, points.frame, o, target_crs, contour_bar);
+  RunCurves computed;
+  if (!given_curves)
+    computed = contour_both(delaunay, optimized, *tins.delaunay, points.frame, o, target_crs, contour_bar);
+  const RunCurves& curves = given_curves ? *given_curves : computed;
   stages.end();
   stages.begin("write_contours", "Writing contours");
   const auto curve_files = write_curves(curves, o, tins.delaunay->crs, contour_ext, out);
@@ -363,6 +342,7 @@ RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   r["optimize"] = to_json(opt_report);
   r["contours"] = contours_json(curves, o, tins.delaunay->crs, curve_files);
   r["difference"] = difference_json(diff, points.frame.z_scale);
+  for (const auto& [key, value] : extra.items()) r[key] = value;
 
   Pictures pictures;
   if (o.html) {

@@ -1,0 +1,60 @@
+// The second half of `run` (write the TINs, contour, compare, check, draw, report), shared with `tiles merge`,
+// which arrives there with the TINs joined from the tiles instead of computed.
+#pragma once
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "io/output_dir.h"
+#include "optimize/optimize.h"
+#include "pipeline/contour_frame.h"
+#include "pipeline/run_pipeline.h"
+
+namespace tinopt {
+
+using RunClock = std::chrono::steady_clock;
+
+// Stage timer: the wall time of each stage goes into the report's "timings".
+class RunStages {
+ public:
+  explicit RunStages(const RunHooks& hooks) : hooks_(hooks) {}
+  ProgressFn begin(const std::string& name, const std::string& label) {
+    name_ = name;
+    start_ = RunClock::now();
+    return hooks_.progress && !label.empty() ? hooks_.progress(label) : ProgressFn{};
+  }
+  void end() {
+    add(name_, std::chrono::duration<double>(RunClock::now() - start_).count());
+    if (hooks_.step_done) hooks_.step_done();
+  }
+  void add(const std::string& name, double seconds) { timings_[name] = timings_.value(name, 0.0) + seconds; }
+  nlohmann::json timings(double total) const {
+    nlohmann::json t = timings_;
+    t["total"] = total;
+    return t;
+  }
+
+ private:
+  const RunHooks& hooks_;
+  std::string name_;
+  RunClock::time_point start_;
+  nlohmann::json timings_ = nlohmann::json::object();
+};
+
+// Height curves of both TINs at the same levels, which the Delaunay TIN's height range decides.
+struct RunCurves {
+  ContourLevels spec;  // with the interval chosen when none was given
+  std::vector<double> levels;
+  FrameCurves delaunay, optimized;
+};
+
+// Writes every output of `run` into `out` and commits it. points.triangulation.tin and `optimized` are in
+// points.frame. `curves`: the height curves when the caller has them (null: contoured here). `extra`: keys
+// added to report.json.
+RunResult finish_run(const RunOptions& o, PointsTin& points, Tin& optimized, const OptimizeReport& report,
+                     const std::string& target_crs, OutputDir& out, RunStages& stages, RunClock::time_point t0,
+                     const RunCurves* curves = nullptr, const nlohmann::json& extra = {});
+
+}  // namespace tinopt

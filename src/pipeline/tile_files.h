@@ -1,0 +1,45 @@
+// The binary files of a tiled job (pipeline/tiles.h), little-endian, doubles bit-exact.
+//
+// Tile points (tiles/ID.bin): "TINOPTP1", int64 col, int64 row, uint32 cells per side C, uint64 count[C*C]
+// (row-major from the tile's lower left), then x y z doubles cell by cell, in input order within a cell.
+// Tile result (results/ID/tin.bin): "TINOPTR1", uint64 vertices, each uint64 global id + x y z doubles (as
+// read), then for the Delaunay and the optimised TIN: uint64 triangles, each 3 int32 into those vertices.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/tin.h"
+#include "core/vec3.h"
+
+namespace tinopt {
+
+struct TilePointsHeader {
+  std::int64_t col = 0, row = 0;
+  int cells = 0;
+  std::vector<std::uint64_t> counts;  // cells * cells
+  std::vector<std::uint64_t> offsets; // first point of each cell (cells * cells + 1)
+};
+
+// Writes points (already ordered by cell, `counts` per cell) to path through a temporary file.
+void write_tile_points(const std::string& path, std::int64_t col, std::int64_t row, int cells,
+                       const std::vector<std::uint64_t>& counts, const std::vector<Vec3>& points);
+
+// The header; checks it against the file's size before anything is allocated from it.
+TilePointsHeader read_tile_header(const std::string& path);
+
+// Appends the points of cells [cx0, cx1) x [cy0, cy1) of the tile (clamped to the tile), with their global
+// ids (id_base + position in the file), to points and ids.
+void read_tile_cells(const std::string& path, const TilePointsHeader& h, int cx0, int cy0, int cx1, int cy1,
+                     std::uint64_t id_base, std::vector<Vec3>& points, std::vector<std::uint64_t>& ids);
+
+struct TileShare {
+  std::vector<std::uint64_t> ids;  // global id of each vertex
+  std::vector<Vec3> vertices;      // as read
+  std::vector<Triangle> delaunay, optimized;
+};
+void write_tile_share(const std::string& path, const TileShare& share);
+TileShare read_tile_share(const std::string& path);
+
+}  // namespace tinopt

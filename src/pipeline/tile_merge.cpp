@@ -1,0 +1,209 @@
+// tiles merge: the shares joined into one TIN pair, the contour pieces joined by topology, then the outputs of run.
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include "contour/contour_pieces.h"
+#include "core/energy.h"
+#include "core/error.h"
+#include "io/tin_io.h"
+#include "io/vector_writer.h"
+#include "crs/crs.h"
+#include "crs/frame.h"
+#include "pipeline/run_outputs.h"
+#include "pipeline/tile_files.h"
+#include "pipeline/tile_share.h"
+#include "pipeline/tiles.h"
+
+namespace tinopt {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+fs::path result_dir(const TileJob& job, int id) { return fs::path(job.dir) / "results" / std::to_string(id); }
+
+json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(path.string() + ": cannot open");
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw Error(path.string() + ": not valid JSON: " + e.what());
+  }
+}
+
+PointReadReport read_report(const TileJob& job) {
+  PointReadReport r;
+  r.points = job.points;
+  for (const json& f : job.read) {
+    InputFileReport file;
+    file.path = f.value("path", "");
+    file.format = f.value("format", "");
+    file.records = f.value("records", std::size_t{0});
+    file.points = f.value("points", std::size_t{0});
+    file.dropped = f.value("dropped", std::map<std::string, std::size_t>{});
+    file.warnings = f.value("warnings", std::vector<std::string>{});
+    r.files.push_back(std::move(file));
+  }
+  return r;
+}
+
+}  // namespace
+
+std::vector<std::string> tile_states(const TileJob& job) {
+  std::vector<std::string> states;
+  for (const TileInfo& t : job.tiles) {
+    const fs::path failed = fs::path(job.dir) / "results" / (std::to_string(t.id) + ".failed");
+    std::error_code ec;
+    if (fs::exists(failed, ec)) {
+      std::ifstream in(failed);
+      std::string why;
+      std::getline(in, why);
+      states.push_back("failed: " + why);
+    } else if (fs::exists(result_dir(job, t.id) / "status.json", ec)) {
+      states.push_back("done");
+    } else {
+      states.push_back("missing");
+    }
+  }
+  return states;
+}
+
+RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& hooks) {
+  const RunClock::time_point t0 = RunClock::now();
+  (void)kTinFormats.at(o.tin_format);
+  (void)kVectorFormats.at(o.contour_format);
+  const std::vector<std::string> states = tile_states(job);
+  std::string bad;
+  std::size_t n_bad = 0;
+  for (std::size_t k = 0; k < states.size(); ++k)
+    if (states[k] != "done" && n_bad++ < 20) bad += (bad.empty() ? "" : "; ") + std::string("tile ") + std::to_string(k) + " " + states[k];
+  if (n_bad > 0)
+    throw Error(job.dir + ": " + std::to_string(n_bad) + " of " + std::to_string(states.size()) +
+                " tiles not done, nothing merged: " + bad + (n_bad > 20 ? "; ..." : ""));
+  const std::string target_crs = o.t_srs.empty() ? std::string() : crs_from_user_input(o.t_srs);
+  OutputDir out(o.outdir, o.overwrite);
+  RunStages stages(hooks);
+
+  // The shares: vertices by global id (each share lists them sorted), triangles in tile order.
+  ProgressFn bar = stages.begin("read", "Reading tiles");
+  std::vector<TileShare> shares;
+  std::vector<json> statuses;
+  std::size_t distinct = 0;
+  for (const TileInfo& t : job.tiles) {
+    shares.push_back(read_tile_share((result_dir(job, t.id) / "tin.bin").string()));
+    statuses.push_back(read_json(result_dir(job, t.id) / "status.json"));
+    distinct += statuses.back().at("distinct_points").get<std::size_t>();
+    if (bar) bar(static_cast<double>(shares.size()) / static_cast<double>(job.tiles.size()));
+  }
+  stages.end();
+
+  stages.begin("join", "Joining tiles");
+  std::vector<std::pair<std::uint64_t, Vec3>> all;
+  for (const TileShare& s : shares)
+    for (std::size_t k = 0; k < s.ids.size(); ++k) all.emplace_back(s.ids[k], s.vertices[k]);
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::uint64_t> ids;
+  PointsTin points;
+  Tin& del = points.triangulation.tin;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    if (k > 0 && all[k].first == all[k - 1].first) {
+      if (!(all[k].second == all[k - 1].second))
+        throw Error(job.dir + ": two tiles disagree on the coordinates of point " + std::to_string(all[k].first & ((std::uint64_t{1} << kTileIdShift) - 1)) +
+                    " of tile " + std::to_string(all[k].first >> kTileIdShift));
+      continue;
+    }
+    ids.push_back(all[k].first);
+    del.vertices.push_back(all[k].second);
+  }
+  all = {};
+  if (del.vertices.size() != distinct)
+    throw Error(job.dir + ": the tiles' triangles use " + std::to_string(del.vertices.size()) + " of the " +
+                std::to_string(distinct) + " distinct points: the tiles do not fit together");
+  Tin optimized;
+  for (const TileShare& s : shares) {
+    auto global = [&](Index v) {
+      return static_cast<Index>(std::lower_bound(ids.begin(), ids.end(), s.ids[v]) - ids.begin());
+    };
+    for (const Triangle& t : s.delaunay) del.triangles.push_back({global(t[0]), global(t[1]), global(t[2])});
+    for (const Triangle& t : s.optimized) optimized.triangles.push_back({global(t[0]), global(t[1]), global(t[2])});
+  }
+  shares = {};
+  // A triangle claimed twice, or two tiles triangulating a seam differently, shows here as a non-manifold edge.
+  build_neighbours(del, job.dir + ": merged Delaunay TIN");
+  optimized.vertices = del.vertices;
+  build_neighbours(optimized, job.dir + ": merged optimised TIN");
+  stages.end();
+
+  // Contour pieces joined by (level, edge).
+  stages.begin("contour", "Joining contours");
+  std::vector<Vec3> probe{del.vertices.front()};
+  points.crs = job.crs;
+  points.frame = prepare_for_geometry(probe, job.crs, {.verb = "triangulated and optimised"});
+  if (hooks.message && !points.frame.units_note.empty()) hooks.message("note: " + points.frame.units_note);
+  RunCurves curves;
+  curves.spec = job.levels_spec;
+  curves.levels = job.levels;
+  json joins;
+  for (const char* which : {"delaunay", "optimized"}) {
+    std::vector<ContourPiece> pieces;
+    for (const TileInfo& t : job.tiles) {
+      const fs::path p = result_dir(job, t.id) / (std::string(which) + ".pieces");
+      std::ifstream in(p, std::ios::binary);
+      if (!in) throw Error(p.string() + ": cannot open");
+      std::vector<ContourPiece> part = read_pieces(in, p.string());
+      pieces.insert(pieces.end(), std::make_move_iterator(part.begin()), std::make_move_iterator(part.end()));
+    }
+    JoinReport jr;
+    std::vector<ContourLine> lines = join_pieces(std::move(pieces), &jr);
+    joins[which] = {{"pieces", jr.pieces}, {"joins", jr.joins}, {"loose_ends", jr.loose_ends}};
+    FrameCurves fc = curves_in_frame(std::move(lines), points.frame, job.levels, o.simplify, target_crs);
+    (std::string(which) == "delaunay" ? curves.delaunay : curves.optimized) = std::move(fc);
+  }
+  stages.end();
+
+  // The report's input and optimiser sections, summed over the tiles.
+  points.read = read_report(job);
+  points.triangulation.input_points = job.points;
+  points.triangulation.duplicates_merged = job.points - del.vertices.size();
+  OptimizeReport rep;
+  rep.faces = optimized.triangles.size();
+  rep.strategy = to_string(o.optimize.strategy);
+  rep.energy = to_string(o.optimize.energy.kind);
+  rep.schedule = to_string(o.optimize.schedule);
+  rep.gamma = o.optimize.energy.gamma;
+  rep.seed = o.optimize.seed;
+  json tiles_json = json::array();
+  std::vector<int> grown;
+  double tile_seconds = 0;
+  std::size_t peak = 0;
+  for (const json& s : statuses) {
+    rep.attempts += s.at("optimize").at("attempts").get<std::size_t>();
+    rep.swaps += s.at("optimize").at("swaps").get<std::size_t>();
+    rep.levels = std::max(rep.levels, s.at("optimize").at("levels").get<int>());
+    if (s.at("halo_grown").get<bool>()) grown.push_back(s.at("tile").get<int>());
+    const json timing = read_json(result_dir(job, s.at("tile").get<int>()) / "timings.json");
+    tile_seconds += timing.at("seconds").at("total").get<double>();
+    rep.seconds += timing.at("seconds").value("optimize", 0.0);
+    peak = std::max(peak, timing.at("peak_memory_bytes").get<std::size_t>());
+    tiles_json.push_back(s);
+  }
+  rep.before = energy_table(del, o.optimize.energy.gamma);
+  rep.after = energy_table(optimized, o.optimize.energy.gamma);
+  rep.energy_before = total_energy(del, o.optimize.energy);
+  rep.energy_after = total_energy(optimized, o.optimize.energy);
+  json extra;
+  extra["tiles"] = {{"job", job.dir},
+                    {"count", job.tiles.size()},
+                    {"tile_size", job.tile_size},
+                    {"halo", job.halo},
+                    {"halo_grown", grown},
+                    {"contour_joins", joins},
+                    {"tile_seconds_sum", tile_seconds},
+                    {"tile_peak_memory_bytes_max", peak},
+                    {"status", tiles_json}};
+  return finish_run(o, points, optimized, rep, target_crs, out, stages, t0, &curves, extra);
+}
+
+}  // namespace tinopt

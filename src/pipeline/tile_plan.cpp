@@ -1,0 +1,355 @@
+// tiles plan: the inputs read once, spilled, cut into tiles, each written with its cell index.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "contour/contour_interval.h"
+#include "core/error.h"
+#include "core/predicates.h"
+#include "crs/crs.h"
+#include "io/atomic_file.h"
+#include "pipeline/tile_files.h"
+#include "pipeline/tile_grid.h"
+#include "pipeline/tiles.h"
+
+namespace tinopt {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// The largest of 1, 2, 2.5, 5 x 10^k not above v: tile edges users can read off a map.
+double nice_floor(double v) {
+  const double p = std::pow(10.0, std::floor(std::log10(v)));
+  for (double m : {5.0, 2.5, 2.0, 1.0})
+    if (m * p <= v) return m * p;
+  return p;
+}
+
+void refuse_unsupported(const TilePlanOptions& o) {
+  const RunOptions& r = o.run;
+  if (!r.constraints.breaklines.empty() || !r.constraints.boundary.empty())
+    throw Error("tiles: --breaklines and --boundary are not supported in tiled runs yet; use `tinopt run`");
+  if (r.triangulate.max_edge > 0) throw Error("tiles: --max-edge is not supported in tiled runs yet; use `tinopt run`");
+  if (o.tile_size < 0 || !std::isfinite(o.tile_size)) throw Error("tiles: --tile-size must be positive");
+  if (o.halo < 0 || !std::isfinite(o.halo)) throw Error("tiles: --halo must be positive");
+  if (r.levels.interval < 0) throw Error("the contour interval must be positive");
+}
+
+// The job folder, emptied of an older job when overwrite allows it.
+void prepare_job_dir(const TilePlanOptions& o) {
+  const fs::path dir(o.job_dir);
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_empty(dir, ec)) {
+    if (!o.overwrite)
+      throw Error(o.job_dir + ": exists and is not empty (give --overwrite to replace the job in it)");
+    if (!fs::exists(dir / "manifest.json") && !fs::exists(dir / "tiles"))
+      throw Error(o.job_dir + ": holds files that are not a tinopt tiles job; refusing to replace them");
+    for (const char* name : {"manifest.json", "tiles", "results", ".plan", "slurm", "parallel.log"})
+      fs::remove_all(dir / name, ec);
+  }
+  fs::create_directories(dir / "tiles", ec);
+  if (ec) throw Error(o.job_dir + ": cannot create: " + ec.message());
+}
+
+// Andrew's monotone chain: the convex hull of `p`, counter-clockwise, without collinear points.
+std::vector<Vec3> convex_hull(std::vector<Vec3> p) {
+  std::sort(p.begin(), p.end(), [](const Vec3& a, const Vec3& b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
+  if (p.size() < 3) return p;
+  std::vector<Vec3> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && orient2d(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && orient2d(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+struct Spill {
+  std::vector<Vec3> hull;  // of every point: tiles run checks its own boundary against it
+  std::size_t points = 0;
+  double xmin = HUGE_VAL, ymin = HUGE_VAL, zmin = HUGE_VAL, xmax = -HUGE_VAL, ymax = -HUGE_VAL, zmax = -HUGE_VAL;
+  std::string crs;
+  json files = json::array();
+};
+
+// Pass 1: every input once, appended to one spill file; bounds and the CRS on the way.
+Spill spill_inputs(const TilePlanOptions& o, const fs::path& spill_path, const StageHooks& hooks) {
+  Spill s;
+  std::ofstream out(spill_path, std::ios::binary);
+  if (!out) throw Error(spill_path.string() + ": cannot create");
+  const ProgressFn bar = hooks.progress ? hooks.progress("Reading points") : ProgressFn{};
+  PointReadReport report;
+  for_each_point_file(
+      o.run.inputs, o.run.read,
+      [&](std::size_t k, PointCloud&& cloud, const InputFileReport& file) {
+        if (k == 0) s.crs = cloud.crs;
+        if (crs_is_geographic(cloud.crs))
+          throw Error(file.path + ": lon/lat points: tiled runs need a projected CRS (reproject the points, e.g. "
+                      "with pdal translate or gdalwarp, or use `tinopt run`)");
+        if (!cloud.outline.empty() && hooks.message)
+          hooks.message(file.path + ": tiled runs cover the hull of the points, not the raster's valid-pixel outline");
+        for (const Vec3& p : cloud.points) {
+          s.xmin = std::min(s.xmin, p.x), s.xmax = std::max(s.xmax, p.x);
+          s.ymin = std::min(s.ymin, p.y), s.ymax = std::max(s.ymax, p.y);
+          s.zmin = std::min(s.zmin, p.z), s.zmax = std::max(s.zmax, p.z);
+        }
+        std::vector<Vec3> both = s.hull;
+        both.insert(both.end(), cloud.points.begin(), cloud.points.end());
+        s.hull = convex_hull(std::move(both));
+        out.write(reinterpret_cast<const char*>(cloud.points.data()),
+                  static_cast<std::streamsize>(cloud.points.size() * sizeof(Vec3)));
+        if (!out) throw Error(spill_path.string() + ": cannot write (disk full?)");
+        s.points += cloud.points.size();
+        for (const std::string& w : file.warnings)
+          if (hooks.warning) hooks.warning(file.path + ": " + w);
+        s.files.push_back({{"path", file.path},
+                           {"format", file.format},
+                           {"records", file.records},
+                           {"points", file.points},
+                           {"dropped", file.dropped},
+                           {"crs_name", file.crs.empty() ? "" : crs_name(file.crs)},
+                           {"warnings", file.warnings}});
+      },
+      &report, bar);
+  if (hooks.step_done) hooks.step_done();
+  out.close();
+  if (!out) throw Error(spill_path.string() + ": cannot write (disk full?)");
+  if (s.points < 3) throw Error(o.run.inputs.front() + (o.run.inputs.size() > 1 ? " and the other inputs" : "") +
+                                ": need at least 3 points to triangulate, got " + std::to_string(s.points));
+  return s;
+}
+
+// Pass 2: the spill, in order, into one part file per tile (input order kept within a tile).
+std::map<TileKey, std::size_t> cut_spill(const fs::path& spill_path, const fs::path& parts, const TileGrid& grid,
+                                         const StageHooks& hooks, std::size_t total) {
+  std::ifstream in(spill_path, std::ios::binary);
+  std::map<TileKey, std::vector<Vec3>> buffers;
+  std::map<TileKey, std::size_t> counts;
+  std::size_t buffered = 0, done = 0;
+  auto flush = [&](const TileKey& key, std::vector<Vec3>& b) {
+    if (b.empty()) return;
+    std::ofstream part(parts / part_name(key), std::ios::binary | std::ios::app);
+    part.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size() * sizeof(Vec3)));
+    if (!part) throw Error((parts / part_name(key)).string() + ": cannot write (disk full?)");
+    buffered -= b.size();
+    b.clear();
+  };
+  const ProgressFn bar = hooks.progress ? hooks.progress("Cutting into tiles") : ProgressFn{};
+  std::vector<Vec3> chunk(std::size_t{1} << 20);
+  while (in) {
+    in.read(reinterpret_cast<char*>(chunk.data()), static_cast<std::streamsize>(chunk.size() * sizeof(Vec3)));
+    const std::size_t n = static_cast<std::size_t>(in.gcount()) / sizeof(Vec3);
+    for (std::size_t k = 0; k < n; ++k) {
+      const TileKey key = grid.tile_of(chunk[k].x, chunk[k].y);
+      buffers[key].push_back(chunk[k]);
+      ++counts[key];
+      // Keep at most 16 M points (384 MB) in the buffers: flush the fullest tiles.
+      if (++buffered >= (std::size_t{1} << 24))
+        for (auto& [k2, b] : buffers)
+          if (b.size() >= (std::size_t{1} << 12) || buffered >= (std::size_t{1} << 23)) flush(k2, b);
+    }
+    done += n;
+    if (bar && total) bar(static_cast<double>(done) / static_cast<double>(total));
+  }
+  for (auto& [key, b] : buffers) flush(key, b);
+  if (hooks.step_done) hooks.step_done();
+  return counts;
+}
+
+// Pass 3: each tile's part sorted by cell (stably) and written with its index.
+void write_tile(const fs::path& part_path, const std::string& out_path, const TileGrid& grid, const TileKey& key,
+                std::size_t n) {
+  std::vector<Vec3> points(n);
+  std::ifstream in(part_path, std::ios::binary);
+  in.read(reinterpret_cast<char*>(points.data()), static_cast<std::streamsize>(n * sizeof(Vec3)));
+  if (static_cast<std::size_t>(in.gcount()) != n * sizeof(Vec3)) throw Error(part_path.string() + ": cannot read back");
+  std::vector<std::uint64_t> counts(kTileCells * kTileCells, 0);
+  std::vector<std::uint32_t> cell(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    cell[k] = static_cast<std::uint32_t>(grid.cell_in_tile(key, points[k].x, points[k].y));
+    ++counts[cell[k]];
+  }
+  std::vector<std::uint64_t> at(counts.size() + 1, 0);
+  for (std::size_t c = 0; c < counts.size(); ++c) at[c + 1] = at[c] + counts[c];
+  std::vector<Vec3> sorted(n);
+  for (std::size_t k = 0; k < n; ++k) sorted[at[cell[k]]++] = points[k];
+  write_tile_points(out_path, key.col, key.row, kTileCells, counts, sorted);
+}
+
+}  // namespace
+
+TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
+  refuse_unsupported(o);
+  if (o.run.inputs.empty()) throw Error("no input files given");
+  if (o.job_dir.empty()) throw Error("tiles plan: no job folder given (-o)");
+  prepare_job_dir(o);
+  const fs::path dir(o.job_dir), work = dir / ".plan";
+  std::error_code ec;
+  fs::create_directories(work, ec);
+  if (ec) throw Error(work.string() + ": cannot create: " + ec.message());
+  struct Cleanup {
+    fs::path p;
+    ~Cleanup() {
+      std::error_code e;
+      fs::remove_all(p, e);
+    }
+  } cleanup{work};
+
+  const Spill s = spill_inputs(o, work / "points.bin", hooks);
+  const double width = std::max(s.xmax - s.xmin, 0.0), height = std::max(s.ymax - s.ymin, 0.0);
+  const double area = std::max(width * height, 1e-300);
+  const double spacing = std::sqrt(area / static_cast<double>(s.points));
+  const double halo0 = o.halo > 0 ? o.halo : 8 * spacing;
+
+  // One tile's points with its halo, at the mean density, must fit the budget.
+  double tile = o.tile_size;
+  if (tile == 0) {
+    const double fit = static_cast<double>(o.memory_budget / kTileBytesPerPoint);
+    const double side = std::sqrt(fit * area / static_cast<double>(s.points)) - 2 * halo0;
+    const double extent = std::max({width, height, spacing});
+    tile = side >= extent ? nice_floor(extent) * 10 : nice_floor(std::max(side, 4 * halo0));
+  }
+  TileGrid grid(tile);
+  const double cell = grid.cell;
+  const double halo = std::ceil(halo0 / cell) * cell;
+
+  const std::map<TileKey, std::size_t> counts = cut_spill(work / "points.bin", work, grid, hooks, s.points);
+  fs::remove(work / "points.bin", ec);
+
+  TileJob job;
+  job.dir = o.job_dir;
+  job.tile_size = tile;
+  job.halo = halo;
+  job.crs = s.crs;
+  job.points = s.points;
+  job.xmin = s.xmin, job.ymin = s.ymin, job.xmax = s.xmax, job.ymax = s.ymax, job.zmin = s.zmin, job.zmax = s.zmax;
+  job.levels_spec = o.run.levels;
+  if (job.levels_spec.fixed.empty() && job.levels_spec.interval == 0)
+    job.levels_spec.interval = auto_contour_interval(s.zmin, s.zmax);
+  job.levels = contour_levels(s.zmin, s.zmax, job.levels_spec);
+  job.option_args = o.option_args;
+
+  // Ids in row-major order of the tiles (std::map orders TileKey by row, then column).
+  const ProgressFn bar = hooks.progress ? hooks.progress("Writing tiles") : ProgressFn{};
+  json tiles = json::array();
+  std::size_t most = 0;
+  for (const auto& [key, n] : counts) {
+    TileInfo t{static_cast<int>(job.tiles.size()), key.col, key.row, n};
+    write_tile(work / part_name(key), (dir / "tiles" / (std::to_string(t.id) + ".bin")).string(), grid, key, n);
+    fs::remove(work / part_name(key), ec);
+    job.tiles.push_back(t);
+    most = std::max(most, n);
+    tiles.push_back({{"id", t.id},
+                     {"col", t.col},
+                     {"row", t.row},
+                     {"points", n},
+                     {"file", "tiles/" + std::to_string(t.id) + ".bin"},
+                     {"bounds", {grid.x0(key.col), grid.y0(key.row), grid.x0(key.col + 1), grid.y0(key.row + 1)}}});
+    if (bar) bar(static_cast<double>(job.tiles.size()) / static_cast<double>(counts.size()));
+  }
+  if (hooks.step_done) hooks.step_done();
+
+  // The fullest tile with its halo at the tile's own density.
+  const double with_halo = static_cast<double>(most) * std::pow((tile + 2 * halo) / tile, 2);
+  json m;
+  m["format"] = "tinopt-tiles";
+  m["version"] = 1;
+  m["tinopt_version"] = TINOPT_VERSION;
+  m["tile_size"] = tile;
+  m["halo"] = halo;
+  m["cells_per_tile"] = kTileCells;
+  m["grid_origin"] = {0.0, 0.0};
+  m["crs"] = s.crs;
+  m["crs_name"] = crs_name(s.crs);
+  m["points"] = s.points;
+  m["bounds"] = {s.xmin, s.ymin, s.xmax, s.ymax};
+  m["z_range"] = {s.zmin, s.zmax};
+  m["mean_spacing"] = spacing;
+  m["memory_budget_bytes"] = o.memory_budget;
+  m["memory_per_tile_bytes"] = static_cast<std::size_t>(with_halo * kTileBytesPerPoint) + (std::size_t{64} << 20);
+  m["contours"] = {{"interval", job.levels_spec.interval > 0 ? json(job.levels_spec.interval) : json()},
+                   {"offset", job.levels_spec.offset},
+                   {"fixed", job.levels_spec.fixed},
+                   {"levels", job.levels}};
+  m["options"] = o.option_args;
+  m["inputs"] = o.run.inputs;
+  m["read"] = s.files;
+  m["tiles"] = tiles;
+  json hull = json::array();
+  for (const Vec3& v : s.hull) hull.push_back({v.x, v.y});
+  m["hull"] = hull;
+  job.hull = s.hull;
+  job.read = s.files;
+  job.manifest = m;
+  AtomicFile file((dir / "manifest.json").string(), true);
+  {
+    std::ofstream out(file.temp_path(), std::ios::binary);
+    out << m.dump(1) << "\n";
+    if (!out.flush()) throw Error(file.path() + ": cannot write");
+  }
+  file.commit();
+  return job;
+}
+
+TileJob read_tile_job(const std::string& job_dir) {
+  const std::string path = (fs::path(job_dir) / "manifest.json").string();
+  std::ifstream in(path);
+  if (!in) throw Error(path + ": cannot open (not a tiles job? run `tinopt tiles plan` first)");
+  json m;
+  try {
+    m = json::parse(in);
+  } catch (const json::exception& e) {
+    throw Error(path + ": not valid JSON: " + e.what());
+  }
+  if (!m.is_object() || m.value("format", "") != "tinopt-tiles") throw Error(path + ": not a tinopt tiles manifest");
+  if (m.value("version", 0) != 1) throw Error(path + ": manifest version " + m.value("version", json()).dump() + " (this tinopt reads 1)");
+  TileJob job;
+  try {
+    job.dir = job_dir;
+    job.tile_size = m.at("tile_size").get<double>();
+    job.halo = m.at("halo").get<double>();
+    if (m.at("cells_per_tile").get<int>() != kTileCells) throw Error(path + ": cells_per_tile differs from this tinopt's");
+    job.crs = m.at("crs").get<std::string>();
+    job.points = m.at("points").get<std::size_t>();
+    const auto b = m.at("bounds");
+    job.xmin = b.at(0), job.ymin = b.at(1), job.xmax = b.at(2), job.ymax = b.at(3);
+    job.zmin = m.at("z_range").at(0), job.zmax = m.at("z_range").at(1);
+    const json& c = m.at("contours");
+    job.levels_spec.interval = c.at("interval").is_null() ? 0.0 : c.at("interval").get<double>();
+    job.levels_spec.offset = c.at("offset").get<double>();
+    job.levels_spec.fixed = c.at("fixed").get<std::vector<double>>();
+    job.levels = c.at("levels").get<std::vector<double>>();
+    job.option_args = m.at("options").get<std::vector<std::string>>();
+    job.read = m.at("read");
+    for (const json& v : m.at("hull")) job.hull.push_back({v.at(0).get<double>(), v.at(1).get<double>(), 0});
+    for (const json& t : m.at("tiles")) {
+      TileInfo info{t.at("id").get<int>(), t.at("col").get<std::int64_t>(), t.at("row").get<std::int64_t>(),
+                    t.at("points").get<std::size_t>()};
+      if (info.id != static_cast<int>(job.tiles.size())) throw Error(path + ": tile ids are not 0, 1, 2, ...");
+      job.tiles.push_back(info);
+    }
+  } catch (const json::exception& e) {
+    throw Error(path + ": " + e.what());
+  }
+  if (!(job.tile_size > 0) || job.tiles.empty()) throw Error(path + ": no tiles");
+  job.manifest = std::move(m);
+  return job;
+}
+
+int TileJob::tile_at(std::int64_t col, std::int64_t row) const {
+  // The tiles are in row-major order: a binary search.
+  const auto it = std::lower_bound(tiles.begin(), tiles.end(), std::pair{row, col}, [](const TileInfo& t, const auto& k) {
+    return std::pair{t.row, t.col} < k;
+  });
+  return it != tiles.end() && it->row == row && it->col == col ? it->id : -1;
+}
+
+}  // namespace tinopt

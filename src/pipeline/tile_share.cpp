@@ -1,0 +1,113 @@
+#include "pipeline/tile_share.h"
+
+#include <algorithm>
+
+namespace tinopt {
+
+std::vector<char> owned_triangles(const TileJob& job, const TileGrid& grid, const Tin& tin,
+                                  const std::vector<std::uint64_t>& vid, int tile) {
+  std::vector<char> owned(tin.triangles.size(), 0);
+  for (std::size_t t = 0; t < tin.triangles.size(); ++t) {
+    const Triangle& tri = tin.triangles[t];
+    // Sorted before summing: the same bits whichever corner a tile lists first.
+    std::array<double, 3> xs{}, ys{};
+    for (int k = 0; k < 3; ++k) xs[k] = tin.vertices[tri[k]].x, ys[k] = tin.vertices[tri[k]].y;
+    std::sort(xs.begin(), xs.end());
+    std::sort(ys.begin(), ys.end());
+    const TileKey key = grid.tile_of((xs[0] + xs[1] + xs[2]) / 3, (ys[0] + ys[1] + ys[2]) / 3);
+    int owner = job.tile_at(key.col, key.row);
+    if (owner < 0) owner = static_cast<int>(std::min({vid[tri[0]], vid[tri[1]], vid[tri[2]]}) >> kTileIdShift);
+    owned[t] = owner == tile;
+  }
+  return owned;
+}
+
+namespace {
+bool inside(const Vec3& p, const TileBox& core) {
+  const double m = 1e-9 * (core.x1 - core.x0);
+  return p.x > core.x0 + m && p.x < core.x1 - m && p.y > core.y0 + m && p.y < core.y1 - m;
+}
+}  // namespace
+
+SubTin tile_sub_tin(const Tin& tin, const TileBox& core) {
+  SubTin s;
+  std::vector<Index> local(tin.vertices.size(), kNone);
+  for (std::size_t t = 0; t < tin.triangles.size(); ++t) {
+    const Triangle& tri = tin.triangles[t];
+    if (!inside(tin.vertices[tri[0]], core) && !inside(tin.vertices[tri[1]], core) && !inside(tin.vertices[tri[2]], core))
+      continue;
+    Triangle mapped{};
+    for (int k = 0; k < 3; ++k) {
+      if (local[tri[k]] == kNone) {
+        local[tri[k]] = static_cast<Index>(s.vertex.size());
+        s.vertex.push_back(tri[k]);
+        s.tin.vertices.push_back(tin.vertices[tri[k]]);
+      }
+      mapped[k] = local[tri[k]];
+    }
+    s.tin.triangles.push_back(mapped);
+    s.triangle.push_back(t);
+  }
+  s.tin.crs = tin.crs;
+  if (!s.tin.triangles.empty()) build_neighbours(s.tin, "tile");
+  return s;
+}
+
+Tin put_back(const Tin& tin, const SubTin& sub) {
+  Tin out;
+  out.vertices = tin.vertices;
+  out.triangles = tin.triangles;
+  out.crs = tin.crs;
+  for (std::size_t k = 0; k < sub.triangle.size(); ++k) {
+    const Triangle& t = sub.tin.triangles[k];
+    out.triangles[sub.triangle[k]] = {sub.vertex[t[0]], sub.vertex[t[1]], sub.vertex[t[2]]};
+  }
+  return out;
+}
+
+std::vector<std::array<Index, 2>> seam_edges(const Tin& tin, const TileBox& core) {
+  auto inside = [&](const Vec3& p) { return tinopt::inside(p, core); };
+  std::vector<std::array<Index, 2>> edges;
+  for (const Triangle& tri : tin.triangles) {
+    if (inside(tin.vertices[tri[0]]) && inside(tin.vertices[tri[1]]) && inside(tin.vertices[tri[2]])) continue;
+    for (int k = 0; k < 3; ++k) edges.push_back({std::min(tri[k], tri[next3(k)]), std::max(tri[k], tri[next3(k)])});
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+
+TileShare make_share(const Tin& delaunay, const std::vector<char>& owned, const Tin& optimized,
+                     const std::vector<char>& owned_optimized, const std::vector<std::uint64_t>& vid) {
+  std::vector<Index> used;
+  for (const auto& [tin, keep] : {std::pair{&delaunay, &owned}, std::pair{&optimized, &owned_optimized}})
+    for (std::size_t t = 0; t < tin->triangles.size(); ++t)
+      if ((*keep)[t]) used.insert(used.end(), tin->triangles[t].begin(), tin->triangles[t].end());
+  std::sort(used.begin(), used.end(), [&](Index a, Index b) { return vid[a] < vid[b]; });
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  std::vector<Index> local(delaunay.vertices.size(), kNone);
+  TileShare s;
+  for (Index v : used) {
+    local[v] = static_cast<Index>(s.ids.size());
+    s.ids.push_back(vid[v]);
+    s.vertices.push_back(delaunay.vertices[v]);
+  }
+  for (const auto& [tin, keep, to] : {std::tuple{&delaunay, &owned, &s.delaunay},
+                                      std::tuple{&optimized, &owned_optimized, &s.optimized}})
+    for (std::size_t t = 0; t < tin->triangles.size(); ++t)
+      if ((*keep)[t]) {
+        const Triangle& tri = tin->triangles[t];
+        to->push_back({local[tri[0]], local[tri[1]], local[tri[2]]});
+      }
+  return s;
+}
+
+Tin share_tin(const TileShare& share, bool optimized) {
+  Tin tin;
+  tin.vertices = share.vertices;
+  tin.triangles = optimized ? share.optimized : share.delaunay;
+  build_neighbours(tin, "tile share");
+  return tin;
+}
+
+}  // namespace tinopt

@@ -1,0 +1,92 @@
+// Tiled runs (docs/scale.md): `tiles plan` cuts the points into tiles of a global grid, `tiles run` builds one
+// tile's share of the TIN as an independent job, `tiles merge` joins the shares into the outputs of `run`.
+//
+// The rules that make tiling invisible:
+// - Grid: tile (col, row) covers [col L, (col + 1) L) x [row L, (row + 1) L) in the points' CRS (origin 0, so
+//   the same L gives the same tiles in every job). Each tile file indexes its points by kTileCells^2 cells.
+// - Final triangles: a tile triangulates its points plus those within the halo H. A triangle of that TIN is the
+//   global Delaunay triangle when no point outside the loaded rectangle lies in its closed circumcircle
+//   (Isenburg et al., streaming Delaunay); tiles run checks it against the points of the cells outside and
+//   doubles H (reading more cells) until every triangle that meets the tile passes, and every boundary edge
+//   of its TIN that meets the tile lies on the hull of all points (else the halo cut the TIN short there). CGAL breaks cocircular ties by
+//   symbolic perturbation in lexicographic order, so a grid's cells are split the same way in every tile.
+// - Ownership: a triangle belongs to the tile that holds its centroid (computed from sorted coordinates, so
+//   both sides get the same bits), or, when no tile holds points there, to the tile of its first vertex
+//   (smallest global id).
+// - Locking: the optimiser may swap only edges whose two triangles have all their corners inside the tile.
+//   Every other edge (the seam band and the halo) keeps its Delaunay triangles, which the neighbour sees too.
+// - Vertices are named by global ids (tile id << 40 | position in the tile file), contour pieces by the
+//   edges (pairs of ids) they end on, so the merge joins them by topology (contour/contour_pieces.h).
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "pipeline/run_pipeline.h"
+
+namespace tinopt {
+
+inline constexpr int kTileCells = 16;  // cells per tile side in a tile file's index
+inline constexpr std::size_t kTileBudgetBytes = std::size_t{2} << 30;  // default peak memory of one tiles run
+// Peak memory of `tiles run` per point it loads (tile plus halo): measured by bench/tiles_memory.sh.
+inline constexpr std::size_t kTileBytesPerPoint = 450;
+
+struct TileInfo {
+  int id = 0;
+  std::int64_t col = 0, row = 0;
+  std::size_t points = 0;  // in the tile's own file (not counting the halo)
+};
+
+// What manifest.json holds.
+struct TileJob {
+  std::string dir;
+  double tile_size = 0;       // L
+  double halo = 0;            // the first halo H of every tile (a multiple of the cell size L / kTileCells)
+  std::vector<TileInfo> tiles;
+  std::string crs;            // WKT of the points
+  std::size_t points = 0;
+  double xmin = 0, ymin = 0, xmax = 0, ymax = 0, zmin = 0, zmax = 0;
+  std::vector<Vec3> hull;     // the convex hull of every point (counter-clockwise; z unused)
+  ContourLevels levels_spec;  // with the interval chosen
+  std::vector<double> levels; // the global contour levels
+  std::vector<std::string> option_args;  // the run options given to plan, as command-line words
+  nlohmann::json read;        // what the readers reported (the "input" files of report.json)
+  nlohmann::json manifest;    // the whole file
+
+  double cell_size() const { return tile_size / kTileCells; }
+  int tile_at(std::int64_t col, std::int64_t row) const;  // its id, or -1 when the tile has no points
+};
+
+struct TilePlanOptions {
+  RunOptions run;               // inputs, read options, contour levels; the rest is recorded for the tiles
+  std::string job_dir;
+  bool overwrite = false;       // replace an existing job in job_dir
+  double tile_size = 0;         // 0: from the point density and memory_budget
+  double halo = 0;              // 0: 8 mean point spacings (grown per tile where needed)
+  std::size_t memory_budget = kTileBudgetBytes;
+  std::vector<std::string> option_args;
+};
+
+// Reads every input once, one file at a time, and writes job_dir/manifest.json and job_dir/tiles/ID.bin.
+// Throws Error for options tiles cannot honour yet (breaklines, boundaries, --max-edge, lon/lat data).
+TileJob plan_tiles(const TilePlanOptions& options, const StageHooks& hooks = {});
+
+// Reads job_dir/manifest.json. Throws Error naming the file when it is missing or not a tinopt tiles manifest.
+TileJob read_tile_job(const std::string& job_dir);
+
+// One tile, as an independent job: job_dir/results/ID/ (tin.bin, delaunay.pieces, optimized.pieces,
+// status.json, timings.json), replaced as a whole. On failure, job_dir/results/ID.failed says why and
+// nothing else is left. `options` are the run options of the manifest.
+nlohmann::json run_tile(const TileJob& job, int tile, const RunOptions& options, const RunHooks& hooks = {});
+
+// Every tile's status: "done", "failed: why", or "missing".
+std::vector<std::string> tile_states(const TileJob& job);
+
+// Joins the tiles' results into the outputs of `run` in options.outdir. Throws Error naming the tiles
+// that are missing or failed.
+RunResult merge_tiles(const TileJob& job, const RunOptions& options, const RunHooks& hooks = {});
+
+}  // namespace tinopt

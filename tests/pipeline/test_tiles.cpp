@@ -1,0 +1,397 @@
+// Tiled runs (issue 15): plan, tiles run, merge against the single-process `run` of the same points.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "core/energy.h"
+#include "core/tin_sample.h"
+#include "core/tin_stats.h"
+#include "core/validate.h"
+#include "io/tin_io.h"
+#include "pipeline/run_pipeline.h"
+#include "pipeline/tile_files.h"
+#include "pipeline/tiles.h"
+#include "terrains.h"
+#include "test_util.h"
+
+namespace tinopt {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using test::TempDir;
+
+void write_xyz(const std::string& path, const std::vector<Vec3>& points) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  for (const Vec3& p : points) std::fprintf(f, "%.17g %.17g %.17g\n", p.x, p.y, p.z);
+  std::fclose(f);
+}
+
+json read_json(const std::string& path) { return json::parse(test::read_file(path)); }
+
+RunOptions base_options(const std::string& input, Strategy strategy) {
+  RunOptions o;
+  o.inputs = {input};
+  o.optimize.strategy = strategy;
+  o.html = false;
+  o.levels.interval = 0.5;
+  return o;
+}
+
+struct Tiled {
+  TileJob job;
+  RunResult merged;
+};
+
+// plan, every tile (in `order`, or 0..N-1), merge.
+Tiled tiled_run(const RunOptions& o, const std::string& job_dir, const std::string& outdir, double tile,
+                const std::vector<int>& order = {}) {
+  TilePlanOptions p;
+  p.run = o;
+  p.job_dir = job_dir;
+  p.tile_size = tile;
+  Tiled t;
+  t.job = plan_tiles(p);
+  std::vector<int> ids = order;
+  if (ids.empty())
+    for (const TileInfo& info : t.job.tiles) ids.push_back(info.id);
+  for (int id : ids) run_tile(t.job, id, o);
+  RunOptions m = o;
+  m.outdir = outdir;
+  t.merged = merge_tiles(read_tile_job(job_dir), m);
+  return t;
+}
+
+RunResult single_run(RunOptions o, const std::string& outdir) {
+  o.outdir = outdir;
+  return run_pipeline(o);
+}
+
+// Triangles by their corners' coordinates, each rotated to start at its smallest corner.
+std::multiset<std::array<double, 6>> triangle_set(const Tin& tin) {
+  std::multiset<std::array<double, 6>> s;
+  for (const Triangle& t : tin.triangles) {
+    int k = 0;
+    for (int i = 1; i < 3; ++i) {
+      const Vec3 &a = tin.vertices[t[i]], &b = tin.vertices[t[k]];
+      if (std::pair{a.x, a.y} < std::pair{b.x, b.y}) k = i;
+    }
+    const Vec3 &a = tin.vertices[t[k]], &b = tin.vertices[t[(k + 1) % 3]], &c = tin.vertices[t[(k + 2) % 3]];
+    s.insert({a.x, a.y, b.x, b.y, c.x, c.y});
+  }
+  return s;
+}
+
+double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
+
+struct Rmse {
+  double all = 0, near = 0;
+};
+Rmse road_rmse(const Tin& tin, const terrains::RoadParams& p) {
+  const terrains::Extent e = terrains::extent(p);
+  const double step = 0.5;
+  const Grid g{e.x0 + 2, e.y0 + 2, step, step, static_cast<std::size_t>((e.x1 - e.x0 - 4) / step),
+               static_cast<std::size_t>((e.y1 - e.y0 - 4) / step)};
+  const std::vector<double> z = sample_grid(tin, g);
+  double s = 0, sn = 0;
+  std::size_t n = 0, nn = 0;
+  for (std::size_t j = 0; j < g.ny; ++j)
+    for (std::size_t i = 0; i < g.nx; ++i) {
+      const double v = z[j * g.nx + i];
+      if (std::isnan(v)) continue;
+      const double x = g.x0 + static_cast<double>(i) * step, y = g.y0 + static_cast<double>(j) * step;
+      const double d = v - terrains::road_height(p, x, y);
+      s += d * d, ++n;
+      if (terrains::distance_to_crease(p, x, y) < 2) sn += d * d, ++nn;
+    }
+  return {std::sqrt(s / static_cast<double>(n)), std::sqrt(sn / static_cast<double>(nn))};
+}
+
+// Lidar-like road: random points, none on the creases, far from the origin; tiles of 80 m over 200 m: 3 x 3.
+class RoadTiles : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    tmp_ = new TempDir;
+    points_ = terrains::sample_lidar(terrains::extent(road_), 40000, terrains::LidarPattern::Random, 7,
+                                     [](double x, double y) { return terrains::road_height(road_, x, y); });
+    write_xyz(*tmp_ / "road.xyz", points_);
+  }
+  static void TearDownTestSuite() { delete tmp_; }
+  static inline TempDir* tmp_ = nullptr;
+  static inline std::vector<Vec3> points_;
+  static inline const terrains::RoadParams road_{};
+};
+
+TEST_F(RoadTiles, DelaunayOfThreeByThreeTilesIsTheSingleProcessTinTriangleForTriangle) {
+  const RunOptions o = base_options(*tmp_ / "road.xyz", Strategy::None);
+  const Tiled t = tiled_run(o, *tmp_ / "job-none", *tmp_ / "out-none", 80);
+  ASSERT_EQ(t.job.tiles.size(), 9u);
+  single_run(o, *tmp_ / "single-none");
+  const Tin merged = read_tin(*tmp_ / "out-none/delaunay.ply");
+  const Tin single = read_tin(*tmp_ / "single-none/delaunay.ply");
+  EXPECT_EQ(merged.vertices.size(), single.vertices.size());
+  EXPECT_EQ(merged.triangles.size(), single.triangles.size());
+  EXPECT_TRUE(triangle_set(merged) == triangle_set(single));
+  const json a = read_json(*tmp_ / "out-none/report.json"), b = read_json(*tmp_ / "single-none/report.json");
+  for (const char* w : {"delaunay", "optimized"}) {
+    EXPECT_EQ(a["contours"][w]["features"], b["contours"][w]["features"]) << w;
+    EXPECT_EQ(a["contours"][w]["closed"], b["contours"][w]["closed"]) << w;
+    EXPECT_LT(rel(a["contours"][w]["total_length"], b["contours"][w]["total_length"]), 1e-12) << w;
+  }
+  // Every seam crossing was joined: what is left loose is where the single run's open lines end too.
+  std::size_t open = b["contours"]["delaunay"]["features"].get<std::size_t>() -
+                     b["contours"]["delaunay"]["closed"].get<std::size_t>();
+  EXPECT_EQ(a["tiles"]["contour_joins"]["delaunay"]["loose_ends"].get<std::size_t>(), 2 * open);
+  EXPECT_GT(a["tiles"]["contour_joins"]["delaunay"]["joins"].get<std::size_t>(), 20u);
+}
+
+TEST_F(RoadTiles, OptimisedMergeIsValidAndWithinTheTolerancesOfTheSingleRun) {
+  const RunOptions o = base_options(*tmp_ / "road.xyz", Strategy::Anneal);
+  tiled_run(o, *tmp_ / "job-opt", *tmp_ / "out-opt", 80);
+  single_run(o, *tmp_ / "single-opt");
+  const Tin merged = read_tin(*tmp_ / "out-opt/optimized.ply");
+  const Tin single = read_tin(*tmp_ / "single-opt/optimized.ply");
+  const Tin delaunay = read_tin(*tmp_ / "single-opt/delaunay.ply");
+  const Validation v = validate(merged, {.terrain = true, .require_single_boundary = true});
+  EXPECT_TRUE(v.ok) << (v.problems.empty() ? "" : v.problems.front());
+  EXPECT_EQ(v.unused_vertices, 0u);
+  EXPECT_EQ(merged.vertices.size(), single.vertices.size());
+  EXPECT_LT(rel(compute_stats(merged).xy_area, compute_stats(single).xy_area), 1e-12);
+  // The tiles really optimised: well below Delaunay, and within 1 % of the single run.
+  const double f_merged = total_energy(merged, {}), f_single = total_energy(single, {}),
+               f_delaunay = total_energy(delaunay, {});
+  EXPECT_LT(f_merged, 0.95 * f_delaunay);
+  EXPECT_LT(rel(f_merged, f_single), 0.01) << f_merged << " vs " << f_single;
+  const Rmse rm = road_rmse(merged, road_), rs = road_rmse(single, road_), rd = road_rmse(delaunay, road_);
+  EXPECT_LT(rm.near, 0.9 * rd.near);
+  EXPECT_LT(rel(rm.near, rs.near), 0.05) << rm.near << " vs " << rs.near;
+  const json a = read_json(*tmp_ / "out-opt/report.json"), b = read_json(*tmp_ / "single-opt/report.json");
+  EXPECT_LT(rel(a["contours"]["optimized"]["features"].get<double>(), b["contours"]["optimized"]["features"].get<double>()), 0.01 + 1e-9);
+  EXPECT_LT(rel(a["contours"]["optimized"]["total_length"], b["contours"]["optimized"]["total_length"]), 0.01);
+  EXPECT_TRUE(a["tins"]["optimized"]["validation"]["ok"].get<bool>());
+}
+
+TEST_F(RoadTiles, ResultDependsNeitherOnTheOrderNorOnParallelJobsAndRerunsGiveTheSameBytes) {
+  const RunOptions o = base_options(*tmp_ / "road.xyz", Strategy::Anneal);
+  tiled_run(o, *tmp_ / "job-a", *tmp_ / "out-a", 80);
+  // The same job with its tiles in reverse order, two at a time.
+  TilePlanOptions p;
+  p.run = o;
+  p.job_dir = *tmp_ / "job-b";
+  p.tile_size = 80;
+  const TileJob job = plan_tiles(p);
+  std::vector<std::thread> threads;
+  for (int start : {0, 1})
+    threads.emplace_back([&, start] {
+      for (int id = static_cast<int>(job.tiles.size()) - 1 - start; id >= 0; id -= 2) run_tile(job, id, o);
+    });
+  for (std::thread& th : threads) th.join();
+  const std::string share = test::read_file(*tmp_ / "job-b/results/4/tin.bin");
+  const std::string pieces = test::read_file(*tmp_ / "job-b/results/4/optimized.pieces");
+  run_tile(job, 4, o);
+  EXPECT_EQ(test::read_file(*tmp_ / "job-b/results/4/tin.bin"), share);
+  EXPECT_EQ(test::read_file(*tmp_ / "job-b/results/4/optimized.pieces"), pieces);
+  RunOptions m = o;
+  m.outdir = *tmp_ / "out-b";
+  merge_tiles(read_tile_job(*tmp_ / "job-b"), m);
+  for (const char* f : {"delaunay.ply", "optimized.ply", "contours-optimized.shp", "contours-optimized.dbf"})
+    EXPECT_EQ(test::read_file(*tmp_ / ("out-a/" + std::string(f))), test::read_file(*tmp_ / ("out-b/" + std::string(f)))) << f;
+}
+
+TEST_F(RoadTiles, OtherTileSizesStayWithinTheTolerances) {
+  const RunOptions o = base_options(*tmp_ / "road.xyz", Strategy::Anneal);
+  const Tiled t = tiled_run(o, *tmp_ / "job-120", *tmp_ / "out-120", 120);  // 2 x 2 tiles
+  EXPECT_EQ(t.job.tiles.size(), 4u);
+  if (!fs::exists(*tmp_ / "single-opt/optimized.ply")) single_run(o, *tmp_ / "single-opt");
+  const Tin merged = read_tin(*tmp_ / "out-120/optimized.ply");
+  const Tin single = read_tin(*tmp_ / "single-opt/optimized.ply");
+  EXPECT_TRUE(validate(merged, {.terrain = true, .require_single_boundary = true}).ok);
+  EXPECT_LT(rel(total_energy(merged, {}), total_energy(single, {})), 0.01);
+}
+
+// A 1 m grid: four cocircular points in every cell, so the Delaunay TIN is not unique. CGAL's symbolic
+// perturbation splits each cell the same way whichever points a tile holds. The last column of points
+// (x = 120) is a tile of its own.
+TEST(TilesOnAGrid, DelaunayMergeEqualsTheSingleProcessTin) {
+  TempDir tmp;
+  const terrains::RoadParams road{};
+  std::vector<Vec3> points;
+  for (int j = 0; j <= 120; ++j)
+    for (int i = 0; i <= 120; ++i) {
+      const double x = road.origin_x + i, y = road.origin_y + j;
+      points.push_back({x, y, terrains::road_height(road, x, y)});
+    }
+  write_xyz(tmp / "grid.xyz", points);
+  const RunOptions o = base_options(tmp / "grid.xyz", Strategy::None);
+  const Tiled t = tiled_run(o, tmp / "job", tmp / "out", 40);
+  EXPECT_EQ(t.job.tiles.size(), 16u);
+  single_run(o, tmp / "single");
+  const Tin merged = read_tin(tmp / "out/delaunay.ply"), single = read_tin(tmp / "single/delaunay.ply");
+  EXPECT_EQ(merged.triangles.size(), 2u * 120 * 120);
+  EXPECT_TRUE(triangle_set(merged) == triangle_set(single));
+  const json a = read_json(tmp / "out/report.json"), b = read_json(tmp / "single/report.json");
+  EXPECT_EQ(a["contours"]["delaunay"]["features"], b["contours"]["delaunay"]["features"]);
+  EXPECT_LT(rel(a["contours"]["delaunay"]["total_length"], b["contours"]["delaunay"]["total_length"]), 1e-12);
+}
+
+// A lake wider than the halo: the triangles across it reach beyond the first halo, so the tiles around it
+// grow theirs until those triangles are final.
+TEST(TilesWithAVoid, HaloGrowsUntilEveryKeptTriangleIsFinal) {
+  TempDir tmp;
+  const terrains::RoadParams road{};
+  std::vector<Vec3> points = terrains::sample_lidar(terrains::extent(road), 8000, terrains::LidarPattern::Jittered, 3,
+                                                    [&](double x, double y) { return terrains::road_height(road, x, y); });
+  // The lake: a disc of 35 m around a tile corner (500080, 5400080).
+  std::erase_if(points, [&](const Vec3& p) { return std::hypot(p.x - 500080, p.y - 5400080) < 35; });
+  write_xyz(tmp / "lake.xyz", points);
+  RunOptions o = base_options(tmp / "lake.xyz", Strategy::None);
+  TilePlanOptions p;
+  p.run = o;
+  p.job_dir = tmp / "job";
+  p.tile_size = 80;
+  p.halo = 5;
+  const TileJob job = plan_tiles(p);
+  std::size_t grown = 0;
+  for (const TileInfo& t : job.tiles) {
+    const json s = run_tile(job, t.id, o);
+    grown += s["halo_grown"].get<bool>();
+    if (s["halo_grown"].get<bool>()) EXPECT_GT(s["halo"].get<double>(), 5.0);
+  }
+  EXPECT_GE(grown, 1u);
+  o.outdir = tmp / "out";
+  const RunResult r = merge_tiles(read_tile_job(tmp / "job"), o);
+  EXPECT_FALSE(r.report["tiles"]["halo_grown"].empty());
+  single_run(o, tmp / "single");
+  EXPECT_TRUE(triangle_set(read_tin(tmp / "out/delaunay.ply")) == triangle_set(read_tin(tmp / "single/delaunay.ply")));
+}
+
+TEST(TilesPlan, EveryPointIsInExactlyOneTileFileInsideItsBounds) {
+  TempDir tmp;
+  const std::vector<Vec3> points = test::random_points(5000, 11, 300.0);
+  write_xyz(tmp / "p.xyz", points);
+  TilePlanOptions p;
+  p.run = base_options(tmp / "p.xyz", Strategy::None);
+  p.job_dir = tmp / "job";
+  p.tile_size = 64;
+  const TileJob job = plan_tiles(p);
+  EXPECT_EQ(job.points, points.size());
+  std::multiset<std::array<double, 3>> seen;
+  for (const TileInfo& t : job.tiles) {
+    const std::string path = tmp / ("job/tiles/" + std::to_string(t.id) + ".bin");
+    const TilePointsHeader h = read_tile_header(path);
+    std::vector<Vec3> pts;
+    std::vector<std::uint64_t> ids;
+    read_tile_cells(path, h, 0, 0, h.cells, h.cells, 0, pts, ids);
+    EXPECT_EQ(pts.size(), t.points);
+    for (const Vec3& q : pts) {
+      EXPECT_TRUE(q.x >= t.col * 64.0 && q.x < (t.col + 1) * 64.0 && q.y >= t.row * 64.0 && q.y < (t.row + 1) * 64.0);
+      seen.insert({q.x, q.y, q.z});
+    }
+  }
+  std::multiset<std::array<double, 3>> want;
+  for (const Vec3& q : points) want.insert({q.x, q.y, q.z});
+  EXPECT_TRUE(seen == want);
+  const json m = read_json(tmp / "job/manifest.json");
+  EXPECT_EQ(m["tiles"].size(), job.tiles.size());
+  EXPECT_EQ(m["format"], "tinopt-tiles");
+  EXPECT_GT(m["memory_per_tile_bytes"].get<double>(), 0);
+  // A second plan into the same folder needs --overwrite.
+  EXPECT_NE(test::error_of([&] { plan_tiles(p); }).find("--overwrite"), std::string::npos);
+  p.overwrite = true;
+  EXPECT_EQ(plan_tiles(p).tiles.size(), job.tiles.size());
+}
+
+TEST(TilesPlan, DefaultTileSizeKeepsOneTileUnderTheMemoryBudget) {
+  TempDir tmp;
+  write_xyz(tmp / "p.xyz", test::random_points(20000, 5, 1000.0));
+  TilePlanOptions p;
+  p.run = base_options(tmp / "p.xyz", Strategy::None);
+  p.job_dir = tmp / "job";
+  p.memory_budget = 2000 * kTileBytesPerPoint;  // 2000 points a tile
+  const TileJob job = plan_tiles(p);
+  EXPECT_GT(job.tiles.size(), 8u);
+  const json m = read_json(tmp / "job/manifest.json");
+  EXPECT_LE(m["memory_per_tile_bytes"].get<double>(), 2.0 * static_cast<double>(p.memory_budget) + (64 << 20));
+}
+
+TEST(TilesPlan, RefusesWhatTiledRunsCannotDoYet) {
+  TempDir tmp;
+  write_xyz(tmp / "p.xyz", test::random_points(100, 1));
+  TilePlanOptions p;
+  p.run = base_options(tmp / "p.xyz", Strategy::None);
+  p.job_dir = tmp / "job";
+  p.run.constraints.breaklines = {tmp / "lines.gpkg"};
+  EXPECT_NE(test::error_of([&] { plan_tiles(p); }).find("--breaklines"), std::string::npos);
+  p.run.constraints = {};
+  p.run.triangulate.max_edge = 5;
+  EXPECT_NE(test::error_of([&] { plan_tiles(p); }).find("--max-edge"), std::string::npos);
+  p.run.triangulate.max_edge = 0;
+  p.run.read.crs = "EPSG:4326";
+  EXPECT_NE(test::error_of([&] { plan_tiles(p); }).find("lon/lat"), std::string::npos);
+}
+
+TEST(TilesMerge, RefusesMissingAndFailedTilesAndNamesThem) {
+  TempDir tmp;
+  write_xyz(tmp / "p.xyz", test::random_points(3000, 2, 100.0));
+  const RunOptions o = base_options(tmp / "p.xyz", Strategy::Greedy);
+  TilePlanOptions p;
+  p.run = o;
+  p.job_dir = tmp / "job";
+  p.tile_size = 40;
+  const TileJob job = plan_tiles(p);
+  ASSERT_EQ(job.tiles.size(), 9u);
+  for (int id : {0, 1, 2, 4, 5, 6, 7, 8}) run_tile(job, id, o);
+  RunOptions m = o;
+  m.outdir = tmp / "out";
+  std::string e = test::error_of([&] { merge_tiles(job, m); });
+  EXPECT_NE(e.find("tile 3 missing"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(tmp / "out/report.json"));
+  // Tile 5's file cut short: its run fails, names the file, and leaves only its marker.
+  fs::resize_file(tmp / "job/tiles/5.bin", fs::file_size(tmp / "job/tiles/5.bin") - 7);
+  e = test::error_of([&] { run_tile(job, 5, o); });
+  EXPECT_NE(e.find("tiles/5.bin"), std::string::npos) << e;
+  EXPECT_TRUE(fs::exists(tmp / "job/results/5.failed"));
+  e = test::error_of([&] { merge_tiles(job, m); });
+  EXPECT_NE(e.find("tile 5 failed"), std::string::npos) << e;
+  EXPECT_NE(e.find("tile 3 missing"), std::string::npos) << e;
+  EXPECT_EQ(tile_states(job)[5].rfind("failed: ", 0), 0u);
+  EXPECT_FALSE(fs::exists(tmp / "out/report.json"));
+}
+
+// The commands as a user types them; the options given to plan reach every tile.
+TEST(TilesCli, PlanRunListMergeRecordTheOptionsAndWriteTheRunOutputs) {
+  TempDir tmp;
+  write_xyz(tmp / "p.xyz", test::random_points(4000, 3, 100.0));
+  auto run = [&](const std::string& args) {
+    const test::RunResult r = test::run_tinopt(args, tmp);
+    EXPECT_EQ(r.status, 0) << args << "\n" << r.err;
+    return r;
+  };
+  run("tiles plan '" + tmp / "p.xyz" + "' -o '" + tmp / "job" + "' --tile-size 50 --strategy greedy --seed 3 -i 2 -q");
+  const json m = read_json(tmp / "job/manifest.json");
+  EXPECT_EQ(m["options"], json({"--strategy", "greedy", "--seed", "3", "--interval", "2"}));
+  const std::string ids = run("tiles list '" + tmp / "job" + "'").out;
+  EXPECT_EQ(ids, "0\n1\n2\n3\n4\n5\n6\n7\n8\n");
+  for (int id = 0; id < 9; ++id) run("tiles run '" + tmp / "job" + "' --tile " + std::to_string(id) + " -q");
+  EXPECT_NE(run("tiles list --state '" + tmp / "job" + "'").out.find("8\tdone"), std::string::npos);
+  run("tiles merge '" + tmp / "job" + "' -o '" + tmp / "out" + "' -q");
+  const json r = read_json(tmp / "out/report.json");
+  EXPECT_EQ(r["optimize"]["strategy"], "greedy");
+  EXPECT_EQ(r["contours"]["interval"], 2.0);
+  EXPECT_EQ(r["tiles"]["count"], 9);
+  const test::RunResult bad = test::run_tinopt("tiles run '" + tmp / "job" + "' --tile 9", tmp);
+  EXPECT_NE(bad.status, 0);
+  EXPECT_NE(bad.err.find("tiles 0 to 8"), std::string::npos) << bad.err;
+}
+
+}  // namespace
+}  // namespace tinopt
