@@ -38,6 +38,7 @@ add_executable(tinopt_tests
   pipeline/test_run.cpp
   pipeline/test_voids.cpp
   pipeline/test_stages.cpp
+  pipeline/test_tiles_slurm.cpp
   render/test_render.cpp
   report/test_report_pieces.cpp
   tools/test_terrains.cpp
