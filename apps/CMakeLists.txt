@@ -8,6 +8,8 @@ add_library(tinopt_cli STATIC
   cmd_run.cpp
   options.cpp
   cmd_stats.cpp
+  cmd_tiles.cpp
+  cmd_tiles_slurm.cpp
   cmd_triangulate.cpp
 )
 target_link_libraries(tinopt_cli PUBLIC tinopt_lib CLI11::CLI11)

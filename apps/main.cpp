@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   tinopt::cli::add_contour_command(app);
   tinopt::cli::add_render_command(app);
   tinopt::cli::add_run_command(app, argc, argv);
+  tinopt::cli::add_tiles_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -6,6 +6,7 @@ add_executable(tinopt_tests
   apps/test_all_or_nothing.cpp
   apps/test_cli.cpp
   apps/test_options.cpp
+  apps/test_tiles_slurm_cli.cpp
   contour/test_contour.cpp
   core/test_duplicates.cpp
   core/test_enum_table.cpp
