@@ -69,6 +69,10 @@ add_test(NAME Layers.PlantedViolationsFailTheCheck
 set_tests_properties(Layers.PlantedViolationsFailTheCheck PROPERTIES
   PASS_REGULAR_EXPRESSION "layer rules broken \\(8\\).*core/uses_cairo.cpp: #include <cairo.h>.*core/uses_cairo.cpp: #include \"io/tin_io.h\".*core/uses_cgal.h.*core/uses_gdal.cpp.*io/laz/uses_vsi.cpp: #include <cpl_vsi.h>: this folder may not use GDAL.*io/uses_srs.cpp.*optimize/unqualified.cpp: #include \"swap.h\".*optimize/unqualified.cpp: #include <ogrsf_frmts.h>")
 
+# scripts/tiles-parallel.sh with a stand-in tinopt (tests/scripts/); skipped (exit 77) without GNU parallel.
+add_test(NAME Scripts.TilesParallel COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_tiles_parallel.sh)
+set_tests_properties(Scripts.TilesParallel PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
 # scripts/fuzz.sh end to end (clang build of fuzz/, 5 s per target), so the fuzz harness cannot rot. Skipped
 # (exit 77) where clang or libFuzzer is missing; only in the plain build, the fuzz targets carry their own ASan.
 if(NOT TINOPT_SANITIZE)
