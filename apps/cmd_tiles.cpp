@@ -155,7 +155,7 @@ void add_tiles_command(CLI::App& app, int argc, char** argv) {
         std::printf("%d\n", t.id);
   });
 
-  // add_tiles_slurm_command(tiles);
+  add_tiles_slurm_command(tiles);
 }
 
 }  // namespace tinopt::cli

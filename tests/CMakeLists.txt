@@ -6,6 +6,7 @@ add_executable(tinopt_tests
   apps/test_all_or_nothing.cpp
   apps/test_cli.cpp
   apps/test_options.cpp
+  apps/test_tiles_slurm_cli.cpp
   contour/test_contour.cpp
   contour/test_contour_pieces.cpp
   core/test_duplicates.cpp
@@ -40,6 +41,7 @@ add_executable(tinopt_tests
   pipeline/test_voids.cpp
   pipeline/test_stages.cpp
   pipeline/test_tiles.cpp
+  pipeline/test_tiles_slurm.cpp
   render/test_render.cpp
   report/test_report_pieces.cpp
   tools/test_terrains.cpp
@@ -68,6 +70,10 @@ add_test(NAME Layers.PlantedViolationsFailTheCheck
          COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layers/bad -P ${PROJECT_SOURCE_DIR}/cmake/check_layers.cmake)
 set_tests_properties(Layers.PlantedViolationsFailTheCheck PROPERTIES
   PASS_REGULAR_EXPRESSION "layer rules broken \\(8\\).*core/uses_cairo.cpp: #include <cairo.h>.*core/uses_cairo.cpp: #include \"io/tin_io.h\".*core/uses_cgal.h.*core/uses_gdal.cpp.*io/laz/uses_vsi.cpp: #include <cpl_vsi.h>: this folder may not use GDAL.*io/uses_srs.cpp.*optimize/unqualified.cpp: #include \"swap.h\".*optimize/unqualified.cpp: #include <ogrsf_frmts.h>")
+
+# scripts/tiles-parallel.sh with a stand-in tinopt (tests/scripts/); skipped (exit 77) without GNU parallel.
+add_test(NAME Scripts.TilesParallel COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_tiles_parallel.sh)
+set_tests_properties(Scripts.TilesParallel PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 
 # scripts/fuzz.sh end to end (clang build of fuzz/, 5 s per target), so the fuzz harness cannot rot. Skipped
 # (exit 77) where clang or libFuzzer is missing; only in the plain build, the fuzz targets carry their own ASan.
