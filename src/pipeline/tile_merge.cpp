@@ -136,6 +136,28 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
   build_neighbours(optimized, job.dir + ": merged optimised TIN");
   stages.end();
 
+  // The seam pass: the band around the seams optimised with everything else locked.
+  const TileGrid grid(job.tile_size);
+  const VertexTest in_band = [&](const Vec3& p) { return in_seam_band(p, grid, job.seam_band); };
+  auto all_in_band = [&](const Tin& tin, const Triangle& t) {
+    return in_band(tin.vertices[t[0]]) && in_band(tin.vertices[t[1]]) && in_band(tin.vertices[t[2]]);
+  };
+  OptimizeReport band_report;
+  std::size_t band_triangles = 0;
+  stages.begin("optimize", "");
+  if (o.optimize.strategy != Strategy::None) {
+    SubTin band = sub_tin(optimized, in_band);
+    for (const Triangle& t : band.tin.triangles) band_triangles += all_in_band(band.tin, t);
+    if (band_triangles > 0) {
+      OptimizeOptions oo = o.optimize;
+      oo.locked_edges = locked_edges(band.tin, in_band);
+      band_report = optimize(band.tin, oo, hooks.on_level);
+      optimized = put_back(optimized, band);
+      build_neighbours(optimized, job.dir + ": optimised TIN after the seam pass");
+    }
+  }
+  stages.end();
+
   // Contour pieces joined by (level, edge).
   stages.begin("contour", "Joining contours");
   std::vector<Vec3> probe{del.vertices.front()};
@@ -148,6 +170,15 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
   json joins;
   for (const char* which : {"delaunay", "optimized"}) {
     std::vector<ContourPiece> pieces;
+    if (std::string(which) == "optimized") {
+      // The band's triangles changed after the tiles: their pieces come from here, the rest from the tiles.
+      Tin band;
+      band.vertices = optimized.vertices;
+      for (const Triangle& t : optimized.triangles)
+        if (all_in_band(optimized, t)) band.triangles.push_back(t);
+      build_neighbours(band, "seam band");
+      pieces = contour_pieces(band, frame_levels(points.frame, job.levels), ids);
+    }
     for (const TileInfo& t : job.tiles) {
       const fs::path p = result_dir(job, t.id) / (std::string(which) + ".pieces");
       std::ifstream in(p, std::ios::binary);
@@ -178,6 +209,8 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
   std::vector<int> grown;
   double tile_seconds = 0;
   std::size_t peak = 0;
+  rep.attempts = band_report.attempts, rep.swaps = band_report.swaps;
+  rep.seconds = band_report.seconds;
   for (const json& s : statuses) {
     rep.attempts += s.at("optimize").at("attempts").get<std::size_t>();
     rep.swaps += s.at("optimize").at("swaps").get<std::size_t>();
@@ -199,6 +232,13 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
                     {"tile_size", job.tile_size},
                     {"halo", job.halo},
                     {"halo_grown", grown},
+                    {"seam_band", job.seam_band},
+                    {"seam_pass", {{"triangles", band_triangles},
+                                   {"attempts", band_report.attempts},
+                                   {"swaps", band_report.swaps},
+                                   {"seconds", band_report.seconds},
+                                   {"F_before", band_report.energy_before},
+                                   {"F_after", band_report.energy_after}}},
                     {"contour_joins", joins},
                     {"tile_seconds_sum", tile_seconds},
                     {"tile_peak_memory_bytes_max", peak},

@@ -228,6 +228,7 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
   job.dir = o.job_dir;
   job.tile_size = tile;
   job.halo = halo;
+  job.seam_band = halo / 2;
   job.crs = s.crs;
   job.points = s.points;
   job.xmin = s.xmin, job.ymin = s.ymin, job.xmax = s.xmax, job.ymax = s.ymax, job.zmin = s.zmin, job.zmax = s.zmax;
@@ -265,6 +266,7 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
   m["tinopt_version"] = TINOPT_VERSION;
   m["tile_size"] = tile;
   m["halo"] = halo;
+  m["seam_band"] = job.seam_band;
   m["cells_per_tile"] = kTileCells;
   m["grid_origin"] = {0.0, 0.0};
   m["crs"] = s.crs;
@@ -316,6 +318,7 @@ TileJob read_tile_job(const std::string& job_dir) {
     job.dir = job_dir;
     job.tile_size = m.at("tile_size").get<double>();
     job.halo = m.at("halo").get<double>();
+    job.seam_band = m.at("seam_band").get<double>();
     if (m.at("cells_per_tile").get<int>() != kTileCells) throw Error(path + ": cells_per_tile differs from this tinopt's");
     job.crs = m.at("crs").get<std::string>();
     job.points = m.at("points").get<std::size_t>();

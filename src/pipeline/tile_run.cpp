@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <unordered_map>
 
 #include "contour/contour_pieces.h"
@@ -37,6 +38,19 @@ struct CellBox {
   bool covers(const CellBox& o) const { return x0 <= o.x0 && y0 <= o.y0 && x1 >= o.x1 && y1 >= o.y1; }
 };
 
+// The cells a tile has loaded: its own, its halo, and what the checks asked for (a strip along the hull,
+// the cells of a point inside a circle). Ordered, so that the same cells load the same points in the same order.
+struct CellSet {
+  std::set<std::pair<std::int64_t, std::int64_t>> cells;  // (gy, gx)
+  bool contains(std::int64_t gx, std::int64_t gy) const { return cells.count({gy, gx}) > 0; }
+  std::size_t add(const CellBox& b, const CellBox& all) {
+    const std::size_t before = cells.size();
+    for (std::int64_t gy = std::max(b.y0, all.y0); gy < std::min(b.y1, all.y1); ++gy)
+      for (std::int64_t gx = std::max(b.x0, all.x0); gx < std::min(b.x1, all.x1); ++gx) cells.insert({gy, gx});
+    return cells.size() - before;
+  }
+};
+
 class PointSource {
  public:
   PointSource(const TileJob& job) : job_(job), grid_(job.tile_size) {
@@ -61,16 +75,20 @@ class PointSource {
     return it->second;
   }
 
-  // Every point of the cells in `box`, tile by tile in row-major order, with its global id.
-  void load(const CellBox& box, std::vector<Vec3>& points, std::vector<std::uint64_t>& ids) {
-    for (std::int64_t row = floor_div(box.y0, kTileCells); row <= floor_div(box.y1 - 1, kTileCells); ++row)
-      for (std::int64_t col = floor_div(box.x0, kTileCells); col <= floor_div(box.x1 - 1, kTileCells); ++col) {
-        const int id = job_.tile_at(col, row);
-        if (id < 0) continue;
-        read_tile_cells(path(id), header(id), static_cast<int>(box.x0 - col * kTileCells),
-                        static_cast<int>(box.y0 - row * kTileCells), static_cast<int>(box.x1 - col * kTileCells),
-                        static_cast<int>(box.y1 - row * kTileCells), std::uint64_t(id) << kTileIdShift, points, ids);
-      }
+  // Every point of the cells, runs of neighbouring cells of one tile row read at once, with its global id.
+  void load(const CellSet& set, std::vector<Vec3>& points, std::vector<std::uint64_t>& ids) {
+    for (auto it = set.cells.begin(); it != set.cells.end();) {
+      const auto [gy, gx] = *it;
+      const std::int64_t col = floor_div(gx, kTileCells), row = floor_div(gy, kTileCells);
+      std::int64_t end = gx + 1;
+      for (++it; it != set.cells.end() && it->first == gy && it->second == end && floor_div(end, kTileCells) == col; ++it)
+        ++end;
+      const int id = job_.tile_at(col, row);
+      if (id < 0) continue;
+      read_tile_cells(path(id), header(id), static_cast<int>(gx - col * kTileCells), static_cast<int>(gy - row * kTileCells),
+                      static_cast<int>(end - col * kTileCells), static_cast<int>(gy - row * kTileCells) + 1,
+                      std::uint64_t(id) << kTileIdShift, points, ids);
+    }
   }
 
   // The points of one global cell (empty when no tile holds it), read once.
@@ -109,9 +127,10 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-// How far beyond the loaded cells the circumcircle of (a, b, c) reaches, if any point of a cell outside
-// `loaded` lies in it or on it: the triangle is then not final. 0 when it is final.
-double not_final_reach(const Vec3& a, const Vec3& b, const Vec3& c, const CellBox& loaded, PointSource& src) {
+// Whether the triangle (a, b, c) is final: no point of a cell outside `loaded` lies in its circumcircle or on it.
+// When one does, the cells to load next go into `more`: that point's cell, and the circle's whole box when it
+// is small, so that the next round settles the neighbourhood at once.
+bool is_final(const Vec3& a, const Vec3& b, const Vec3& c, const CellSet& loaded, PointSource& src, CellSet& more) {
   const double bx = b.x - a.x, by = b.y - a.y, cx = c.x - a.x, cy = c.y - a.y;
   const double d = 2 * (bx * cy - by * cx);
   const double b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
@@ -119,26 +138,55 @@ double not_final_reach(const Vec3& a, const Vec3& b, const Vec3& c, const CellBo
   const double r = std::hypot(ux - a.x, uy - a.y) * (1 + 1e-9) + 1e-300;
   const TileGrid& g = src.grid();
   const CellBox& all = src.all();
-  if (!std::isfinite(ux) || !std::isfinite(uy) || !std::isfinite(r)) return HUGE_VAL;
-  // The cells the circle's box touches, within the job's cells.
+  // The cells the circle's box touches, within the job's cells (a degenerate circle: all of them).
   auto cell_of = [&](double v) {
     const double k = std::floor(v / g.cell);
     return static_cast<std::int64_t>(std::clamp(k, -9e15, 9e15));
   };
-  CellBox box{std::max(cell_of(ux - r), all.x0), std::max(cell_of(uy - r), all.y0),
-              std::min(cell_of(ux + r) + 1, all.x1), std::min(cell_of(uy + r) + 1, all.y1)};
-  if (loaded.covers(box)) return 0;
+  CellBox box = all;
+  if (std::isfinite(ux) && std::isfinite(uy) && std::isfinite(r))
+    box = {std::max(cell_of(ux - r), all.x0), std::max(cell_of(uy - r), all.y0),
+           std::min(cell_of(ux + r) + 1, all.x1), std::min(cell_of(uy + r) + 1, all.y1)};
+  // The offending cell nearest the triangle: a big circle can hold many points far away, and loading the
+  // nearest one first changes the triangle, so the next round asks again with a smaller circle.
+  const double mx = (a.x + b.x + c.x) / 3, my = (a.y + b.y + c.y) / 3;
+  double best = HUGE_VAL;
+  CellBox nearest{};
   for (std::int64_t gy = box.y0; gy < box.y1; ++gy)
     for (std::int64_t gx = box.x0; gx < box.x1; ++gx) {
       if (loaded.contains(gx, gy)) continue;
       // The cell's rectangle against the circle first.
       const double x0 = static_cast<double>(gx) * g.cell, y0 = static_cast<double>(gy) * g.cell;
       const double dx = std::max({x0 - ux, 0.0, ux - (x0 + g.cell)}), dy = std::max({y0 - uy, 0.0, uy - (y0 + g.cell)});
-      if (dx * dx + dy * dy > r * r) continue;
+      if (std::isfinite(r) && dx * dx + dy * dy > r * r) continue;
+      const double dist = std::hypot(x0 + g.cell / 2 - mx, y0 + g.cell / 2 - my);
+      if (dist >= best) continue;
       for (const Vec3& p : src.cell(gx, gy))
-        if (incircle(a, b, c, p) >= 0) return r;
+        if (incircle(a, b, c, p) >= 0) {
+          best = dist;
+          nearest = {gx, gy, gx + 1, gy + 1};
+          break;
+        }
     }
-  return 0;
+  if (best == HUGE_VAL) return true;
+  more.add(nearest, all);
+  if ((box.x1 - box.x0) * (box.y1 - box.y0) <= 64) more.add(box, all);
+  return false;
+}
+
+// The cells within `halo` cells of the hull edge h0 -> h1, where it passes within `reach` of the point c.
+void add_hull_strip(const Vec3& h0, const Vec3& h1, const Vec3& c, double reach, std::int64_t halo, PointSource& src,
+                    CellSet& more) {
+  const TileGrid& g = src.grid();
+  const double len = std::hypot(h1.x - h0.x, h1.y - h0.y);
+  const int steps = static_cast<int>(std::min(1e7, std::ceil(2 * len / g.cell))) + 1;
+  for (int k = 0; k <= steps; ++k) {
+    const double f = static_cast<double>(k) / steps;
+    const double x = h0.x + f * (h1.x - h0.x), y = h0.y + f * (h1.y - h0.y);
+    if (std::hypot(x - c.x, y - c.y) > reach) continue;
+    const auto gx = static_cast<std::int64_t>(std::floor(x / g.cell)), gy = static_cast<std::int64_t>(std::floor(y / g.cell));
+    more.add({gx - halo, gy - halo, gx + halo + 1, gy + halo + 1}, src.all());
+  }
 }
 
 // Whether the boundary edge p -> q (the TIN on its left) has every point of the job on its left or on it.
@@ -151,7 +199,6 @@ bool on_global_hull(const Vec3& p, const Vec3& q, const std::vector<Vec3>& hull)
 struct Loaded {
   std::vector<Vec3> points;
   std::vector<std::uint64_t> ids;
-  CellBox box;
 };
 
 json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const RunHooks& hooks) {
@@ -164,7 +211,14 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
   const CellBox core_cells{tile.col * kTileCells, tile.row * kTileCells, (tile.col + 1) * kTileCells,
                            (tile.row + 1) * kTileCells};
 
-  std::int64_t halo_cells = static_cast<std::int64_t>(std::llround(job.halo / g.cell));
+  const std::int64_t halo_cells = static_cast<std::int64_t>(std::llround(job.halo / g.cell));
+  CellSet loaded;
+  loaded.add({core_cells.x0 - halo_cells, core_cells.y0 - halo_cells, core_cells.x1 + halo_cells,
+              core_cells.y1 + halo_cells},
+             src.all());
+  const std::size_t first_cells = loaded.cells.size();
+  const Vec3 centre{(core.x0 + core.x1) / 2, (core.y0 + core.y1) / 2, 0};
+  double hull_reach = job.tile_size + 2 * job.halo;  // how far along the hull a strip is loaded; doubles per round
   TriangulateResult tr;
   GeometryFrame frame;
   std::vector<std::uint64_t> vid;  // global id of each TIN vertex
@@ -174,9 +228,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
     ++rounds;
     const auto t = std::chrono::steady_clock::now();
     Loaded in;
-    in.box = {core_cells.x0 - halo_cells, core_cells.y0 - halo_cells, core_cells.x1 + halo_cells,
-              core_cells.y1 + halo_cells};
-    src.load(in.box, in.points, in.ids);
+    src.load(loaded, in.points, in.ids);
     loaded_points = in.points.size();
     frame = prepare_for_geometry(in.points, job.crs, {.verb = "triangulated and optimised"});
     try {
@@ -196,12 +248,11 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
     timings["triangulate"] = timings.value("triangulate", 0.0) + seconds_since(t);
 
     // Every triangle that meets the tile must be final, and the TIN must not end inside the tile short of
-    // the hull of all points; otherwise the halo grows.
+    // the hull of all points; otherwise more cells are loaded.
     const auto t2 = std::chrono::steady_clock::now();
-    owned = owned_triangles(job, g, tr.tin, vid, id);
-    double reach = 0;
+    CellSet more;
     checked = 0;
-    if (!in.box.covers(src.all())) {
+    if (loaded.cells.size() < static_cast<std::size_t>((src.all().x1 - src.all().x0) * (src.all().y1 - src.all().y0))) {
       const Tin& tin = tr.tin;
       auto meets_core = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
         return std::max({a.x, b.x, c.x}) >= core.x0 && std::min({a.x, b.x, c.x}) <= core.x1 &&
@@ -212,23 +263,32 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
                    &c = tin.vertices[tin.triangles[k][2]];
         if (!meets_core(a, b, c)) continue;
         ++checked;
-        reach = std::max(reach, not_final_reach(a, b, c, in.box, src));
+        is_final(a, b, c, loaded, src, more);
         for (int e = 0; e < 3; ++e) {
           if (tin.neighbours[k][e] != kNone) continue;
           const Vec3 &p = tin.vertices[tin.triangles[k][next3(e)]], &q = tin.vertices[tin.triangles[k][prev3(e)]];
-          if (meets_core(p, q, q) && !on_global_hull(p, q, job.hull))
-            reach = std::max(reach, static_cast<double>(halo_cells) * g.cell);
+          if (!meets_core(p, q, q) || on_global_hull(p, q, job.hull)) continue;
+          // The halo cut the TIN short of the hull: load a strip along the hull edges near this one.
+          for (std::size_t h = 0; h < job.hull.size(); ++h) {
+            const Vec3 &h0 = job.hull[h], &h1 = job.hull[(h + 1) % job.hull.size()];
+            const double m = job.halo;
+            if (std::max(h0.x, h1.x) + m < std::min(p.x, q.x) || std::min(h0.x, h1.x) - m > std::max(p.x, q.x) ||
+                std::max(h0.y, h1.y) + m < std::min(p.y, q.y) || std::min(h0.y, h1.y) - m > std::max(p.y, q.y))
+              continue;
+            add_hull_strip(h0, h1, centre, hull_reach, halo_cells, src, more);
+          }
         }
       }
     }
     timings["final_check"] = timings.value("final_check", 0.0) + seconds_since(t2);
-    if (reach == 0) break;
-    const double need = std::isfinite(reach) ? std::ceil(2 * reach / g.cell) : 1e15;
-    const std::int64_t span = std::max(src.all().x1 - src.all().x0, src.all().y1 - src.all().y0);
-    halo_cells = std::min<std::int64_t>(std::max<std::int64_t>(2 * halo_cells, static_cast<std::int64_t>(std::min(need, 1e15))), span);
+    std::size_t added = 0;
+    for (const auto& cell : more.cells) added += loaded.cells.insert(cell).second;
+    if (more.cells.empty()) break;
+    hull_reach *= 2;
+    if (rounds >= 64) loaded.add(src.all(), src.all());  // never loop for ever: all points are final
     if (hooks.message)
-      hooks.message("tile " + std::to_string(id) + ": a triangle reaches beyond the halo; halo grown to " +
-                    std::to_string(static_cast<double>(halo_cells) * g.cell));
+      hooks.message("tile " + std::to_string(id) + ": " + std::to_string(added) +
+                    " more cells loaded (triangles reaching beyond the halo)");
   }
 
   // Hull slivers go as in `run`: peeling starts at the TIN's boundary, which meets the tile only on the hull
@@ -241,9 +301,10 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
   // The optimiser may move only what lies wholly inside the tile. It gets the triangles with a corner in the
   // tile, not the halo: its stopping rule compares F's changes with F, which the locked halo would dilute.
   const auto t3 = std::chrono::steady_clock::now();
-  SubTin sub = tile_sub_tin(tr.tin, core);
+  const VertexTest in_tile = [&](const Vec3& p) { return inside_tile(p, core); };
+  SubTin sub = sub_tin(tr.tin, in_tile);
   OptimizeOptions oo = o.optimize;
-  oo.locked_edges = seam_edges(sub.tin, core);
+  oo.locked_edges = locked_edges(sub.tin, in_tile);
   const OptimizeReport rep = optimize(sub.tin, oo, hooks.on_level);
   Tin optimized = put_back(tr.tin, sub);
   timings["optimize"] = seconds_since(t3);
@@ -254,7 +315,13 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
   TileShare share = make_share(tr.tin, owned, optimized, owned_opt, vid);
   const std::vector<double> levels = frame_levels(frame, job.levels);
   const std::vector<ContourPiece> del_pieces = contour_pieces(share_tin(share, false), levels, share.ids);
-  const std::vector<ContourPiece> opt_pieces = contour_pieces(share_tin(share, true), levels, share.ids);
+  // The seam pass of the merge redoes the triangles with every corner in the band: their pieces come from it.
+  TileShare outside_band = share;
+  std::erase_if(outside_band.optimized, [&](const Triangle& t) {
+    return in_seam_band(share.vertices[t[0]], g, job.seam_band) && in_seam_band(share.vertices[t[1]], g, job.seam_band) &&
+           in_seam_band(share.vertices[t[2]], g, job.seam_band);
+  });
+  const std::vector<ContourPiece> opt_pieces = contour_pieces(share_tin(outside_band, true), levels, share.ids);
   timings["contour"] = seconds_since(t4);
 
   std::size_t distinct = 0, core_inputs = 0;
@@ -264,8 +331,10 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
                  {"col", tile.col},
                  {"row", tile.row},
                  {"state", "done"},
-                 {"halo", static_cast<double>(halo_cells) * g.cell},
+                 {"halo", job.halo},
                  {"halo_grown", rounds > 1},
+                 {"cells_loaded", loaded.cells.size()},
+                 {"cells_added", loaded.cells.size() - first_cells},
                  {"points_loaded", loaded_points},
                  {"points", core_inputs},
                  {"distinct_points", distinct},

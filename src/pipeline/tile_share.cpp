@@ -22,20 +22,12 @@ std::vector<char> owned_triangles(const TileJob& job, const TileGrid& grid, cons
   return owned;
 }
 
-namespace {
-bool inside(const Vec3& p, const TileBox& core) {
-  const double m = 1e-9 * (core.x1 - core.x0);
-  return p.x > core.x0 + m && p.x < core.x1 - m && p.y > core.y0 + m && p.y < core.y1 - m;
-}
-}  // namespace
-
-SubTin tile_sub_tin(const Tin& tin, const TileBox& core) {
+SubTin sub_tin(const Tin& tin, const VertexTest& free) {
   SubTin s;
   std::vector<Index> local(tin.vertices.size(), kNone);
   for (std::size_t t = 0; t < tin.triangles.size(); ++t) {
     const Triangle& tri = tin.triangles[t];
-    if (!inside(tin.vertices[tri[0]], core) && !inside(tin.vertices[tri[1]], core) && !inside(tin.vertices[tri[2]], core))
-      continue;
+    if (!free(tin.vertices[tri[0]]) && !free(tin.vertices[tri[1]]) && !free(tin.vertices[tri[2]])) continue;
     Triangle mapped{};
     for (int k = 0; k < 3; ++k) {
       if (local[tri[k]] == kNone) {
@@ -65,11 +57,10 @@ Tin put_back(const Tin& tin, const SubTin& sub) {
   return out;
 }
 
-std::vector<std::array<Index, 2>> seam_edges(const Tin& tin, const TileBox& core) {
-  auto inside = [&](const Vec3& p) { return tinopt::inside(p, core); };
+std::vector<std::array<Index, 2>> locked_edges(const Tin& tin, const VertexTest& free) {
   std::vector<std::array<Index, 2>> edges;
   for (const Triangle& tri : tin.triangles) {
-    if (inside(tin.vertices[tri[0]]) && inside(tin.vertices[tri[1]]) && inside(tin.vertices[tri[2]])) continue;
+    if (free(tin.vertices[tri[0]]) && free(tin.vertices[tri[1]]) && free(tin.vertices[tri[2]])) continue;
     for (int k = 0; k < 3; ++k) edges.push_back({std::min(tri[k], tri[next3(k)]), std::max(tri[k], tri[next3(k)])});
   }
   std::sort(edges.begin(), edges.end());

@@ -3,6 +3,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -24,21 +25,35 @@ inline TileBox tile_box(const TileGrid& g, const TileInfo& t) {
   return {g.x0(t.col), g.y0(t.row), g.x0(t.col + 1), g.y0(t.row + 1)};
 }
 
+// Whether p lies within w of a grid line: the seam band, which tiles merge optimises again once every tile is
+// done, with the rest locked, so that the triangles across a seam (locked in both tiles) are optimised too.
+inline bool in_seam_band(const Vec3& p, const TileGrid& g, double w) {
+  const std::int64_t cx = g.index(p.x), cy = g.index(p.y);
+  return p.x - g.x0(cx) < w || g.x0(cx + 1) - p.x < w || p.y - g.y0(cy) < w || g.y0(cy + 1) - p.y < w;
+}
+
 // The tile that owns each triangle of `tin` (vertices named by vid): 1 where it is `tile`.
 std::vector<char> owned_triangles(const TileJob& job, const TileGrid& grid, const Tin& tin,
                                   const std::vector<std::uint64_t>& vid, int tile);
 
-// Every edge of a triangle with a corner outside the tile (or within 1e-9 L of its border): the optimiser
-// leaves them, so that it changes only triangles no other tile sees. Sorted vertex pairs, a < b.
-std::vector<std::array<Index, 2>> seam_edges(const Tin& tin, const TileBox& core);
+// The corners the tiles' optimiser may move: inside the tile, farther than 1e-9 L from its border.
+inline bool inside_tile(const Vec3& p, const TileBox& core) {
+  const double m = 1e-9 * (core.x1 - core.x0);
+  return p.x > core.x0 + m && p.x < core.x1 - m && p.y > core.y0 + m && p.y < core.y1 - m;
+}
+using VertexTest = std::function<bool(const Vec3&)>;
 
-// The triangles of `tin` with a corner inside the tile (as seam_edges decides inside), as a TIN of their own.
+// Every edge of a triangle with a corner that fails `free`: the optimiser leaves them, so that a tile changes
+// only triangles no other tile sees, and the seam pass only the band. Sorted vertex pairs, a < b.
+std::vector<std::array<Index, 2>> locked_edges(const Tin& tin, const VertexTest& free);
+
+// The triangles of `tin` with a corner that passes `free`, as a TIN of their own.
 struct SubTin {
   Tin tin;
   std::vector<Index> vertex;         // sub vertex -> vertex of the whole TIN
   std::vector<std::size_t> triangle; // sub triangle -> triangle of the whole TIN it was
 };
-SubTin tile_sub_tin(const Tin& tin, const TileBox& core);
+SubTin sub_tin(const Tin& tin, const VertexTest& free);
 // `tin` with the triangles `sub` came from replaced by sub's (same count; neighbours not rebuilt).
 Tin put_back(const Tin& tin, const SubTin& sub);
 

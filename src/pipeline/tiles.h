@@ -15,6 +15,8 @@
 //   (smallest global id).
 // - Locking: the optimiser may swap only edges whose two triangles have all their corners inside the tile.
 //   Every other edge (the seam band and the halo) keeps its Delaunay triangles, which the neighbour sees too.
+// - Seam pass: once every tile is done, merge optimises the band within seam_band of every seam with the
+//   rest locked; the triangles across a seam, which no tile could move, are optimised there.
 // - Vertices are named by global ids (tile id << 40 | position in the tile file), contour pieces by the
 //   edges (pairs of ids) they end on, so the merge joins them by topology (contour/contour_pieces.h).
 #pragma once
@@ -45,6 +47,7 @@ struct TileJob {
   std::string dir;
   double tile_size = 0;       // L
   double halo = 0;            // the first halo H of every tile (a multiple of the cell size L / kTileCells)
+  double seam_band = 0;       // half-width of the band around the seams that merge optimises again (H / 2)
   std::vector<TileInfo> tiles;
   std::string crs;            // WKT of the points
   std::size_t points = 0;

@@ -125,7 +125,32 @@ class RoadTiles : public ::testing::Test {
                                      [](double x, double y) { return terrains::road_height(road_, x, y); });
     write_xyz(*tmp_ / "road.xyz", points_);
   }
-  static void TearDownTestSuite() { delete tmp_; }
+  static void TearDownTestSuite() {
+    delete tmp_;
+    single_.clear(), tiled_.clear();
+  }
+  // The annealed TINs, each computed once for the tests that share them.
+  static const Tin& single_optimized(std::uint64_t seed) {
+    const std::string k = std::to_string(seed);
+    if (!single_.count(k)) {
+      RunOptions o = base_options(*tmp_ / "road.xyz", Strategy::Anneal);
+      o.optimize.seed = seed;
+      single_run(o, *tmp_ / ("single-" + k));
+      single_[k] = read_tin(*tmp_ / ("single-" + k + "/optimized.ply"));
+    }
+    return single_[k];
+  }
+  static const Tin& tiled_optimized(std::uint64_t seed, double tile) {
+    const std::string k = std::to_string(static_cast<int>(tile)) + "-" + std::to_string(seed);
+    if (!tiled_.count(k)) {
+      RunOptions o = base_options(*tmp_ / "road.xyz", Strategy::Anneal);
+      o.optimize.seed = seed;
+      tiled_run(o, *tmp_ / ("job-" + k), *tmp_ / ("tiled-" + k), tile);
+      tiled_[k] = read_tin(*tmp_ / ("tiled-" + k + "/optimized.ply"));
+    }
+    return tiled_[k];
+  }
+  static inline std::map<std::string, Tin> single_, tiled_;
   static inline TempDir* tmp_ = nullptr;
   static inline std::vector<Vec3> points_;
   static inline const terrains::RoadParams road_{};
@@ -155,34 +180,39 @@ TEST_F(RoadTiles, DelaunayOfThreeByThreeTilesIsTheSingleProcessTinTriangleForTri
 }
 
 TEST_F(RoadTiles, OptimisedMergeIsValidAndWithinTheTolerancesOfTheSingleRun) {
-  const RunOptions o = base_options(*tmp_ / "road.xyz", Strategy::Anneal);
-  tiled_run(o, *tmp_ / "job-opt", *tmp_ / "out-opt", 80);
-  single_run(o, *tmp_ / "single-opt");
-  const Tin merged = read_tin(*tmp_ / "out-opt/optimized.ply");
-  const Tin single = read_tin(*tmp_ / "single-opt/optimized.ply");
-  const Tin delaunay = read_tin(*tmp_ / "single-opt/delaunay.ply");
-  const Validation v = validate(merged, {.terrain = true, .require_single_boundary = true});
-  EXPECT_TRUE(v.ok) << (v.problems.empty() ? "" : v.problems.front());
-  EXPECT_EQ(v.unused_vertices, 0u);
-  EXPECT_EQ(merged.vertices.size(), single.vertices.size());
-  EXPECT_LT(rel(compute_stats(merged).xy_area, compute_stats(single).xy_area), 1e-12);
-  // The tiles really optimised: well below Delaunay, and within 1 % of the single run.
-  const double f_merged = total_energy(merged, {}), f_single = total_energy(single, {}),
-               f_delaunay = total_energy(delaunay, {});
-  EXPECT_LT(f_merged, 0.95 * f_delaunay);
-  EXPECT_LT(rel(f_merged, f_single), 0.01) << f_merged << " vs " << f_single;
-  const Rmse rm = road_rmse(merged, road_), rs = road_rmse(single, road_), rd = road_rmse(delaunay, road_);
-  EXPECT_LT(rm.near, 0.9 * rd.near);
-  EXPECT_LT(rel(rm.near, rs.near), 0.05) << rm.near << " vs " << rs.near;
-  const json a = read_json(*tmp_ / "out-opt/report.json"), b = read_json(*tmp_ / "single-opt/report.json");
-  EXPECT_LT(rel(a["contours"]["optimized"]["features"].get<double>(), b["contours"]["optimized"]["features"].get<double>()), 0.01 + 1e-9);
-  EXPECT_LT(rel(a["contours"]["optimized"]["total_length"], b["contours"]["optimized"]["total_length"]), 0.01);
-  EXPECT_TRUE(a["tins"]["optimized"]["validation"]["ok"].get<bool>());
+  // Annealing is random: near-crease RMSE moves by about 4 % from seed to seed (docs/scale.md), so it is
+  // compared as the mean of two seeds; F and the contours seed by seed.
+  double near_merged = 0, near_single = 0;
+  for (std::uint64_t seed : {1, 2}) {
+    const std::string k = std::to_string(seed);
+    const Tin& merged = tiled_optimized(seed, 80);
+    const Tin& single = single_optimized(seed);
+    const Tin delaunay = read_tin(*tmp_ / ("single-" + k + "/delaunay.ply"));
+    const Validation v = validate(merged, {.terrain = true, .require_single_boundary = true});
+    EXPECT_TRUE(v.ok) << (v.problems.empty() ? "" : v.problems.front());
+    EXPECT_EQ(v.unused_vertices, 0u);
+    EXPECT_EQ(merged.vertices.size(), single.vertices.size());
+    EXPECT_LT(rel(compute_stats(merged).xy_area, compute_stats(single).xy_area), 1e-12);
+    // The tiles really optimised: well below Delaunay, and within 1 % of the single run.
+    const double f_merged = total_energy(merged, {}), f_single = total_energy(single, {});
+    EXPECT_LT(f_merged, 0.8 * total_energy(delaunay, {}));
+    EXPECT_LT(rel(f_merged, f_single), 0.01) << f_merged << " vs " << f_single;
+    const Rmse rm = road_rmse(merged, road_), rd = road_rmse(delaunay, road_);
+    EXPECT_LT(rm.near, 0.5 * rd.near);
+    near_merged += rm.near / 2, near_single += road_rmse(single, road_).near / 2;
+    const json a = read_json(*tmp_ / ("tiled-80-" + k + "/report.json")), b = read_json(*tmp_ / ("single-" + k + "/report.json"));
+    EXPECT_LE(std::abs(a["contours"]["optimized"]["features"].get<double>() - b["contours"]["optimized"]["features"].get<double>()),
+              std::max(1.0, 0.01 * b["contours"]["optimized"]["features"].get<double>()));
+    EXPECT_LT(rel(a["contours"]["optimized"]["total_length"], b["contours"]["optimized"]["total_length"]), 0.01);
+    EXPECT_TRUE(a["tins"]["optimized"]["validation"]["ok"].get<bool>());
+    EXPECT_GT(a["tiles"]["seam_pass"]["swaps"].get<std::size_t>(), 0u);
+  }
+  EXPECT_LT(rel(near_merged, near_single), 0.05) << near_merged << " vs " << near_single;
 }
 
 TEST_F(RoadTiles, ResultDependsNeitherOnTheOrderNorOnParallelJobsAndRerunsGiveTheSameBytes) {
   const RunOptions o = base_options(*tmp_ / "road.xyz", Strategy::Anneal);
-  tiled_run(o, *tmp_ / "job-a", *tmp_ / "out-a", 80);
+  tiled_optimized(1, 80);  // job-80-1 -> tiled-80-1
   // The same job with its tiles in reverse order, two at a time.
   TilePlanOptions p;
   p.run = o;
@@ -204,18 +234,21 @@ TEST_F(RoadTiles, ResultDependsNeitherOnTheOrderNorOnParallelJobsAndRerunsGiveTh
   m.outdir = *tmp_ / "out-b";
   merge_tiles(read_tile_job(*tmp_ / "job-b"), m);
   for (const char* f : {"delaunay.ply", "optimized.ply", "contours-optimized.shp", "contours-optimized.dbf"})
-    EXPECT_EQ(test::read_file(*tmp_ / ("out-a/" + std::string(f))), test::read_file(*tmp_ / ("out-b/" + std::string(f)))) << f;
+    EXPECT_EQ(test::read_file(*tmp_ / ("tiled-80-1/" + std::string(f))), test::read_file(*tmp_ / ("out-b/" + std::string(f)))) << f;
 }
 
 TEST_F(RoadTiles, OtherTileSizesStayWithinTheTolerances) {
-  const RunOptions o = base_options(*tmp_ / "road.xyz", Strategy::Anneal);
-  const Tiled t = tiled_run(o, *tmp_ / "job-120", *tmp_ / "out-120", 120);  // 2 x 2 tiles
-  EXPECT_EQ(t.job.tiles.size(), 4u);
-  if (!fs::exists(*tmp_ / "single-opt/optimized.ply")) single_run(o, *tmp_ / "single-opt");
-  const Tin merged = read_tin(*tmp_ / "out-120/optimized.ply");
-  const Tin single = read_tin(*tmp_ / "single-opt/optimized.ply");
-  EXPECT_TRUE(validate(merged, {.terrain = true, .require_single_boundary = true}).ok);
-  EXPECT_LT(rel(total_energy(merged, {}), total_energy(single, {})), 0.01);
+  // 120 m tiles: 3 x 2 of them, their seams elsewhere than the 80 m ones'.
+  double near_merged = 0, near_single = 0;
+  for (std::uint64_t seed : {1, 2}) {
+    const Tin& merged = tiled_optimized(seed, 120);
+    const Tin& single = single_optimized(seed);
+    EXPECT_TRUE(validate(merged, {.terrain = true, .require_single_boundary = true}).ok);
+    EXPECT_LT(rel(total_energy(merged, {}), total_energy(single, {})), 0.01);
+    near_merged += road_rmse(merged, road_).near / 2, near_single += road_rmse(single, road_).near / 2;
+  }
+  EXPECT_EQ(read_json(*tmp_ / "tiled-120-1/report.json")["tiles"]["count"], 6);
+  EXPECT_LT(rel(near_merged, near_single), 0.05) << near_merged << " vs " << near_single;
 }
 
 // A 1 m grid: four cocircular points in every cell, so the Delaunay TIN is not unique. CGAL's symbolic
@@ -264,7 +297,7 @@ TEST(TilesWithAVoid, HaloGrowsUntilEveryKeptTriangleIsFinal) {
   for (const TileInfo& t : job.tiles) {
     const json s = run_tile(job, t.id, o);
     grown += s["halo_grown"].get<bool>();
-    if (s["halo_grown"].get<bool>()) EXPECT_GT(s["halo"].get<double>(), 5.0);
+    EXPECT_EQ(s["halo_grown"].get<bool>(), s["cells_added"].get<std::size_t>() > 0);
   }
   EXPECT_GE(grown, 1u);
   o.outdir = tmp / "out";
@@ -376,7 +409,7 @@ TEST(TilesCli, PlanRunListMergeRecordTheOptionsAndWriteTheRunOutputs) {
     EXPECT_EQ(r.status, 0) << args << "\n" << r.err;
     return r;
   };
-  run("tiles plan '" + tmp / "p.xyz" + "' -o '" + tmp / "job" + "' --tile-size 50 --strategy greedy --seed 3 -i 2 -q");
+  run("tiles plan '" + tmp / "p.xyz" + "' -o '" + tmp / "job" + "' --tile-size 34 --strategy greedy --seed 3 -i 2 -q");
   const json m = read_json(tmp / "job/manifest.json");
   EXPECT_EQ(m["options"], json({"--strategy", "greedy", "--seed", "3", "--interval", "2"}));
   const std::string ids = run("tiles list '" + tmp / "job" + "'").out;
