@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -256,9 +257,48 @@ TEST(TilesSlurm, OptionsThatNoScriptCanHoldAreErrors) {
 }
 
 // A real Slurm: the generated scripts for 3 tiles with a stand-in tinopt, submitted by submit.sh.
+// A Slurm controller to submit to: the running one, or a single-node one started here (bench/slurm-local.sh,
+// root only) and stopped at the end. Skips with a message when neither can be had.
+class LocalSlurm {
+ public:
+  LocalSlurm() {
+    if (std::system("command -v sbatch >/dev/null 2>&1") != 0) {
+      why_ = "sbatch not found (apt-get install slurm-wlm)";
+      return;
+    }
+    if (std::system("timeout 20 sinfo -h >/dev/null 2>&1") == 0) {
+      ok_ = true;
+      return;
+    }
+    const std::string script = std::string(TINOPT_SOURCE_DIR) + "/bench/slurm-local.sh";
+    if (geteuid() == 0 && std::system(("timeout 120 bash '" + script + "' >/dev/null 2>&1").c_str()) == 0) {
+      ok_ = started_ = true;
+      return;
+    }
+    why_ = "no Slurm controller, and bench/slurm-local.sh could not start one here (it needs root)";
+  }
+  ~LocalSlurm() {
+    if (started_) std::system(("bash '" + std::string(TINOPT_SOURCE_DIR) + "/bench/slurm-local.sh' stop >/dev/null 2>&1").c_str());
+  }
+  bool ok() const { return ok_; }
+  const std::string& why() const { return why_; }
+
+ private:
+  bool ok_ = false, started_ = false;
+  std::string why_;
+};
+
+// Waits up to `seconds` for `path` to exist.
+bool wait_for(const std::string& path, int seconds) {
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(path) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(seconds))
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  return fs::exists(path);
+}
+
 TEST(TilesSlurm, SubmitsToARealController) {
-  if (std::system("command -v sbatch >/dev/null 2>&1 && timeout 20 sinfo -h >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "sbatch not found or no Slurm controller: start one with bench/slurm-local.sh";
+  const LocalSlurm slurm;
+  if (!slurm.ok()) GTEST_SKIP() << slurm.why();
   test::TempDir tmp;
   const std::string job = job_with(tmp, "job 'q'", manifest(3, 10 << 20));
   const std::string stub = tmp / "tinopt-stub";
@@ -288,6 +328,22 @@ TEST(TilesSlurm, SubmitsToARealController) {
   for (int i = 0; i < 3; ++i) EXPECT_EQ(test::read_file(job + "/ran-" + std::to_string(i)), std::to_string(i) + "\n");
   EXPECT_EQ(test::read_file(job + "/merged"), "3\n") << "the merge started before every tile had finished";
   EXPECT_TRUE(fs::exists(job + "/slurm/logs/tile-2.out")) << logs;
+
+  // The real thing: tinopt tiles plan, tiles slurm --submit, and the merged outputs appear.
+  std::string points;
+  for (int j = 0; j < 30; ++j)
+    for (int i = 0; i < 30; ++i)
+      points += std::to_string(i * 1.01 + 0.37 * (j % 3)) + " " + std::to_string(j * 0.99) + " " +
+                std::to_string(0.1 * i + 0.05 * j * j / 30.0) + "\n";
+  test::write_file(tmp / "p.xyz", points);
+  const std::string real = tmp / "real job";
+  const test::RunResult plan = test::run_tinopt(
+      "tiles plan '" + tmp / "p.xyz" + "' -o '" + real + "' --tile-size 12 --strategy greedy -q", tmp);
+  ASSERT_EQ(plan.status, 0) << plan.err;
+  const test::RunResult submit =
+      test::run_tinopt("tiles slurm '" + real + "' -o '" + tmp / "real out" + "' --cpus 1 --time 00:05:00 --submit", tmp);
+  ASSERT_EQ(submit.status, 0) << submit.err;
+  EXPECT_TRUE(wait_for(tmp / "real out/report.json", 180)) << submit.out << submit.err;
 }
 
 }  // namespace
