@@ -20,7 +20,7 @@ std::vector<std::string> given_words(const CLI::App* cmd, const std::vector<std:
     if (o->count() == 0 || o->get_positional()) continue;
     const std::string name = o->get_lnames().empty() ? "-" + o->get_snames().front() : "--" + o->get_lnames().front();
     if (std::find(skip.begin(), skip.end(), name) != skip.end()) continue;
-    if (o->get_type_size_max() == 0) {
+    if (o->get_expected_max() == 0) {
       // A flag: its recorded results say whether it was given in its negated form (--raster-hull{false}).
       for (const std::string& r : o->results()) words.push_back(name + "=" + r);
       continue;

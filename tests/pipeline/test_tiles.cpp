@@ -409,9 +409,9 @@ TEST(TilesCli, PlanRunListMergeRecordTheOptionsAndWriteTheRunOutputs) {
     EXPECT_EQ(r.status, 0) << args << "\n" << r.err;
     return r;
   };
-  run("tiles plan '" + tmp / "p.xyz" + "' -o '" + tmp / "job" + "' --tile-size 34 --strategy greedy --seed 3 -i 2 -q");
+  run("tiles plan '" + tmp / "p.xyz" + "' -o '" + tmp / "job" + "' --tile-size 34 --keep-noise --strategy greedy --seed 3 -i 2 --no-html -q");
   const json m = read_json(tmp / "job/manifest.json");
-  EXPECT_EQ(m["options"], json({"--strategy", "greedy", "--seed", "3", "--interval", "2"}));
+  EXPECT_EQ(m["options"], json({"--keep-noise=true", "--strategy", "greedy", "--seed", "3", "--interval", "2", "--no-html=true"}));
   const std::string ids = run("tiles list '" + tmp / "job" + "'").out;
   EXPECT_EQ(ids, "0\n1\n2\n3\n4\n5\n6\n7\n8\n");
   for (int id = 0; id < 9; ++id) run("tiles run '" + tmp / "job" + "' --tile " + std::to_string(id) + " -q");
@@ -421,6 +421,7 @@ TEST(TilesCli, PlanRunListMergeRecordTheOptionsAndWriteTheRunOutputs) {
   EXPECT_EQ(r["optimize"]["strategy"], "greedy");
   EXPECT_EQ(r["contours"]["interval"], 2.0);
   EXPECT_EQ(r["tiles"]["count"], 9);
+  EXPECT_FALSE(fs::exists(tmp / "out/report.html"));  // --no-html, given to plan, reached the merge
   const test::RunResult bad = test::run_tinopt("tiles run '" + tmp / "job" + "' --tile 9", tmp);
   EXPECT_NE(bad.status, 0);
   EXPECT_NE(bad.err.find("tiles 0 to 8"), std::string::npos) << bad.err;

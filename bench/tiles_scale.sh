@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Tiled runs against one `tinopt run` (issue 15): peak memory of one `tiles run` must follow the tile, not the
+# job. Runs the road terrain with N and 4 N points at the same density (make_testdata keeps it), so the
+# same tile size gives 4x the tiles; prints per-tile peak RSS, the merge's, and the wall times.
+# Usage: bench/tiles_scale.sh [N] [TILE_SIZE] (default 250000 points, 400 m tiles). TINOPT_BENCH_JOBS=N runs
+# the tiles N at a time with GNU parallel (default 1, so each tile's time is its own).
+set -euo pipefail
+ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+N=${1:-250000}
+TILE=${2:-400}
+JOBS=${TINOPT_BENCH_JOBS:-1}
+T=$ROOT/build/apps/tinopt
+WORK=${TMPDIR:-/tmp}/tinopt-tiles-scale
+mkdir -p "$WORK"
+peak() { awk -F: '/Maximum resident/ {gsub(/ /, "", $2); print $2 * 1024}' "$1"; }
+mb() { awk -v b="$1" 'BEGIN {print b / 1e6}'; }
+wall() { awk '/Elapsed \(wall clock\)/ {n = split($NF, p, ":"); s = 0; for (i = 1; i <= n; ++i) s = s * 60 + p[i]; print s}' "$1"; }
+echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
+printf '%10s %6s %10s %12s %12s %10s %12s %10s %12s\n' points tiles tile_max tile_peak_MB tiles_sum_s merge_s merge_peak_MB run_s run_peak_MB
+for n in "$N" $((4 * N)); do
+  f=$WORK/road-$n.xyz
+  [ -f "$f" ] || "$ROOT/build/tools/make_testdata" --road "$n" "$f" >/dev/null
+  rm -rf "$WORK/job-$n" "$WORK/out-$n" "$WORK/run-$n"
+  "$T" tiles plan "$f" -o "$WORK/job-$n" --tile-size "$TILE" --no-html -q
+  ids=$("$T" tiles list "$WORK/job-$n")
+  start=$(date +%s.%N)
+  echo "$ids" | parallel --will-cite -j "$JOBS" "/usr/bin/time -v '$T' tiles run '$WORK/job-$n' --tile {} -q 2> '$WORK/job-$n/time-{}.txt'"
+  tiles_s=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN {print b - a}')
+  tile_peak=0 tile_max=0
+  for id in $ids; do
+    p=$(peak "$WORK/job-$n/time-$id.txt")
+    [ "$p" -gt "$tile_peak" ] && tile_peak=$p
+    l=$(python3 -c "import json; print(json.load(open('$WORK/job-$n/results/$id/status.json'))['points_loaded'])")
+    [ "$l" -gt "$tile_max" ] && tile_max=$l
+  done
+  /usr/bin/time -v "$T" tiles merge "$WORK/job-$n" -o "$WORK/out-$n" -q 2> "$WORK/merge-$n.txt"
+  /usr/bin/time -v "$T" run "$f" -o "$WORK/run-$n" --no-html -q 2> "$WORK/run-$n.txt"
+  printf '%10s %6s %10s %12.0f %12.1f %10.1f %12.0f %10.1f %12.0f\n' "$n" "$(echo "$ids" | wc -l)" "$tile_max" \
+    "$(mb "$tile_peak")" "$tiles_s" "$(wall "$WORK/merge-$n.txt")" \
+    "$(mb "$(peak "$WORK/merge-$n.txt")")" "$(wall "$WORK/run-$n.txt")" "$(mb "$(peak "$WORK/run-$n.txt")")"
+  python3 - "$WORK/out-$n/report.json" "$WORK/run-$n/report.json" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+fa, fb = a["optimize"]["F_after"], b["optimize"]["F_after"]
+print(f"           F tiles {fa:.6g}, run {fb:.6g} ({100 * (fa / fb - 1):+.2f} %); contour lines {a['contours']['optimized']['features']} vs {b['contours']['optimized']['features']}")
+PY
+done
+echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
