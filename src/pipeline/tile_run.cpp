@@ -217,6 +217,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
               core_cells.y1 + halo_cells},
              src.all());
   const std::size_t first_cells = loaded.cells.size();
+  const auto all_cells = static_cast<std::size_t>((src.all().x1 - src.all().x0) * (src.all().y1 - src.all().y0));
   const Vec3 centre{(core.x0 + core.x1) / 2, (core.y0 + core.y1) / 2, 0};
   double hull_reach = job.tile_size + 2 * job.halo;  // how far along the hull a strip is loaded; doubles per round
   TriangulateResult tr;
@@ -231,12 +232,21 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
     src.load(loaded, in.points, in.ids);
     loaded_points = in.points.size();
     frame = prepare_for_geometry(in.points, job.crs, {.verb = "triangulated and optimised"});
+    const bool everything = loaded.cells.size() >= all_cells;
     try {
       // The convex hull first: the checks below compare the TIN's boundary with the hull of all points.
       TriangulateOptions hull = o.triangulate;
       hull.sliver_ratio = 0;
       tr = triangulate(in.points, hull);
     } catch (const Error& e) {
+      // Too few or collinear points around an outlier: a wider neighbourhood, until there is nothing more.
+      if (!everything) {
+        const std::int64_t grow = static_cast<std::int64_t>(1) << std::min<std::size_t>(rounds + 2, 40);
+        loaded.add({core_cells.x0 - grow * halo_cells - grow, core_cells.y0 - grow * halo_cells - grow,
+                    core_cells.x1 + grow * halo_cells + grow, core_cells.y1 + grow * halo_cells + grow},
+                   src.all());
+        continue;
+      }
       throw Error("tile " + std::to_string(id) + " (" + std::to_string(loaded_points) + " points with its halo): " +
                   e.what());
     }
@@ -252,7 +262,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
     const auto t2 = std::chrono::steady_clock::now();
     CellSet more;
     checked = 0;
-    if (loaded.cells.size() < static_cast<std::size_t>((src.all().x1 - src.all().x0) * (src.all().y1 - src.all().y0))) {
+    if (!everything) {
       const Tin& tin = tr.tin;
       auto meets_core = [&](const Vec3& a, const Vec3& b, const Vec3& c) {
         return std::max({a.x, b.x, c.x}) >= core.x0 && std::min({a.x, b.x, c.x}) <= core.x1 &&

@@ -307,6 +307,20 @@ TEST(TilesWithAVoid, HaloGrowsUntilEveryKeptTriangleIsFinal) {
   EXPECT_TRUE(triangle_set(read_tin(tmp / "out/delaunay.ply")) == triangle_set(read_tin(tmp / "single/delaunay.ply")));
 }
 
+// A point alone in its tile, far from the rest: its tile has too few points to triangulate until it has
+// loaded a wide neighbourhood, and the triangles to it span several tiles.
+TEST(TilesWithAVoid, APointFarFromTheRestStillJoinsTheTin) {
+  TempDir tmp;
+  std::vector<Vec3> points = test::random_points(3000, 4, 100.0);
+  points.push_back({330, 55, 7});
+  write_xyz(tmp / "p.xyz", points);
+  RunOptions o = base_options(tmp / "p.xyz", Strategy::None);
+  const Tiled t = tiled_run(o, tmp / "job", tmp / "out", 40);
+  single_run(o, tmp / "single");
+  EXPECT_TRUE(triangle_set(read_tin(tmp / "out/delaunay.ply")) == triangle_set(read_tin(tmp / "single/delaunay.ply")));
+  EXPECT_EQ(read_tin(tmp / "out/delaunay.ply").vertices.size(), points.size());
+}
+
 TEST(TilesPlan, EveryPointIsInExactlyOneTileFileInsideItsBounds) {
   TempDir tmp;
   const std::vector<Vec3> points = test::random_points(5000, 11, 300.0);
