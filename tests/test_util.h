@@ -69,16 +69,20 @@ struct RunResult {
   std::string out, err;
 };
 
-// Runs the tinopt executable with `args` (already shell-quoted), capturing stdout and stderr.
-inline RunResult run_tinopt(const std::string& args, const TempDir& tmp) {
+// Runs the shell command `cmd` (already quoted) from /bin/sh, capturing stdout and stderr.
+inline RunResult run_command(const std::string& cmd, const TempDir& tmp) {
   const std::string out = tmp / "stdout.txt", err = tmp / "stderr.txt";
-  const std::string cmd = std::string("'") + TINOPT_EXE + "' " + args + " >'" + out + "' 2>'" + err + "' </dev/null";
-  const int rc = std::system(cmd.c_str());
+  const int rc = std::system((cmd + " >'" + out + "' 2>'" + err + "' </dev/null").c_str());
   RunResult r;
   r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
   r.out = read_file(out);
   r.err = read_file(err);
   return r;
+}
+
+// Runs the tinopt executable with `args` (already shell-quoted), capturing stdout and stderr.
+inline RunResult run_tinopt(const std::string& args, const TempDir& tmp) {
+  return run_command(std::string("'") + TINOPT_EXE + "' " + args, tmp);
 }
 
 }  // namespace tinopt::test

@@ -50,6 +50,9 @@ struct RunCurves {
   FrameCurves delaunay, optimized;
 };
 
+// One input file in report.json's input.files[] (docs/report.md); tiles plan keeps them in its manifest.
+nlohmann::json input_file_json(const InputFileReport& file);
+
 // Writes every output of `run` into `out` and commits it. points.triangulation.tin and `optimized` are in
 // points.frame. `curves`: the height curves when the caller has them (null: contoured here). `extra`: keys
 // added to report.json.

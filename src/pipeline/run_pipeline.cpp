@@ -59,14 +59,7 @@ json tin_json(const Tin& tin, const std::string& file, const EnergyTable& energi
 json input_json(const PointReadReport& read, const TriangulateResult& tri, const TriangulateOptions& options,
                 const std::string& crs, const GeometryFrame& frame) {
   json files = json::array();
-  for (const InputFileReport& f : read.files)
-    files.push_back({{"path", f.path},
-                     {"format", f.format},
-                     {"records", f.records},
-                     {"points", f.points},
-                     {"dropped", f.dropped},
-                     {"crs_name", f.crs.empty() ? "" : crs_name(f.crs)},
-                     {"warnings", f.warnings}});
+  for (const InputFileReport& f : read.files) files.push_back(input_file_json(f));
   return {{"files", files},
           {"points_read", read.points},
           {"duplicates_merged", tri.duplicates_merged},
@@ -268,6 +261,16 @@ json difference_json(const TinDifference& diff, double z_scale) {
 }
 
 }  // namespace
+
+nlohmann::json input_file_json(const InputFileReport& f) {
+  return {{"path", f.path},
+          {"format", f.format},
+          {"records", f.records},
+          {"points", f.points},
+          {"dropped", f.dropped},
+          {"crs_name", f.crs.empty() ? "" : crs_name(f.crs)},
+          {"warnings", f.warnings}};
+}
 
 RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   const Clock::time_point t0 = Clock::now();

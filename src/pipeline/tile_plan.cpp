@@ -10,6 +10,7 @@
 #include "core/predicates.h"
 #include "crs/crs.h"
 #include "io/atomic_file.h"
+#include "pipeline/run_outputs.h"
 #include "pipeline/tile_files.h"
 #include "pipeline/tile_grid.h"
 #include "pipeline/tiles.h"
@@ -110,13 +111,7 @@ Spill spill_inputs(const TilePlanOptions& o, const fs::path& spill_path, const S
         s.points += cloud.points.size();
         for (const std::string& w : file.warnings)
           if (hooks.warning) hooks.warning(file.path + ": " + w);
-        s.files.push_back({{"path", file.path},
-                           {"format", file.format},
-                           {"records", file.records},
-                           {"points", file.points},
-                           {"dropped", file.dropped},
-                           {"crs_name", file.crs.empty() ? "" : crs_name(file.crs)},
-                           {"warnings", file.warnings}});
+        s.files.push_back(input_file_json(file));
       },
       &report, bar);
   if (hooks.step_done) hooks.step_done();

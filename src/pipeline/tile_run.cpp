@@ -223,7 +223,6 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
   TriangulateResult tr;
   GeometryFrame frame;
   std::vector<std::uint64_t> vid;  // global id of each TIN vertex
-  std::vector<char> owned;
   std::size_t loaded_points = 0, checked = 0, rounds = 0;
   for (;;) {
     ++rounds;
@@ -303,10 +302,8 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
 
   // Hull slivers go as in `run`: peeling starts at the TIN's boundary, which meets the tile only on the hull
   // of all points (checked above); where the halo cut the TIN, the peeling stays in the halo.
-  if (o.triangulate.sliver_ratio > 0) {
-    trim_hull_slivers(tr.tin, o.triangulate.sliver_ratio);
-    owned = owned_triangles(job, g, tr.tin, vid, id);
-  }
+  if (o.triangulate.sliver_ratio > 0) trim_hull_slivers(tr.tin, o.triangulate.sliver_ratio);
+  const std::vector<char> owned = owned_triangles(job, g, tr.tin, vid, id);
 
   // The optimiser may move only what lies wholly inside the tile. It gets the triangles with a corner in the
   // tile, not the halo: its stopping rule compares F's changes with F, which the locked halo would dilute.

@@ -18,15 +18,7 @@ const char* kManifest = R"({"format": "tinopt-tiles", "version": 1, "points": 30
 
 // `tinopt ARGS` run from `cwd` with `env` before it (e.g. "PATH=/x").
 test::RunResult run_in(const std::string& cwd, const std::string& env, const std::string& args, const test::TempDir& tmp) {
-  const std::string out = tmp / "stdout.txt", err = tmp / "stderr.txt";
-  const std::string cmd = "cd " + shell_quote(cwd) + " && " + env + " " + shell_quote(TINOPT_EXE) + " " + args +
-                          " >" + shell_quote(out) + " 2>" + shell_quote(err) + " </dev/null";
-  const int rc = std::system(cmd.c_str());
-  test::RunResult r;
-  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  r.out = test::read_file(out);
-  r.err = test::read_file(err);
-  return r;
+  return test::run_command("cd " + shell_quote(cwd) + " && " + env + " " + shell_quote(TINOPT_EXE) + " " + args, tmp);
 }
 
 TEST(TilesSlurmCli, WritesTheScriptsWithAbsolutePathsAndThisBinary) {

@@ -22,6 +22,7 @@
 #include "pipeline/tiles.h"
 #include "terrains.h"
 #include "test_util.h"
+#include "truth_rmse.h"
 
 namespace tinopt {
 namespace {
@@ -92,29 +93,6 @@ std::multiset<std::array<double, 6>> triangle_set(const Tin& tin) {
 }
 
 double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
-
-struct Rmse {
-  double all = 0, near = 0;
-};
-Rmse road_rmse(const Tin& tin, const terrains::RoadParams& p) {
-  const terrains::Extent e = terrains::extent(p);
-  const double step = 0.5;
-  const Grid g{e.x0 + 2, e.y0 + 2, step, step, static_cast<std::size_t>((e.x1 - e.x0 - 4) / step),
-               static_cast<std::size_t>((e.y1 - e.y0 - 4) / step)};
-  const std::vector<double> z = sample_grid(tin, g);
-  double s = 0, sn = 0;
-  std::size_t n = 0, nn = 0;
-  for (std::size_t j = 0; j < g.ny; ++j)
-    for (std::size_t i = 0; i < g.nx; ++i) {
-      const double v = z[j * g.nx + i];
-      if (std::isnan(v)) continue;
-      const double x = g.x0 + static_cast<double>(i) * step, y = g.y0 + static_cast<double>(j) * step;
-      const double d = v - terrains::road_height(p, x, y);
-      s += d * d, ++n;
-      if (terrains::distance_to_crease(p, x, y) < 2) sn += d * d, ++nn;
-    }
-  return {std::sqrt(s / static_cast<double>(n)), std::sqrt(sn / static_cast<double>(nn))};
-}
 
 // Lidar-like road: random points, none on the creases, far from the origin; tiles of 80 m over 200 m: 3 x 3.
 class RoadTiles : public ::testing::Test {
@@ -197,9 +175,9 @@ TEST_F(RoadTiles, OptimisedMergeIsValidAndWithinTheTolerancesOfTheSingleRun) {
     const double f_merged = total_energy(merged, {}), f_single = total_energy(single, {});
     EXPECT_LT(f_merged, 0.8 * total_energy(delaunay, {}));
     EXPECT_LT(rel(f_merged, f_single), 0.01) << f_merged << " vs " << f_single;
-    const Rmse rm = road_rmse(merged, road_), rd = road_rmse(delaunay, road_);
+    const Rmse rm = road_rmse(merged, road_, false), rd = road_rmse(delaunay, road_, false);
     EXPECT_LT(rm.near, 0.5 * rd.near);
-    near_merged += rm.near / 2, near_single += road_rmse(single, road_).near / 2;
+    near_merged += rm.near / 2, near_single += road_rmse(single, road_, false).near / 2;
     const json a = read_json(*tmp_ / ("tiled-80-" + k + "/report.json")), b = read_json(*tmp_ / ("single-" + k + "/report.json"));
     EXPECT_LE(std::abs(a["contours"]["optimized"]["features"].get<double>() - b["contours"]["optimized"]["features"].get<double>()),
               std::max(1.0, 0.01 * b["contours"]["optimized"]["features"].get<double>()));
@@ -245,7 +223,7 @@ TEST_F(RoadTiles, OtherTileSizesStayWithinTheTolerances) {
     const Tin& single = single_optimized(seed);
     EXPECT_TRUE(validate(merged, {.terrain = true, .require_single_boundary = true}).ok);
     EXPECT_LT(rel(total_energy(merged, {}), total_energy(single, {})), 0.01);
-    near_merged += road_rmse(merged, road_).near / 2, near_single += road_rmse(single, road_).near / 2;
+    near_merged += road_rmse(merged, road_, false).near / 2, near_single += road_rmse(single, road_, false).near / 2;
   }
   EXPECT_EQ(read_json(*tmp_ / "tiled-120-1/report.json")["tiles"]["count"], 6);
   EXPECT_LT(rel(near_merged, near_single), 0.05) << near_merged << " vs " << near_single;
@@ -315,6 +293,7 @@ TEST(TilesWithAVoid, APointFarFromTheRestStillJoinsTheTin) {
   points.push_back({330, 55, 7});
   write_xyz(tmp / "p.xyz", points);
   RunOptions o = base_options(tmp / "p.xyz", Strategy::None);
+  o.triangulate.sliver_ratio = 0;  // the convex hull, slivers and all
   const Tiled t = tiled_run(o, tmp / "job", tmp / "out", 40);
   single_run(o, tmp / "single");
   EXPECT_TRUE(triangle_set(read_tin(tmp / "out/delaunay.ply")) == triangle_set(read_tin(tmp / "single/delaunay.ply")));

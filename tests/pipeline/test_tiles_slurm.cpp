@@ -38,15 +38,7 @@ SlurmOptions options(const std::string& out = "/data/out") {
 // Runs `script` with bash, its stdout and stderr in the result.
 test::RunResult run_bash(const std::string& script, const test::TempDir& tmp, const std::string& args = "",
                          const std::string& env = "") {
-  const std::string out = tmp / "bash.out", err = tmp / "bash.err";
-  const std::string cmd = env + " /bin/bash " + shell_quote(script) + " " + args + " >" + shell_quote(out) + " 2>" +
-                          shell_quote(err) + " </dev/null";
-  const int rc = std::system(cmd.c_str());
-  test::RunResult r;
-  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  r.out = test::read_file(out);
-  r.err = test::read_file(err);
-  return r;
+  return test::run_command(env + " /bin/bash " + shell_quote(script) + " " + args, tmp);
 }
 
 // A job folder holding `m` as its manifest.
