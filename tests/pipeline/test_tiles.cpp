@@ -45,6 +45,7 @@ RunOptions base_options(const std::string& input, Strategy strategy) {
   o.optimize.strategy = strategy;
   o.html = false;
   o.levels.interval = 0.5;
+  o.contour_format = "geojson";  // read back below without OGR
   return o;
 }
 
@@ -93,6 +94,38 @@ std::multiset<std::array<double, 6>> triangle_set(const Tin& tin) {
 }
 
 double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
+
+// The end points of the open lines of a contour GeoJSON that do not lie on the TIN's boundary: loose ends
+// inside the outline, where a seam broke a curve.
+std::size_t ends_inside(const Tin& tin, const std::string& geojson) {
+  std::vector<std::array<Vec3, 2>> boundary;
+  for (std::size_t t = 0; t < tin.triangles.size(); ++t)
+    for (int i = 0; i < 3; ++i)
+      if (tin.neighbours[t][i] == kNone)
+        boundary.push_back({tin.vertices[tin.triangles[t][(i + 1) % 3]], tin.vertices[tin.triangles[t][(i + 2) % 3]]});
+  auto on_boundary = [&](double x, double y) {
+    for (const auto& [a, b] : boundary) {
+      const double len2 = (b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y);
+      const double cross = (b.x - a.x) * (y - a.y) - (b.y - a.y) * (x - a.x);
+      const double along = ((x - a.x) * (b.x - a.x) + (y - a.y) * (b.y - a.y)) / len2;
+      if (cross * cross <= 1e-18 * len2 * len2 && along >= -1e-9 && along <= 1 + 1e-9) return true;
+    }
+    return false;
+  };
+  std::size_t inside = 0, ends = 0;
+  const json doc = read_json(geojson);
+  for (const json& f : doc["features"]) {
+    const json& c = f["geometry"]["coordinates"];
+    const json &first = c.front(), &last = c.back();
+    if (first == last) continue;  // a ring
+    for (const json* p : {&first, &last}) {
+      ++ends;
+      inside += !on_boundary((*p)[0].get<double>(), (*p)[1].get<double>());
+    }
+  }
+  EXPECT_GT(ends, 0u);
+  return inside;
+}
 
 // Lidar-like road: random points, none on the creases, far from the origin; tiles of 80 m over 200 m: 3 x 3.
 class RoadTiles : public ::testing::Test {
@@ -155,6 +188,7 @@ TEST_F(RoadTiles, DelaunayOfThreeByThreeTilesIsTheSingleProcessTinTriangleForTri
                      b["contours"]["delaunay"]["closed"].get<std::size_t>();
   EXPECT_EQ(a["tiles"]["contour_joins"]["delaunay"]["loose_ends"].get<std::size_t>(), 2 * open);
   EXPECT_GT(a["tiles"]["contour_joins"]["delaunay"]["joins"].get<std::size_t>(), 20u);
+  EXPECT_EQ(ends_inside(merged, *tmp_ / "out-none/contours-delaunay.geojson"), 0u);
 }
 
 TEST_F(RoadTiles, OptimisedMergeIsValidAndWithinTheTolerancesOfTheSingleRun) {
@@ -184,6 +218,7 @@ TEST_F(RoadTiles, OptimisedMergeIsValidAndWithinTheTolerancesOfTheSingleRun) {
     EXPECT_LT(rel(a["contours"]["optimized"]["total_length"], b["contours"]["optimized"]["total_length"]), 0.01);
     EXPECT_TRUE(a["tins"]["optimized"]["validation"]["ok"].get<bool>());
     EXPECT_GT(a["tiles"]["seam_pass"]["swaps"].get<std::size_t>(), 0u);
+    EXPECT_EQ(ends_inside(merged, *tmp_ / ("tiled-80-" + k + "/contours-optimized.geojson")), 0u);
   }
   EXPECT_LT(rel(near_merged, near_single), 0.05) << near_merged << " vs " << near_single;
 }
@@ -211,7 +246,7 @@ TEST_F(RoadTiles, ResultDependsNeitherOnTheOrderNorOnParallelJobsAndRerunsGiveTh
   RunOptions m = o;
   m.outdir = *tmp_ / "out-b";
   merge_tiles(read_tile_job(*tmp_ / "job-b"), m);
-  for (const char* f : {"delaunay.ply", "optimized.ply", "contours-optimized.shp", "contours-optimized.dbf"})
+  for (const char* f : {"delaunay.ply", "optimized.ply", "contours-delaunay.geojson", "contours-optimized.geojson"})
     EXPECT_EQ(test::read_file(*tmp_ / ("tiled-80-1/" + std::string(f))), test::read_file(*tmp_ / ("out-b/" + std::string(f)))) << f;
 }
 
