@@ -10,7 +10,10 @@
 #include <sstream>
 #include <string>
 
+#include "contour/contour_pieces.h"
 #include "core/error.h"
+#include "pipeline/tile_files.h"
+#include "pipeline/tiles.h"
 #include "core/number_list.h"
 #include "crs/crs.h"
 #include "io/las_reader.h"
@@ -65,10 +68,32 @@ void levels(std::string_view bytes) { parse_number_list(bytes, "--levels", 0, "z
 void classes(std::string_view bytes) { parse_class_list(std::string(bytes)); }
 void crs(std::string_view bytes) { crs_from_user_input(std::string(bytes)); }
 
+void tile_points(std::string_view bytes) {
+  const std::string path = memory_file(bytes);
+  const TilePointsHeader h = read_tile_header(path);
+  std::vector<Vec3> points;
+  std::vector<std::uint64_t> ids;
+  read_tile_cells(path, h, 0, 0, h.cells, h.cells, 0, points, ids);
+}
+
+void tile_originals(std::string_view bytes) { read_tile_originals(memory_file(bytes), {0}); }
+
+void tile_share(std::string_view bytes) { read_tile_share(memory_file(bytes)); }
+
+void pieces(std::string_view bytes) {
+  std::istringstream in{std::string(bytes)};
+  read_pieces(in, "fuzz.pieces");
+}
+
+void manifest(std::string_view bytes) { parse_tile_job(std::string(bytes), "fuzz-job"); }
+
 const std::vector<Target>& targets() {
   static const std::vector<Target> all = {{"text", text},       {"las", las},          {"laz", laz},          {"ply", ply},
                                           {"obj", obj},         {"off", off},          {"landxml", landxml},
-                                          {"levels", levels},   {"classes", classes},  {"crs", crs}};
+                                          {"levels", levels},   {"classes", classes},  {"crs", crs},
+                                          {"tile_points", tile_points}, {"tile_originals", tile_originals},
+                                          {"tile_share", tile_share},
+                                          {"pieces", pieces},   {"manifest", manifest}};
   return all;
 }
 

@@ -21,6 +21,11 @@ void landxml(std::string_view bytes);  // read_tin(istream, LandXml)
 void levels(std::string_view bytes);   // the --levels option text
 void classes(std::string_view bytes);  // the --classes option text
 void crs(std::string_view bytes);      // the --crs option text (crs_from_user_input)
+void tile_points(std::string_view bytes);  // a tiled job's tile file: read_tile_header, read_tile_cells
+void tile_originals(std::string_view bytes);  // a tile's lon/lat as read: read_tile_originals
+void tile_share(std::string_view bytes);   // a tile's result: read_tile_share
+void pieces(std::string_view bytes);       // a tile's contour pieces: read_pieces
+void manifest(std::string_view bytes);     // a tiled job's manifest.json: parse_tile_job
 
 struct Target {
   std::string_view name;  // the program fuzz_<name>, the folder tests/corpus/<name>/

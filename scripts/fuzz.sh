@@ -12,7 +12,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 seconds=${1:-60}
 shift || true
-all=(text las laz ply obj off landxml levels classes crs)
+all=(text las laz ply obj off landxml levels classes crs tile_points tile_originals tile_share pieces manifest)
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=("${all[@]}")
 

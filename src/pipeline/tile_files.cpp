@@ -14,7 +14,8 @@ namespace {
 static_assert(std::endian::native == std::endian::little, "the tile files are written as the memory holds them");
 
 constexpr char kPointsMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'P', '1'};
-constexpr char kShareMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'R', '1'};
+constexpr char kShareMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'R', '2'};
+constexpr char kOriginalsMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'O', '1'};
 constexpr int kMaxCells = 4096;
 
 template <class T>
@@ -138,6 +139,34 @@ void read_tile_cells(const std::string& path, const TilePointsHeader& h, int cx0
   }
 }
 
+std::string tile_originals_path(const std::string& points_path) {
+  return points_path.substr(0, points_path.size() - (points_path.ends_with(".bin") ? 4 : 0)) + ".lonlat";
+}
+
+void write_tile_originals(const std::string& path, const std::vector<Vec3>& points) {
+  AtomicFile file(path, true);
+  std::ofstream out(file.temp_path(), std::ios::binary);
+  out.write(kOriginalsMagic, 8);
+  put(out, static_cast<std::uint64_t>(points.size()));
+  put_all(out, points);
+  finish(out, file);
+}
+
+std::vector<Vec3> read_tile_originals(const std::string& path, const std::vector<std::uint64_t>& positions) {
+  Reader in(path);
+  in.magic(kOriginalsMagic, "tinopt tile originals file");
+  const auto n = in.get<std::uint64_t>("the point count");
+  if (n != (in.size() - 16) / sizeof(Vec3) || (in.size() - 16) % sizeof(Vec3) != 0)
+    in.fail(8, "claims " + std::to_string(n) + " points, the file holds " + std::to_string((in.size() - 16) / sizeof(Vec3)));
+  std::vector<Vec3> out(positions.size());
+  for (std::size_t k = 0; k < positions.size(); ++k) {
+    if (positions[k] >= n) in.fail(8, "no point " + std::to_string(positions[k]));
+    in.seek(16 + positions[k] * sizeof(Vec3));
+    in.bytes(&out[k], sizeof(Vec3), "a point");
+  }
+  return out;
+}
+
 void write_tile_share(const std::string& path, const TileShare& s) {
   AtomicFile file(path, true);
   std::ofstream out(file.temp_path(), std::ios::binary);
@@ -147,6 +176,8 @@ void write_tile_share(const std::string& path, const TileShare& s) {
     put(out, s.ids[k]);
     put(out, s.vertices[k]);
   }
+  put(out, static_cast<std::uint8_t>(s.original.empty() ? 0 : 1));
+  if (!s.original.empty()) put_all(out, s.original);
   for (const std::vector<Triangle>* t : {&s.delaunay, &s.optimized}) {
     put(out, static_cast<std::uint64_t>(t->size()));
     put_all(out, *t);
@@ -168,6 +199,10 @@ TileShare read_tile_share(const std::string& path) {
   s.ids.reserve(n);
   s.vertices.reserve(n);
   for (const Record& r : records) s.ids.push_back(r.id), s.vertices.push_back(r.p);
+  const std::uint64_t flag_at = in.offset();
+  const auto has_original = in.get<std::uint8_t>("the originals flag");
+  if (has_original > 1) in.fail(flag_at, "bad originals flag " + std::to_string(has_original));
+  if (has_original) s.original = in.get_all<Vec3>(n, "original points");
   for (std::vector<Triangle>* t : {&s.delaunay, &s.optimized}) {
     const std::uint64_t at = in.offset();
     *t = in.get_all<Triangle>(in.get<std::uint64_t>("the triangle count"), "triangles");

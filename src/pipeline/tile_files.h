@@ -2,8 +2,11 @@
 //
 // Tile points (tiles/ID.bin): "TINOPTP1", int64 col, int64 row, uint32 cells per side C, uint64 count[C*C]
 // (row-major from the tile's lower left), then x y z doubles cell by cell, in input order within a cell.
-// Tile result (results/ID/tin.bin): "TINOPTR1", uint64 vertices, each uint64 global id + x y z doubles (as
-// read), then for the Delaunay and the optimised TIN: uint64 triangles, each 3 int32 into those vertices.
+// The points are in the job's geometry frame (z scaled, lon/lat projected); with lon/lat input, tiles/ID.lonlat
+// holds the points as read, x y z doubles in the same order ("TINOPTO1", uint64 count first).
+// Tile result (results/ID/tin.bin): "TINOPTR2", uint64 vertices, each uint64 global id + x y z doubles (in the
+// frame), uint8 1 when the lon/lat as read follow (x y z doubles per vertex) else 0, then for the Delaunay and
+// the optimised TIN: uint64 triangles, each 3 int32 into those vertices.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -34,9 +37,15 @@ TilePointsHeader read_tile_header(const std::string& path);
 void read_tile_cells(const std::string& path, const TilePointsHeader& h, int cx0, int cy0, int cx1, int cy1,
                      std::uint64_t id_base, std::vector<Vec3>& points, std::vector<std::uint64_t>& ids);
 
+// The originals beside a tile's points file, and the originals of some of its points (positions in the file).
+std::string tile_originals_path(const std::string& points_path);
+void write_tile_originals(const std::string& path, const std::vector<Vec3>& points);
+std::vector<Vec3> read_tile_originals(const std::string& path, const std::vector<std::uint64_t>& positions);
+
 struct TileShare {
   std::vector<std::uint64_t> ids;  // global id of each vertex
-  std::vector<Vec3> vertices;      // as read
+  std::vector<Vec3> vertices;      // in the geometry frame
+  std::vector<Vec3> original;      // lon/lat input: each vertex as read (else empty)
   std::vector<Triangle> delaunay, optimized;
 };
 void write_tile_share(const std::string& path, const TileShare& share);

@@ -100,22 +100,29 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
   stages.end();
 
   stages.begin("join", "Joining tiles");
-  std::vector<std::pair<std::uint64_t, Vec3>> all;
+  struct Vertex {
+    std::uint64_t id;
+    Vec3 p, original;
+  };
+  std::vector<Vertex> all;
   for (const TileShare& s : shares)
-    for (std::size_t k = 0; k < s.ids.size(); ++k) all.emplace_back(s.ids[k], s.vertices[k]);
-  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (std::size_t k = 0; k < s.ids.size(); ++k)
+      all.push_back({s.ids[k], s.vertices[k], s.original.empty() ? Vec3{} : s.original[k]});
+  std::sort(all.begin(), all.end(), [](const Vertex& a, const Vertex& b) { return a.id < b.id; });
   std::vector<std::uint64_t> ids;
   PointsTin points;
   Tin& del = points.triangulation.tin;
   for (std::size_t k = 0; k < all.size(); ++k) {
-    if (k > 0 && all[k].first == all[k - 1].first) {
-      if (!(all[k].second == all[k - 1].second))
-        throw Error(job.dir + ": two tiles disagree on the coordinates of point " + std::to_string(all[k].first & ((std::uint64_t{1} << kTileIdShift) - 1)) +
-                    " of tile " + std::to_string(all[k].first >> kTileIdShift));
+    if (k > 0 && all[k].id == all[k - 1].id) {
+      if (!(all[k].p == all[k - 1].p))
+        throw Error(job.dir + ": two tiles disagree on the coordinates of point " +
+                    std::to_string(all[k].id & ((std::uint64_t{1} << kTileIdShift) - 1)) + " of tile " +
+                    std::to_string(all[k].id >> kTileIdShift));
       continue;
     }
-    ids.push_back(all[k].first);
-    del.vertices.push_back(all[k].second);
+    ids.push_back(all[k].id);
+    del.vertices.push_back(all[k].p);
+    if (job.frame.geographic) points.original.push_back(all[k].original);
   }
   all = {};
   if (del.vertices.size() != distinct)
@@ -160,9 +167,9 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
 
   // Contour pieces joined by (level, edge).
   stages.begin("contour", "Joining contours");
-  std::vector<Vec3> probe{del.vertices.front()};
   points.crs = job.crs;
-  points.frame = prepare_for_geometry(probe, job.crs, {.verb = "triangulated and optimised"});
+  points.frame = job.frame;
+  if (hooks.message && !points.frame.note.empty()) hooks.message(points.frame.note);
   if (hooks.message && !points.frame.units_note.empty()) hooks.message("note: " + points.frame.units_note);
   RunCurves curves;
   curves.spec = job.levels_spec;

@@ -3,12 +3,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 
 #include "contour/contour_interval.h"
 #include "core/error.h"
 #include "core/predicates.h"
 #include "crs/crs.h"
+#include "crs/frame.h"
 #include "io/atomic_file.h"
 #include "pipeline/run_outputs.h"
 #include "pipeline/tile_files.h"
@@ -78,29 +80,78 @@ struct Spill {
   std::size_t points = 0;
   double xmin = HUGE_VAL, ymin = HUGE_VAL, zmin = HUGE_VAL, xmax = -HUGE_VAL, ymax = -HUGE_VAL, zmax = -HUGE_VAL;
   std::string crs;
+  GeometryFrame frame;  // chosen from the first file with points: every later one moves into it
+  bool framed = false;
   json files = json::array();
 };
+
+json frame_json(const GeometryFrame& f) {
+  const MetricFrame& m = f.metric;
+  return {{"geographic", f.geographic},
+          {"z_scale", f.z_scale},
+          {"note", f.note},
+          {"units_note", f.units_note},
+          {"metric", {{"kind", static_cast<int>(m.kind)},
+                      {"zone", m.zone},
+                      {"northp", m.northp},
+                      {"lon0", m.lon0},
+                      {"z_scale", m.z_scale},
+                      {"a", m.ellipsoid.a},
+                      {"f", m.ellipsoid.f}}}};
+}
+
+GeometryFrame frame_from_json(const json& j, const std::string& crs) {
+  GeometryFrame f;
+  f.crs = crs;
+  f.geographic = j.at("geographic").get<bool>();
+  f.z_scale = j.at("z_scale").get<double>();
+  f.note = j.at("note").get<std::string>();
+  f.units_note = j.at("units_note").get<std::string>();
+  const json& m = j.at("metric");
+  const int kind = m.at("kind").get<int>();
+  if (kind < 0 || kind > 2) throw Error("bad metric frame kind " + std::to_string(kind));
+  f.metric.kind = static_cast<MetricFrame::Kind>(kind);
+  f.metric.zone = m.at("zone").get<int>();
+  f.metric.northp = m.at("northp").get<bool>();
+  f.metric.lon0 = m.at("lon0").get<double>();
+  f.metric.z_scale = m.at("z_scale").get<double>();
+  f.metric.ellipsoid = {m.at("a").get<double>(), m.at("f").get<double>()};
+  return f;
+}
+
+// Lon/lat input: the points as read, beside the spill and each part, so the outputs get them back bit for bit.
+fs::path lonlat_path(const fs::path& p) { return fs::path(p.string() + ".lonlat"); }
 
 // Pass 1: every input once, appended to one spill file; bounds and the CRS on the way.
 Spill spill_inputs(const TilePlanOptions& o, const fs::path& spill_path, const StageHooks& hooks) {
   Spill s;
-  std::ofstream out(spill_path, std::ios::binary);
-  if (!out) throw Error(spill_path.string() + ": cannot create");
+  std::ofstream out(spill_path, std::ios::binary), lonlat(lonlat_path(spill_path), std::ios::binary);
+  if (!out || !lonlat) throw Error(spill_path.string() + ": cannot create");
   const ProgressFn bar = hooks.progress ? hooks.progress("Reading points") : ProgressFn{};
   PointReadReport report;
   for_each_point_file(
       o.run.inputs, o.run.read,
       [&](std::size_t k, PointCloud&& cloud, const InputFileReport& file) {
-        if (k == 0) s.crs = cloud.crs;
-        if (crs_is_geographic(cloud.crs))
-          throw Error(file.path + ": lon/lat points: tiled runs need a projected CRS (reproject the points, e.g. "
-                      "with pdal translate or gdalwarp, or use `tinopt run`)");
         if (!cloud.outline.empty() && hooks.message)
           hooks.message(file.path + ": tiled runs cover the hull of the points, not the raster's valid-pixel outline");
+        // z in the inputs' unit, for the contour levels; x, y, z then in the geometry frame, where the tiles work.
+        for (const Vec3& p : cloud.points) s.zmin = std::min(s.zmin, p.z), s.zmax = std::max(s.zmax, p.z);
+        if (crs_is_geographic(cloud.crs)) {
+          lonlat.write(reinterpret_cast<const char*>(cloud.points.data()),
+                       static_cast<std::streamsize>(cloud.points.size() * sizeof(Vec3)));
+          if (!lonlat) throw Error(spill_path.string() + ": cannot write (disk full?)");
+        }
+        if (k == 0) s.crs = cloud.crs;
+        if (!s.framed && !cloud.points.empty()) {
+          s.frame = prepare_for_geometry(cloud.points, cloud.crs, {.verb = "triangulated and optimised"});
+          s.framed = true;
+          if (hooks.message && !s.frame.note.empty()) hooks.message(s.frame.note + " (chosen from " + file.path + ")");
+        } else {
+          to_frame(s.frame, cloud.points);
+        }
         for (const Vec3& p : cloud.points) {
           s.xmin = std::min(s.xmin, p.x), s.xmax = std::max(s.xmax, p.x);
           s.ymin = std::min(s.ymin, p.y), s.ymax = std::max(s.ymax, p.y);
-          s.zmin = std::min(s.zmin, p.z), s.zmax = std::max(s.zmax, p.z);
         }
         std::vector<Vec3> both = s.hull;
         both.insert(both.end(), cloud.points.begin(), cloud.points.end());
@@ -122,50 +173,65 @@ Spill spill_inputs(const TilePlanOptions& o, const fs::path& spill_path, const S
   return s;
 }
 
-// Pass 2: the spill, in order, into one part file per tile (input order kept within a tile).
+// Pass 2: the spill, in order, into one part file per tile (input order kept within a tile); with lon/lat
+// input the originals likewise.
 std::map<TileKey, std::size_t> cut_spill(const fs::path& spill_path, const fs::path& parts, const TileGrid& grid,
-                                         const StageHooks& hooks, std::size_t total) {
-  std::ifstream in(spill_path, std::ios::binary);
-  std::map<TileKey, std::vector<Vec3>> buffers;
+                                         const StageHooks& hooks, std::size_t total, bool geographic) {
+  std::ifstream in(spill_path, std::ios::binary), in_ll(lonlat_path(spill_path), std::ios::binary);
+  std::map<TileKey, std::vector<Vec3>> buffers, buffers_ll;
   std::map<TileKey, std::size_t> counts;
   std::size_t buffered = 0, done = 0;
-  auto flush = [&](const TileKey& key, std::vector<Vec3>& b) {
-    if (b.empty()) return;
-    std::ofstream part(parts / part_name(key), std::ios::binary | std::ios::app);
+  auto append = [](const fs::path& path, const std::vector<Vec3>& b) {
+    std::ofstream part(path, std::ios::binary | std::ios::app);
     part.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size() * sizeof(Vec3)));
-    if (!part) throw Error((parts / part_name(key)).string() + ": cannot write (disk full?)");
+    if (!part) throw Error(path.string() + ": cannot write (disk full?)");
+  };
+  auto flush = [&](const TileKey& key) {
+    std::vector<Vec3>& b = buffers[key];
+    if (b.empty()) return;
+    append(parts / part_name(key), b);
+    if (geographic) append(lonlat_path(parts / part_name(key)), buffers_ll[key]), buffers_ll[key].clear();
     buffered -= b.size();
     b.clear();
   };
   const ProgressFn bar = hooks.progress ? hooks.progress("Cutting into tiles") : ProgressFn{};
-  std::vector<Vec3> chunk(std::size_t{1} << 20);
+  std::vector<Vec3> chunk(std::size_t{1} << 20), chunk_ll(geographic ? chunk.size() : 0);
   while (in) {
     in.read(reinterpret_cast<char*>(chunk.data()), static_cast<std::streamsize>(chunk.size() * sizeof(Vec3)));
     const std::size_t n = static_cast<std::size_t>(in.gcount()) / sizeof(Vec3);
+    if (geographic) {
+      in_ll.read(reinterpret_cast<char*>(chunk_ll.data()), static_cast<std::streamsize>(n * sizeof(Vec3)));
+      if (static_cast<std::size_t>(in_ll.gcount()) != n * sizeof(Vec3)) throw Error(spill_path.string() + ": cannot read back");
+    }
     for (std::size_t k = 0; k < n; ++k) {
       const TileKey key = grid.tile_of(chunk[k].x, chunk[k].y);
       buffers[key].push_back(chunk[k]);
+      if (geographic) buffers_ll[key].push_back(chunk_ll[k]);
       ++counts[key];
       // Keep at most 16 M points (384 MB) in the buffers: flush the fullest tiles.
       if (++buffered >= (std::size_t{1} << 24))
         for (auto& [k2, b] : buffers)
-          if (b.size() >= (std::size_t{1} << 12) || buffered >= (std::size_t{1} << 23)) flush(k2, b);
+          if (b.size() >= (std::size_t{1} << 12) || buffered >= (std::size_t{1} << 23)) flush(k2);
     }
     done += n;
     if (bar && total) bar(static_cast<double>(done) / static_cast<double>(total));
   }
-  for (auto& [key, b] : buffers) flush(key, b);
+  for (auto& [key, b] : buffers) flush(key);
   if (hooks.step_done) hooks.step_done();
   return counts;
 }
 
-// Pass 3: each tile's part sorted by cell (stably) and written with its index.
+// Pass 3: each tile's part sorted by cell (stably) and written with its index; the originals in the same order.
 void write_tile(const fs::path& part_path, const std::string& out_path, const TileGrid& grid, const TileKey& key,
-                std::size_t n) {
-  std::vector<Vec3> points(n);
-  std::ifstream in(part_path, std::ios::binary);
-  in.read(reinterpret_cast<char*>(points.data()), static_cast<std::streamsize>(n * sizeof(Vec3)));
-  if (static_cast<std::size_t>(in.gcount()) != n * sizeof(Vec3)) throw Error(part_path.string() + ": cannot read back");
+                std::size_t n, bool geographic) {
+  auto read_part = [&](const fs::path& path) {
+    std::vector<Vec3> points(n);
+    std::ifstream in(path, std::ios::binary);
+    in.read(reinterpret_cast<char*>(points.data()), static_cast<std::streamsize>(n * sizeof(Vec3)));
+    if (static_cast<std::size_t>(in.gcount()) != n * sizeof(Vec3)) throw Error(path.string() + ": cannot read back");
+    return points;
+  };
+  const std::vector<Vec3> points = read_part(part_path);
   std::vector<std::uint64_t> counts(kTileCells * kTileCells, 0);
   std::vector<std::uint32_t> cell(n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -174,9 +240,16 @@ void write_tile(const fs::path& part_path, const std::string& out_path, const Ti
   }
   std::vector<std::uint64_t> at(counts.size() + 1, 0);
   for (std::size_t c = 0; c < counts.size(); ++c) at[c + 1] = at[c] + counts[c];
+  std::vector<std::size_t> to(n);
+  for (std::size_t k = 0; k < n; ++k) to[k] = at[cell[k]]++;
   std::vector<Vec3> sorted(n);
-  for (std::size_t k = 0; k < n; ++k) sorted[at[cell[k]]++] = points[k];
+  for (std::size_t k = 0; k < n; ++k) sorted[to[k]] = points[k];
   write_tile_points(out_path, key.col, key.row, kTileCells, counts, sorted);
+  if (geographic) {
+    const std::vector<Vec3> original = read_part(lonlat_path(part_path));
+    for (std::size_t k = 0; k < n; ++k) sorted[to[k]] = original[k];
+    write_tile_originals(tile_originals_path(out_path), sorted);
+  }
 }
 
 }  // namespace
@@ -216,8 +289,10 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
   const double cell = grid.cell;
   const double halo = std::ceil(halo0 / cell) * cell;
 
-  const std::map<TileKey, std::size_t> counts = cut_spill(work / "points.bin", work, grid, hooks, s.points);
+  const bool geographic = s.frame.geographic;
+  const std::map<TileKey, std::size_t> counts = cut_spill(work / "points.bin", work, grid, hooks, s.points, geographic);
   fs::remove(work / "points.bin", ec);
+  fs::remove(lonlat_path(work / "points.bin"), ec);
 
   TileJob job;
   job.dir = o.job_dir;
@@ -225,6 +300,7 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
   job.halo = halo;
   job.seam_band = halo / 2;
   job.crs = s.crs;
+  job.frame = s.frame;
   job.points = s.points;
   job.xmin = s.xmin, job.ymin = s.ymin, job.xmax = s.xmax, job.ymax = s.ymax, job.zmin = s.zmin, job.zmax = s.zmax;
   job.levels_spec = o.run.levels;
@@ -239,8 +315,10 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
   std::size_t most = 0;
   for (const auto& [key, n] : counts) {
     TileInfo t{static_cast<int>(job.tiles.size()), key.col, key.row, n};
-    write_tile(work / part_name(key), (dir / "tiles" / (std::to_string(t.id) + ".bin")).string(), grid, key, n);
+    write_tile(work / part_name(key), (dir / "tiles" / (std::to_string(t.id) + ".bin")).string(), grid, key, n,
+               geographic);
     fs::remove(work / part_name(key), ec);
+    fs::remove(lonlat_path(work / part_name(key)), ec);
     job.tiles.push_back(t);
     most = std::max(most, n);
     tiles.push_back({{"id", t.id},
@@ -266,6 +344,7 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
   m["grid_origin"] = {0.0, 0.0};
   m["crs"] = s.crs;
   m["crs_name"] = crs_name(s.crs);
+  m["frame"] = frame_json(s.frame);
   m["points"] = s.points;
   m["bounds"] = {s.xmin, s.ymin, s.xmax, s.ymax};
   m["z_range"] = {s.zmin, s.zmax};
@@ -298,16 +377,24 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
 
 TileJob read_tile_job(const std::string& job_dir) {
   const std::string path = (fs::path(job_dir) / "manifest.json").string();
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path + ": cannot open (not a tiles job? run `tinopt tiles plan` first)");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parse_tile_job(text, job_dir);
+}
+
+TileJob parse_tile_job(const std::string& text, const std::string& job_dir) {
+  const std::string path = (fs::path(job_dir) / "manifest.json").string();
   json m;
   try {
-    m = json::parse(in);
+    m = json::parse(text);
   } catch (const json::exception& e) {
     throw Error(path + ": not valid JSON: " + e.what());
   }
-  if (!m.is_object() || m.value("format", "") != "tinopt-tiles") throw Error(path + ": not a tinopt tiles manifest");
-  if (m.value("version", 0) != 1) throw Error(path + ": manifest version " + m.value("version", json()).dump() + " (this tinopt reads 1)");
+  if (!m.is_object() || !m.contains("format") || !m["format"].is_string() || m["format"] != "tinopt-tiles")
+    throw Error(path + ": not a tinopt tiles manifest");
+  if (!m.contains("version") || m["version"] != 1)
+    throw Error(path + ": manifest version " + (m.contains("version") ? m["version"].dump() : "none") + " (this tinopt reads 1)");
   TileJob job;
   try {
     job.dir = job_dir;
@@ -316,6 +403,7 @@ TileJob read_tile_job(const std::string& job_dir) {
     job.seam_band = m.at("seam_band").get<double>();
     if (m.at("cells_per_tile").get<int>() != kTileCells) throw Error(path + ": cells_per_tile differs from this tinopt's");
     job.crs = m.at("crs").get<std::string>();
+    job.frame = frame_from_json(m.at("frame"), job.crs);
     job.points = m.at("points").get<std::size_t>();
     const auto b = m.at("bounds");
     job.xmin = b.at(0), job.ymin = b.at(1), job.xmax = b.at(2), job.ymax = b.at(3);
@@ -337,7 +425,9 @@ TileJob read_tile_job(const std::string& job_dir) {
   } catch (const json::exception& e) {
     throw Error(path + ": " + e.what());
   }
-  if (!(job.tile_size > 0) || job.tiles.empty()) throw Error(path + ": no tiles");
+  if (!(job.tile_size > 0) || !std::isfinite(job.tile_size) || job.tiles.empty()) throw Error(path + ": no tiles");
+  if (!(job.halo >= 0) || !std::isfinite(job.halo) || !(job.seam_band >= 0) || !std::isfinite(job.seam_band))
+    throw Error(path + ": bad halo or seam band");
   job.manifest = std::move(m);
   return job;
 }

@@ -221,7 +221,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
   const Vec3 centre{(core.x0 + core.x1) / 2, (core.y0 + core.y1) / 2, 0};
   double hull_reach = job.tile_size + 2 * job.halo;  // how far along the hull a strip is loaded; doubles per round
   TriangulateResult tr;
-  GeometryFrame frame;
+  const GeometryFrame& frame = job.frame;  // the tile files are in it already
   std::vector<std::uint64_t> vid;  // global id of each TIN vertex
   std::size_t loaded_points = 0, checked = 0, rounds = 0;
   for (;;) {
@@ -230,7 +230,6 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
     Loaded in;
     src.load(loaded, in.points, in.ids);
     loaded_points = in.points.size();
-    frame = prepare_for_geometry(in.points, job.crs, {.verb = "triangulated and optimised"});
     const bool everything = loaded.cells.size() >= all_cells;
     try {
       // The convex hull first: the checks below compare the TIN's boundary with the hull of all points.
@@ -320,6 +319,18 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
   // The share: owned triangles of both TINs, their vertices (in the frame), their contour pieces.
   const auto t4 = std::chrono::steady_clock::now();
   TileShare share = make_share(tr.tin, owned, optimized, owned_opt, vid);
+  if (frame.geographic) {
+    // The lon/lat as read, from each point's own tile: the outputs give them back bit for bit.
+    share.original.resize(share.ids.size());
+    std::map<int, std::vector<std::size_t>> by_tile;
+    for (std::size_t k = 0; k < share.ids.size(); ++k) by_tile[static_cast<int>(share.ids[k] >> kTileIdShift)].push_back(k);
+    for (const auto& [t, ks] : by_tile) {
+      std::vector<std::uint64_t> positions;
+      for (std::size_t k : ks) positions.push_back(share.ids[k] & ((std::uint64_t{1} << kTileIdShift) - 1));
+      const std::vector<Vec3> orig = read_tile_originals(tile_originals_path(src.path(t)), positions);
+      for (std::size_t i = 0; i < ks.size(); ++i) share.original[ks[i]] = orig[i];
+    }
+  }
   const std::vector<double> levels = frame_levels(frame, job.levels);
   const std::vector<ContourPiece> del_pieces = contour_pieces(share_tin(share, false), levels, share.ids);
   // The seam pass of the merge redoes the triangles with every corner in the band: their pieces come from it.

@@ -27,6 +27,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "crs/frame.h"
 #include "pipeline/run_pipeline.h"
 
 namespace tinopt {
@@ -51,6 +52,7 @@ struct TileJob {
   double seam_band = 0;       // half-width of the band around the seams that merge optimises again (H / 2)
   std::vector<TileInfo> tiles;
   std::string crs;            // WKT of the points
+  GeometryFrame frame;        // where the tiles work: chosen by the first input (lon/lat: its UTM zone, frame.h)
   std::size_t points = 0;
   double xmin = 0, ymin = 0, xmax = 0, ymax = 0, zmin = 0, zmax = 0;
   std::vector<Vec3> hull;     // the convex hull of every point (counter-clockwise; z unused)
@@ -75,11 +77,13 @@ struct TilePlanOptions {
 };
 
 // Reads every input once, one file at a time, and writes job_dir/manifest.json and job_dir/tiles/ID.bin.
-// Throws Error for options tiles cannot honour yet (breaklines, boundaries, --max-edge, lon/lat data).
+// Throws Error for options tiles cannot honour yet (breaklines, boundaries, --max-edge).
 TileJob plan_tiles(const TilePlanOptions& options, const StageHooks& hooks = {});
 
 // Reads job_dir/manifest.json. Throws Error naming the file when it is missing or not a tinopt tiles manifest.
 TileJob read_tile_job(const std::string& job_dir);
+// The same from the manifest's text (the fuzz target's entry); job_dir names the file in messages.
+TileJob parse_tile_job(const std::string& text, const std::string& job_dir);
 
 // One tile, as an independent job: job_dir/results/ID/ (tin.bin, delaunay.pieces, optimized.pieces,
 // status.json, timings.json), replaced as a whole. On failure, job_dir/results/ID.failed says why and

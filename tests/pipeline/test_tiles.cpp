@@ -16,6 +16,7 @@
 #include "core/tin_sample.h"
 #include "core/tin_stats.h"
 #include "core/validate.h"
+#include "crs/metric_frame.h"
 #include "io/tin_io.h"
 #include "pipeline/run_pipeline.h"
 #include "pipeline/tile_files.h"
@@ -395,9 +396,38 @@ TEST(TilesPlan, RefusesWhatTiledRunsCannotDoYet) {
   p.run.constraints = {};
   p.run.triangulate.max_edge = 5;
   EXPECT_NE(test::error_of([&] { plan_tiles(p); }).find("--max-edge"), std::string::npos);
-  p.run.triangulate.max_edge = 0;
-  p.run.read.crs = "EPSG:4326";
-  EXPECT_NE(test::error_of([&] { plan_tiles(p); }).find("lon/lat"), std::string::npos);
+}
+
+// Lon/lat points: the tiles work in the metric frame of the first input (here UTM 32N, as `run` chooses),
+// and the outputs give the lon/lat back bit for bit.
+TEST(TilesLonLat, DelaunayMergeEqualsTheSingleProcessTinInDegrees) {
+  TempDir tmp;
+  const terrains::RoadParams road{};
+  std::vector<Vec3> points = terrains::sample_lidar(terrains::extent(road), 6000, terrains::LidarPattern::Jittered, 5,
+                                                    [&](double x, double y) { return terrains::road_height(road, x, y); });
+  MetricFrame utm;
+  utm.kind = MetricFrame::Kind::Utm;
+  utm.zone = 32;
+  utm.northp = true;
+  from_metric(utm, points);
+  write_xyz(tmp / "lonlat.xyz", points);
+  RunOptions o = base_options(tmp / "lonlat.xyz", Strategy::None);
+  o.read.crs = "EPSG:4326";
+  const Tiled t = tiled_run(o, tmp / "job", tmp / "out", 80);
+  EXPECT_GE(t.job.tiles.size(), 9u);  // the frame's metres are not exactly the sampling's: a thin extra row or column
+  EXPECT_TRUE(t.job.frame.geographic);
+  single_run(o, tmp / "single");
+  const Tin merged = read_tin(tmp / "out/delaunay.ply"), single = read_tin(tmp / "single/delaunay.ply");
+  EXPECT_EQ(merged.triangles.size(), single.triangles.size());
+  EXPECT_TRUE(triangle_set(merged) == triangle_set(single));
+  std::set<std::pair<double, double>> in, out;
+  for (const Vec3& p : points) in.insert({p.x, p.y});
+  for (const Vec3& p : merged.vertices) out.insert({p.x, p.y});
+  EXPECT_TRUE(in == out);  // bit for bit
+  const json a = read_json(tmp / "out/report.json"), b = read_json(tmp / "single/report.json");
+  EXPECT_EQ(a["contours"]["delaunay"]["features"], b["contours"]["delaunay"]["features"]);
+  EXPECT_LT(rel(a["contours"]["delaunay"]["total_length"], b["contours"]["delaunay"]["total_length"]), 1e-9);
+  EXPECT_EQ(a["input"]["frame"], b["input"]["frame"]);
 }
 
 TEST(TilesMerge, RefusesMissingAndFailedTilesAndNamesThem) {
