@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <memory>
 
 #include "contour/contour_interval.h"
 #include "core/error.h"
@@ -12,6 +13,7 @@
 #include "crs/crs.h"
 #include "crs/frame.h"
 #include "io/atomic_file.h"
+#include "io/cleanup.h"
 #include "pipeline/run_outputs.h"
 #include "pipeline/tile_files.h"
 #include "pipeline/tile_grid.h"
@@ -270,6 +272,9 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
       fs::remove_all(p, e);
     }
   } cleanup{work};
+  // Ctrl-C or kill before the manifest is in place leaves no half job: the work folder and the tiles go.
+  CleanupOnSignal work_on_signal(work.string(), true);
+  auto tiles_on_signal = std::make_unique<CleanupOnSignal>((dir / "tiles").string(), true);
 
   const Spill s = spill_inputs(o, work / "points.bin", hooks);
   const double width = std::max(s.xmax - s.xmin, 0.0), height = std::max(s.ymax - s.ymin, 0.0);
@@ -365,6 +370,7 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
   job.hull = s.hull;
   job.read = s.files;
   job.manifest = m;
+  tiles_on_signal.reset();  // the tiles are complete; the manifest makes them a job
   AtomicFile file((dir / "manifest.json").string(), true);
   {
     std::ofstream out(file.temp_path(), std::ios::binary);

@@ -142,6 +142,28 @@ TEST_P(Interrupted, RasterizeLeavesNoTemporary) {
   EXPECT_TRUE(fs::is_empty(out)) << names_in(out).front();
 }
 
+// tiles plan: interrupted while it cuts the points, it leaves no half job behind (no manifest, no tiles,
+// no work folder), so nothing can take the folder for a job.
+TEST_P(Interrupted, TilesPlanLeavesNoHalfJob) {
+  const int sig = GetParam();
+  test::TempDir tmp;
+  const std::string input = big_input(tmp);
+  const fs::path job = tmp.path / "job";
+  const pid_t pid = spawn({"tiles", "plan", input, "-o", job.string(), "--tile-size", "40", "-q"}, tmp / "log");
+  bool seen = false;
+  for (auto t0 = std::chrono::steady_clock::now(); !seen && std::chrono::steady_clock::now() - t0 < 60s;) {
+    std::error_code ec;
+    seen = fs::exists(job / ".plan" / "points.bin", ec) && fs::file_size(job / ".plan" / "points.bin", ec) > 0;
+    if (!seen) std::this_thread::sleep_for(1ms);
+  }
+  ASSERT_TRUE(seen) << "the plan never spilled a point";
+  kill(pid, sig);
+  const int status = wait_for(pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << test::read_file(tmp / "log");
+  EXPECT_EQ(WTERMSIG(status), sig);
+  EXPECT_TRUE(fs::is_empty(job)) << names_in(job).front();
+}
+
 INSTANTIATE_TEST_SUITE_P(Signals, Interrupted, ::testing::Values(SIGINT, SIGTERM),
                          [](const auto& info) { return std::string(info.param == SIGINT ? "SIGINT" : "SIGTERM"); });
 
