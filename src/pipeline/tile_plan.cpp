@@ -148,6 +148,7 @@ Spill spill_inputs(const TilePlanOptions& o, const fs::path& spill_path, const S
           s.frame = prepare_for_geometry(cloud.points, cloud.crs, {.verb = "triangulated and optimised"});
           s.framed = true;
           if (hooks.message && !s.frame.note.empty()) hooks.message(s.frame.note + " (chosen from " + file.path + ")");
+          if (hooks.message && !s.frame.units_note.empty()) hooks.message("note: " + s.frame.units_note);
         } else {
           to_frame(s.frame, cloud.points);
         }

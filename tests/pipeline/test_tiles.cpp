@@ -336,6 +336,27 @@ TEST(TilesWithAVoid, APointFarFromTheRestStillJoinsTheTin) {
   EXPECT_EQ(read_tin(tmp / "out/delaunay.ply").vertices.size(), points.size());
 }
 
+// Points repeated at the same XY with other heights: each tile merges them as `run` does (--duplicates
+// mean, in input order), so the merged vertices have the single run's heights, bit for bit.
+TEST(TilesWithDuplicates, MergedHeightsAreTheSingleRunsBitForBit) {
+  TempDir tmp;
+  std::vector<Vec3> points = test::random_points(4000, 9, 100.0);
+  for (std::size_t k = 0; k < 4000; k += 7) points.push_back({points[k].x, points[k].y, points[k].z + 0.1 * (k % 5)});
+  for (std::size_t k = 0; k < 4000; k += 13) points.push_back({points[k].x, points[k].y, points[k].z - 0.3});
+  write_xyz(tmp / "dup.xyz", points);
+  RunOptions o = base_options(tmp / "dup.xyz", Strategy::None);
+  const Tiled t = tiled_run(o, tmp / "job", tmp / "out", 30);
+  single_run(o, tmp / "single");
+  const Tin merged = read_tin(tmp / "out/delaunay.ply"), single = read_tin(tmp / "single/delaunay.ply");
+  EXPECT_TRUE(triangle_set(merged) == triangle_set(single));
+  std::set<std::array<double, 3>> a, b;
+  for (const Vec3& p : merged.vertices) a.insert({p.x, p.y, p.z});
+  for (const Vec3& p : single.vertices) b.insert({p.x, p.y, p.z});
+  EXPECT_EQ(a.size(), 4000u);
+  EXPECT_TRUE(a == b);
+  EXPECT_EQ(t.merged.report["input"]["duplicates_merged"], read_json(tmp / "single/report.json")["input"]["duplicates_merged"]);
+}
+
 TEST(TilesPlan, EveryPointIsInExactlyOneTileFileInsideItsBounds) {
   TempDir tmp;
   const std::vector<Vec3> points = test::random_points(5000, 11, 300.0);
