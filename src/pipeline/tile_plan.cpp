@@ -304,7 +304,7 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
   job.dir = o.job_dir;
   job.tile_size = tile;
   job.halo = halo;
-  job.seam_band = halo / 2;
+  job.seam_band = halo0 / 2;  // 4 mean spacings: the halo itself is rounded up to whole cells
   job.crs = s.crs;
   job.frame = s.frame;
   job.points = s.points;

@@ -49,7 +49,7 @@ struct TileJob {
   std::string dir;
   double tile_size = 0;       // L
   double halo = 0;            // the first halo H of every tile (a multiple of the cell size L / kTileCells)
-  double seam_band = 0;       // half-width of the band around the seams that merge optimises again (H / 2)
+  double seam_band = 0;       // half-width of the band the merge optimises again: half the halo before rounding
   std::vector<TileInfo> tiles;
   std::string crs;            // WKT of the points
   GeometryFrame frame;        // where the tiles work: chosen by the first input (lon/lat: its UTM zone, frame.h)
