@@ -83,7 +83,7 @@ void add_tiles_command(CLI::App& app, int argc, char** argv) {
   CLI::App* plan = tiles->add_subcommand("plan", "Cut the points into tiles with halos: JOB/manifest.json and JOB/tiles/");
   plan->add_option("inputs", p->run.run.inputs, "Point files (text, LAS, rasters, point layers)")->required();
   plan->add_option("-o,--output", p->plan.job_dir, "Job folder")->required();
-  plan->add_option("--tile-size", p->plan.tile_size, "Tile side in CRS units (default: from the density and --memory-budget)");
+  plan->add_option("--tile-size", p->plan.tile_size, "Tile side in CRS units, metres for lon/lat (default: from the density and --memory-budget)");
   plan->add_option("--halo", p->plan.halo, "First halo around each tile (default: 8 mean point spacings; grown where needed)");
   plan->add_option("--memory-budget", p->budget_gib, "Peak memory of one tile run the default tile size aims at (GiB)")
       ->capture_default_str();

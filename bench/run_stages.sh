@@ -6,8 +6,8 @@ ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 N=${1:-1000000}
 WORK=${TMPDIR:-/tmp}/tinopt-run-stages
 mkdir -p "$WORK"
-[ -f "$WORK/road-$N.xyz" ] || "$ROOT/build/tools/make_testdata" --road "$N" "$WORK/road-$N.xyz"
-/usr/bin/time -v "$ROOT/build/apps/tinopt" run "$WORK/road-$N.xyz" -o "$WORK/out" --overwrite 2> "$WORK/time.txt" ||
+[ -f "$WORK/road-$N.xyz" ] || "${MAKE_TESTDATA:-$ROOT/build/tools/make_testdata}" --road "$N" "$WORK/road-$N.xyz"
+/usr/bin/time -v "${TINOPT:-$ROOT/build/apps/tinopt}" run "$WORK/road-$N.xyz" -o "$WORK/out" --overwrite 2> "$WORK/time.txt" ||
   { cat "$WORK/time.txt"; exit 1; }
 grep -E "Elapsed|Maximum resident" "$WORK/time.txt"
 # The stage timings from report.json, with their share of the total.

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Tiled runs against one `tinopt run` (issue 15): peak memory of one `tiles run` must follow the tile, not the
-# job. Runs the road terrain with N and 4 N points at the same density (make_testdata keeps it), so the
-# same tile size gives 4x the tiles; prints per-tile peak RSS, the merge's, and the wall times.
+# job. Runs the road terrain of make_testdata --road (random points plus its crease and boundary points) with
+# N and 4 N points at the same density, so the same tile size gives 4x the tiles; prints per-tile peak RSS,
+# the merge's, and the wall times. TINOPT and MAKE_TESTDATA name the binaries (default: build/).
 # Usage: bench/tiles_scale.sh [N] [TILE_SIZE] (default 250000 points, 400 m tiles). TINOPT_BENCH_JOBS=N runs
 # the tiles N at a time with GNU parallel (default 1, so each tile's time is its own).
 set -euo pipefail
@@ -9,7 +10,8 @@ ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 N=${1:-250000}
 TILE=${2:-400}
 JOBS=${TINOPT_BENCH_JOBS:-1}
-T=$ROOT/build/apps/tinopt
+T=${TINOPT:-$ROOT/build/apps/tinopt}
+MAKE_TESTDATA=${MAKE_TESTDATA:-$ROOT/build/tools/make_testdata}
 WORK=${TMPDIR:-/tmp}/tinopt-tiles-scale
 mkdir -p "$WORK"
 peak() { awk -F: '/Maximum resident/ {gsub(/ /, "", $2); print $2 * 1024}' "$1"; }
@@ -19,7 +21,7 @@ echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
 printf '%10s %6s %10s %12s %12s %10s %12s %10s %12s\n' points tiles tile_max tile_peak_MB tiles_sum_s merge_s merge_peak_MB run_s run_peak_MB
 for n in "$N" $((4 * N)); do
   f=$WORK/road-$n.xyz
-  [ -f "$f" ] || "$ROOT/build/tools/make_testdata" --road "$n" "$f" >/dev/null
+  [ -f "$f" ] || "$MAKE_TESTDATA" --road "$n" "$f" >/dev/null
   rm -rf "$WORK/job-$n" "$WORK/out-$n" "$WORK/run-$n"
   "$T" tiles plan "$f" -o "$WORK/job-$n" --tile-size "$TILE" --no-html -q
   ids=$("$T" tiles list "$WORK/job-$n")

@@ -9,6 +9,7 @@ DEPS=(cmake g++ ninja-build ccache pkg-config
       libgdal-dev libgeographiclib-dev libcli11-dev nlohmann-json3-dev
       libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev
       clang libclang-rt-14-dev   # clang and its libFuzzer + sanitizer runtimes, for scripts/fuzz.sh
+      time python3               # /usr/bin/time -v and the report summaries of bench/*.sh
       parallel slurm-wlm)        # the engines of tiled runs (docs/scale.md): scripts/tiles-parallel.sh runs
                                  # the tiles with GNU parallel; bench/slurm-local.sh starts a one-node Slurm
                                  # (slurm-wlm brings munge) for the test that submits a real array job

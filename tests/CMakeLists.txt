@@ -75,6 +75,18 @@ set_tests_properties(Layers.PlantedViolationsFailTheCheck PROPERTIES
 add_test(NAME Scripts.TilesParallel COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_tiles_parallel.sh)
 set_tests_properties(Scripts.TilesParallel PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 
+# The long benchmarks' scripts on a few thousand points, so they cannot rot (the figures come from full runs).
+if(NOT TINOPT_SANITIZE)
+  foreach(bench tiles_scale run_stages)
+    add_test(NAME Bench.${bench}Smoke COMMAND ${CMAKE_COMMAND} -E env TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/bench-${bench}
+             TINOPT=$<TARGET_FILE:tinopt> MAKE_TESTDATA=$<TARGET_FILE:make_testdata>
+             bash ${PROJECT_SOURCE_DIR}/bench/${bench}.sh 3000 100)
+    set_tests_properties(Bench.${bench}Smoke PROPERTIES TIMEOUT 300)
+  endforeach()
+  set_tests_properties(Bench.tiles_scaleSmoke PROPERTIES PASS_REGULAR_EXPRESSION "F tiles .* contour lines [0-9]+ vs [0-9]+")
+  set_tests_properties(Bench.run_stagesSmoke PROPERTIES PASS_REGULAR_EXPRESSION "Maximum resident.*total +[0-9.]+ s")
+endif()
+
 # scripts/fuzz.sh end to end (clang build of fuzz/, 5 s per target), so the fuzz harness cannot rot. Skipped
 # (exit 77) where clang or libFuzzer is missing; only in the plain build, the fuzz targets carry their own ASan.
 if(NOT TINOPT_SANITIZE)

@@ -362,6 +362,7 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
                    {"fixed", job.levels_spec.fixed},
                    {"levels", job.levels}};
   m["options"] = o.option_args;
+  m["command_line"] = o.run.command_line;
   m["inputs"] = o.run.inputs;
   m["read"] = s.files;
   m["tiles"] = tiles;

@@ -2,14 +2,16 @@
 // tile's share of the TIN as an independent job, `tiles merge` joins the shares into the outputs of `run`.
 //
 // The rules that make tiling invisible:
-// - Grid: tile (col, row) covers [col L, (col + 1) L) x [row L, (row + 1) L) in the points' CRS (origin 0, so
-//   the same L gives the same tiles in every job). Each tile file indexes its points by kTileCells^2 cells.
-// - Final triangles: a tile triangulates its points plus those within the halo H. A triangle of that TIN is the
-//   global Delaunay triangle when no point outside the loaded rectangle lies in its closed circumcircle
-//   (Isenburg et al., streaming Delaunay); tiles run checks it against the points of the cells outside and
-//   doubles H (reading more cells) until every triangle that meets the tile passes, and every boundary edge
-//   of its TIN that meets the tile lies on the hull of all points (else the halo cut the TIN short there). CGAL breaks cocircular ties by
-//   symbolic perturbation in lexicographic order, so a grid's cells are split the same way in every tile.
+// - Grid: tile (col, row) covers [col L, (col + 1) L) x [row L, (row + 1) L) in the geometry frame (the
+//   points' CRS, or for lon/lat the metric frame of the first input; origin 0, so the same L gives the same
+//   tiles in every job). Each tile file indexes its points by kTileCells^2 cells.
+// - Final triangles: a tile triangulates its points plus those within the halo H. A triangle of that TIN is
+//   the global Delaunay triangle when no point that was not loaded lies in its closed circumcircle (Isenburg
+//   et al., streaming Delaunay). tiles run checks every triangle that meets the tile against the points of
+//   the cells outside, and every boundary edge of its TIN that meets the tile against the hull of all points
+//   (else the halo cut the TIN short there); where one fails it loads more cells and triangulates again.
+//   CGAL breaks cocircular ties by symbolic perturbation in lexicographic order, so a grid's cells are split
+//   the same way in every tile.
 // - Ownership: a triangle belongs to the tile that holds its centroid (computed from sorted coordinates, so
 //   both sides get the same bits), or, when no tile holds points there, to the tile of its first vertex
 //   (smallest global id).
@@ -54,7 +56,8 @@ struct TileJob {
   std::string crs;            // WKT of the points
   GeometryFrame frame;        // where the tiles work: chosen by the first input (lon/lat: its UTM zone, frame.h)
   std::size_t points = 0;
-  double xmin = 0, ymin = 0, xmax = 0, ymax = 0, zmin = 0, zmax = 0;
+  double xmin = 0, ymin = 0, xmax = 0, ymax = 0;  // in the frame
+  double zmin = 0, zmax = 0;                      // as read: the contour levels are in the inputs' height unit
   std::vector<Vec3> hull;     // the convex hull of every point (counter-clockwise; z unused)
   ContourLevels levels_spec;  // with the interval chosen
   std::vector<double> levels; // the global contour levels
@@ -62,7 +65,6 @@ struct TileJob {
   nlohmann::json read;        // what the readers reported (the "input" files of report.json)
   nlohmann::json manifest;    // the whole file
 
-  double cell_size() const { return tile_size / kTileCells; }
   int tile_at(std::int64_t col, std::int64_t row) const;  // its id, or -1 when the tile has no points
 };
 
