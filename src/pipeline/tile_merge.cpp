@@ -10,6 +10,7 @@
 #include "io/vector_writer.h"
 #include "crs/crs.h"
 #include "crs/frame.h"
+#include "pipeline/json_integer.h"
 #include "pipeline/run_outputs.h"
 #include "pipeline/tile_files.h"
 #include "pipeline/tile_share.h"
@@ -94,7 +95,7 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
   for (const TileInfo& t : job.tiles) {
     shares.push_back(read_tile_share((result_dir(job, t.id) / "tin.bin").string()));
     statuses.push_back(read_json(result_dir(job, t.id) / "status.json"));
-    distinct += statuses.back().at("distinct_points").get<std::size_t>();
+    distinct += json_integer<std::size_t>(statuses.back(), "distinct_points", (result_dir(job, t.id) / "status.json").string());
     if (bar) bar(static_cast<double>(shares.size()) / static_cast<double>(job.tiles.size()));
   }
   stages.end();
@@ -219,14 +220,16 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
   rep.attempts = band_report.attempts, rep.swaps = band_report.swaps;
   rep.seconds = band_report.seconds;
   for (const json& s : statuses) {
-    rep.attempts += s.at("optimize").at("attempts").get<std::size_t>();
-    rep.swaps += s.at("optimize").at("swaps").get<std::size_t>();
-    rep.levels = std::max(rep.levels, s.at("optimize").at("levels").get<int>());
-    if (s.at("halo_grown").get<bool>()) grown.push_back(s.at("tile").get<int>());
-    const json timing = read_json(result_dir(job, s.at("tile").get<int>()) / "timings.json");
+    const std::string where = "status.json of tile " + s.value("tile", json()).dump();
+    const int tile = json_integer<int>(s, "tile", where);
+    rep.attempts += json_integer<std::size_t>(s.at("optimize"), "attempts", where);
+    rep.swaps += json_integer<std::size_t>(s.at("optimize"), "swaps", where);
+    rep.levels = std::max(rep.levels, json_integer<int>(s.at("optimize"), "levels", where));
+    if (s.at("halo_grown").get<bool>()) grown.push_back(tile);
+    const json timing = read_json(result_dir(job, tile) / "timings.json");
     tile_seconds += timing.at("seconds").at("total").get<double>();
     rep.seconds += timing.at("seconds").value("optimize", 0.0);
-    peak = std::max(peak, timing.at("peak_memory_bytes").get<std::size_t>());
+    peak = std::max(peak, json_integer<std::size_t>(timing, "peak_memory_bytes", "timings.json of tile " + std::to_string(tile)));
     tiles_json.push_back(s);
   }
   rep.before = energy_table(del, o.optimize.energy.gamma);

@@ -14,6 +14,7 @@
 #include "crs/frame.h"
 #include "io/atomic_file.h"
 #include "io/cleanup.h"
+#include "pipeline/json_integer.h"
 #include "pipeline/run_outputs.h"
 #include "pipeline/tile_files.h"
 #include "pipeline/tile_grid.h"
@@ -110,10 +111,10 @@ GeometryFrame frame_from_json(const json& j, const std::string& crs) {
   f.note = j.at("note").get<std::string>();
   f.units_note = j.at("units_note").get<std::string>();
   const json& m = j.at("metric");
-  const int kind = m.at("kind").get<int>();
+  const int kind = json_integer<int>(m, "kind", "frame");
   if (kind < 0 || kind > 2) throw Error("bad metric frame kind " + std::to_string(kind));
   f.metric.kind = static_cast<MetricFrame::Kind>(kind);
-  f.metric.zone = m.at("zone").get<int>();
+  f.metric.zone = json_integer<int>(m, "zone", "frame");
   f.metric.northp = m.at("northp").get<bool>();
   f.metric.lon0 = m.at("lon0").get<double>();
   f.metric.z_scale = m.at("z_scale").get<double>();
@@ -409,10 +410,10 @@ TileJob parse_tile_job(const std::string& text, const std::string& job_dir) {
     job.tile_size = m.at("tile_size").get<double>();
     job.halo = m.at("halo").get<double>();
     job.seam_band = m.at("seam_band").get<double>();
-    if (m.at("cells_per_tile").get<int>() != kTileCells) throw Error(path + ": cells_per_tile differs from this tinopt's");
+    if (json_integer<int>(m, "cells_per_tile", path) != kTileCells) throw Error(path + ": cells_per_tile differs from this tinopt's");
     job.crs = m.at("crs").get<std::string>();
     job.frame = frame_from_json(m.at("frame"), job.crs);
-    job.points = m.at("points").get<std::size_t>();
+    job.points = json_integer<std::size_t>(m, "points", path);
     const auto b = m.at("bounds");
     job.xmin = b.at(0), job.ymin = b.at(1), job.xmax = b.at(2), job.ymax = b.at(3);
     job.zmin = m.at("z_range").at(0), job.zmax = m.at("z_range").at(1);
@@ -425,8 +426,8 @@ TileJob parse_tile_job(const std::string& text, const std::string& job_dir) {
     job.read = m.at("read");
     for (const json& v : m.at("hull")) job.hull.push_back({v.at(0).get<double>(), v.at(1).get<double>(), 0});
     for (const json& t : m.at("tiles")) {
-      TileInfo info{t.at("id").get<int>(), t.at("col").get<std::int64_t>(), t.at("row").get<std::int64_t>(),
-                    t.at("points").get<std::size_t>()};
+      TileInfo info{json_integer<int>(t, "id", path), json_integer<std::int64_t>(t, "col", path),
+                    json_integer<std::int64_t>(t, "row", path), json_integer<std::size_t>(t, "points", path)};
       if (info.id != static_cast<int>(job.tiles.size())) throw Error(path + ": tile ids are not 0, 1, 2, ...");
       job.tiles.push_back(info);
     }
