@@ -50,6 +50,9 @@ struct RunCurves {
   FrameCurves delaunay, optimized;
 };
 
+// `text` into the file at `path` (a staged output); throws Error naming it when the write fails.
+void write_text(const std::string& path, const std::string& text);
+
 // One input file in report.json's input.files[] (docs/report.md); tiles plan keeps them in its manifest.
 nlohmann::json input_file_json(const InputFileReport& file);
 

@@ -36,11 +36,6 @@ std::size_t peak_memory_bytes() {
   return static_cast<std::size_t>(u.ru_maxrss) * 1024;  // Linux reports KiB
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out.flush()) throw Error(path + ": cannot write");
-}
 
 json to_json(const CurveStats& c) {
   return {{"features", c.features}, {"closed", c.closed}, {"vertices", c.vertices}, {"total_length", c.length_m}};
@@ -261,6 +256,12 @@ json difference_json(const TinDifference& diff, double z_scale) {
 }
 
 }  // namespace
+
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out.flush()) throw Error(path + ": cannot write");
+}
 
 nlohmann::json input_file_json(const InputFileReport& f) {
   return {{"path", f.path},

@@ -147,15 +147,12 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
   // The seam pass: the band around the seams optimised with everything else locked.
   const TileGrid grid(job.tile_size);
   const VertexTest in_band = [&](const Vec3& p) { return in_seam_band(p, grid, job.seam_band); };
-  auto all_in_band = [&](const Tin& tin, const Triangle& t) {
-    return in_band(tin.vertices[t[0]]) && in_band(tin.vertices[t[1]]) && in_band(tin.vertices[t[2]]);
-  };
   OptimizeReport band_report;
   std::size_t band_triangles = 0;
   stages.begin("optimize", "");
   if (o.optimize.strategy != Strategy::None) {
     SubTin band = sub_tin(optimized, in_band);
-    for (const Triangle& t : band.tin.triangles) band_triangles += all_in_band(band.tin, t);
+    for (const Triangle& t : band.tin.triangles) band_triangles += in_seam_band(band.tin.vertices, t, grid, job.seam_band);
     if (band_triangles > 0) {
       OptimizeOptions oo = o.optimize;
       oo.locked_edges = locked_edges(band.tin, in_band);
@@ -180,12 +177,10 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
     std::vector<ContourPiece> pieces;
     if (std::string(which) == "optimized") {
       // The band's triangles changed after the tiles: their pieces come from here, the rest from the tiles.
-      Tin band;
-      band.vertices = optimized.vertices;
-      for (const Triangle& t : optimized.triangles)
-        if (all_in_band(optimized, t)) band.triangles.push_back(t);
-      build_neighbours(band, "seam band");
-      pieces = contour_pieces(band, frame_levels(points.frame, job.levels), ids);
+      const PartTin band = part_tin(optimized.vertices, ids, optimized.triangles, [&](const Triangle& t) {
+        return in_seam_band(optimized.vertices, t, grid, job.seam_band);
+      });
+      pieces = contour_pieces(band.tin, frame_levels(points.frame, job.levels), band.ids);
     }
     for (const TileInfo& t : job.tiles) {
       const fs::path p = result_dir(job, t.id) / (std::string(which) + ".pieces");

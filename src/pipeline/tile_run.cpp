@@ -8,7 +8,6 @@
 #include <fstream>
 #include <map>
 #include <set>
-#include <unordered_map>
 
 #include "contour/contour_pieces.h"
 #include "core/error.h"
@@ -17,6 +16,7 @@
 #include "io/atomic_file.h"
 #include "io/output_dir.h"
 #include "pipeline/contour_frame.h"
+#include "pipeline/run_outputs.h"
 #include "pipeline/tile_files.h"
 #include "pipeline/tile_grid.h"
 #include "pipeline/tile_share.h"
@@ -34,8 +34,6 @@ std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a / b - ((a % b 
 // Global cells: cell (gx, gy) is cell (gx - 16 col, gy - 16 row) of tile (col, row).
 struct CellBox {
   std::int64_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // [x0, x1) x [y0, y1)
-  bool contains(std::int64_t x, std::int64_t y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
-  bool covers(const CellBox& o) const { return x0 <= o.x0 && y0 <= o.y0 && x1 >= o.x1 && y1 >= o.y1; }
 };
 
 // The cells a tile has loaded: its own, its halo, and what the checks asked for (a strip along the hull,
@@ -43,11 +41,9 @@ struct CellBox {
 struct CellSet {
   std::set<std::pair<std::int64_t, std::int64_t>> cells;  // (gy, gx)
   bool contains(std::int64_t gx, std::int64_t gy) const { return cells.count({gy, gx}) > 0; }
-  std::size_t add(const CellBox& b, const CellBox& all) {
-    const std::size_t before = cells.size();
+  void add(const CellBox& b, const CellBox& all) {
     for (std::int64_t gy = std::max(b.y0, all.y0); gy < std::min(b.y1, all.y1); ++gy)
       for (std::int64_t gx = std::max(b.x0, all.x0); gx < std::min(b.x1, all.x1); ++gx) cells.insert({gy, gx});
-    return cells.size() - before;
   }
 };
 
@@ -332,19 +328,18 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
     }
   }
   const std::vector<double> levels = frame_levels(frame, job.levels);
-  const std::vector<ContourPiece> del_pieces = contour_pieces(share_tin(share, false), levels, share.ids);
+  auto pieces = [&](const std::vector<Triangle>& triangles, const std::function<bool(const Triangle&)>& keep) {
+    const PartTin part = part_tin(share.vertices, share.ids, triangles, keep);
+    return contour_pieces(part.tin, levels, part.ids);
+  };
+  const std::vector<ContourPiece> del_pieces = pieces(share.delaunay, [](const Triangle&) { return true; });
   // The seam pass of the merge redoes the triangles with every corner in the band: their pieces come from it.
-  TileShare outside_band = share;
-  std::erase_if(outside_band.optimized, [&](const Triangle& t) {
-    return in_seam_band(share.vertices[t[0]], g, job.seam_band) && in_seam_band(share.vertices[t[1]], g, job.seam_band) &&
-           in_seam_band(share.vertices[t[2]], g, job.seam_band);
-  });
-  const std::vector<ContourPiece> opt_pieces = contour_pieces(share_tin(outside_band, true), levels, share.ids);
+  const std::vector<ContourPiece> opt_pieces = pieces(
+      share.optimized, [&](const Triangle& t) { return !in_seam_band(share.vertices, t, g, job.seam_band); });
   timings["contour"] = seconds_since(t4);
 
-  std::size_t distinct = 0, core_inputs = 0;
+  std::size_t distinct = 0;
   for (std::uint64_t v : vid) distinct += (v >> kTileIdShift) == static_cast<std::uint64_t>(id);
-  core_inputs = tile.points;
   json status = {{"tile", id},
                  {"col", tile.col},
                  {"row", tile.row},
@@ -354,7 +349,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
                  {"cells_loaded", loaded.cells.size()},
                  {"cells_added", loaded.cells.size() - first_cells},
                  {"points_loaded", loaded_points},
-                 {"points", core_inputs},
+                 {"points", tile.points},
                  {"distinct_points", distinct},
                  {"tin_triangles", tr.tin.triangles.size()},
                  {"owned_triangles", {{"delaunay", share.delaunay.size()}, {"optimized", share.optimized.size()}}},
@@ -380,20 +375,13 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
     write_pieces(f, *pieces);
     if (!f.flush()) throw Error(out.staged(name) + ": cannot write (disk full?)");
   }
-  {
-    std::ofstream f(out.staged("status.json"));
-    f << status.dump(1) << "\n";
-    if (!f.flush()) throw Error(out.staged("status.json") + ": cannot write");
-  }
+  write_text(out.staged("status.json"), status.dump(1) + "\n");
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   timings["total"] = seconds_since(t_start);
   timings["optimize_search"] = rep.seconds_search;
-  {
-    std::ofstream f(out.staged("timings.json"));
-    f << json{{"seconds", timings}, {"peak_memory_bytes", static_cast<std::size_t>(u.ru_maxrss) * 1024}}.dump(1) << "\n";
-    if (!f.flush()) throw Error(out.staged("timings.json") + ": cannot write");
-  }
+  write_text(out.staged("timings.json"),
+             json{{"seconds", timings}, {"peak_memory_bytes", static_cast<std::size_t>(u.ru_maxrss) * 1024}}.dump(1) + "\n");
   out.commit();
   return status;
 }

@@ -93,12 +93,24 @@ TileShare make_share(const Tin& delaunay, const std::vector<char>& owned, const 
   return s;
 }
 
-Tin share_tin(const TileShare& share, bool optimized) {
-  Tin tin;
-  tin.vertices = share.vertices;
-  tin.triangles = optimized ? share.optimized : share.delaunay;
-  build_neighbours(tin, "tile share");
-  return tin;
+PartTin part_tin(const std::vector<Vec3>& vertices, const std::vector<std::uint64_t>& ids,
+                 const std::vector<Triangle>& triangles, const std::function<bool(const Triangle&)>& keep) {
+  PartTin part;
+  std::vector<Index> local(vertices.size(), kNone);
+  for (const Triangle& t : triangles) {
+    if (!keep(t)) continue;
+    Triangle& mapped = part.tin.triangles.emplace_back();
+    for (int k = 0; k < 3; ++k) {
+      if (local[t[k]] == kNone) {
+        local[t[k]] = static_cast<Index>(part.ids.size());
+        part.ids.push_back(ids[t[k]]);
+        part.tin.vertices.push_back(vertices[t[k]]);
+      }
+      mapped[k] = local[t[k]];
+    }
+  }
+  build_neighbours(part.tin, "contour part");
+  return part;
 }
 
 }  // namespace tinopt

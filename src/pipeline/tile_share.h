@@ -32,6 +32,12 @@ inline bool in_seam_band(const Vec3& p, const TileGrid& g, double w) {
   return p.x - g.x0(cx) < w || g.x0(cx + 1) - p.x < w || p.y - g.y0(cy) < w || g.y0(cy + 1) - p.y < w;
 }
 
+// Whether every corner of t lies in the seam band: the triangles the seam pass may change, whose contour pieces
+// therefore come from the merge, not from the tiles.
+inline bool in_seam_band(const std::vector<Vec3>& vertices, const Triangle& t, const TileGrid& g, double w) {
+  return in_seam_band(vertices[t[0]], g, w) && in_seam_band(vertices[t[1]], g, w) && in_seam_band(vertices[t[2]], g, w);
+}
+
 // The tile that owns each triangle of `tin` (vertices named by vid): 1 where it is `tile`.
 std::vector<char> owned_triangles(const TileJob& job, const TileGrid& grid, const Tin& tin,
                                   const std::vector<std::uint64_t>& vid, int tile);
@@ -61,7 +67,13 @@ Tin put_back(const Tin& tin, const SubTin& sub);
 TileShare make_share(const Tin& delaunay, const std::vector<char>& owned, const Tin& optimized,
                      const std::vector<char>& owned_optimized, const std::vector<std::uint64_t>& vid);
 
-// One TIN of a share, with its neighbours.
-Tin share_tin(const TileShare& share, bool optimized);
+// The triangles that `keep` accepts, as a TIN of their own over just the vertices they use (with its
+// neighbours), and those vertices' global ids: what contour_pieces takes.
+struct PartTin {
+  Tin tin;
+  std::vector<std::uint64_t> ids;
+};
+PartTin part_tin(const std::vector<Vec3>& vertices, const std::vector<std::uint64_t>& ids,
+                 const std::vector<Triangle>& triangles, const std::function<bool(const Triangle&)>& keep);
 
 }  // namespace tinopt
