@@ -9,9 +9,11 @@
 #include "io/cleanup.h"
 
 int main(int argc, char** argv) {
-  // Keep freed memory for reuse: the stages allocate and free arrays of hundreds of MB, and on a VM
-  // the page faults of fresh memory cost about a tenth of a greedy optimisation.
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  // Arrays of 4 MiB and more get pages of their own, given back when freed, so the resident size follows
+  // what is alive; the stages of `run` return the small-block heap's free pages as they end (malloc_trim).
+  // Keeping all freed memory for reuse (a 1 GiB threshold) saved page faults, about 1 % of the time, but
+  // left freed arrays resident where the next ones did not fit: 440-510 MB at 1 M points against 390.
+  mallopt(M_MMAP_THRESHOLD, 4 << 20);
   mallopt(M_TRIM_THRESHOLD, -1);
   tinopt::install_signal_cleanup();  // Ctrl-C and kill remove the temporary outputs
   CLI::App app{"tinopt - terrain TINs whose edges follow the sharp features of the ground"};

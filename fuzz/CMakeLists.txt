@@ -2,11 +2,11 @@
 # The reader calls are a library of their own so that the tests replay tests/corpus/ through the same calls.
 add_library(tinopt_fuzz_targets STATIC fuzz_targets.cpp)
 target_include_directories(tinopt_fuzz_targets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tinopt_fuzz_targets PUBLIC tinopt_io tinopt_pipeline)
+target_link_libraries(tinopt_fuzz_targets PUBLIC tinopt_io tinopt_laz tinopt_pipeline)
 
 if(TINOPT_FUZZ)
   add_custom_target(fuzz_all)
-  foreach(name text las laz ply obj off landxml levels classes crs tile_points tile_originals tile_share pieces manifest)
+  foreach(name text las laz laz_chunks ply obj off landxml levels classes crs tile_points tile_originals tile_share pieces manifest)
     add_executable(fuzz_${name} fuzz_${name}.cpp)
     target_link_libraries(fuzz_${name} PRIVATE tinopt_fuzz_targets)
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)

@@ -17,6 +17,8 @@
 #include "core/number_list.h"
 #include "crs/crs.h"
 #include "io/las_reader.h"
+#include "io/laz/laz_decoder.h"
+#include "io/laz/laz_vlr.h"
 #include "io/text_reader.h"
 #include "io/tin_io.h"
 
@@ -58,6 +60,55 @@ void las(std::string_view bytes) {
 // The same call as las: the reader hands compressed records to io/laz/ through its ByteSource; own seeds.
 void laz(std::string_view bytes) { las(bytes); }
 
+namespace {
+
+// The LAZ decoder's view of a buffer that holds a file's bytes from `base` on (its point data).
+class MemorySource final : public laz::ByteSource {
+ public:
+  MemorySource(std::string_view bytes, std::uint64_t base) : bytes_(bytes), base_(base) {}
+  std::uint64_t size() const override { return base_ + bytes_.size(); }
+  void read_at(std::uint64_t offset, void* buffer, std::size_t n, const std::string& what) const override {
+    if (offset < base_ || offset - base_ > bytes_.size() || n > bytes_.size() - (offset - base_))
+      throw Error("fuzz.laz: truncated inside " + what);
+    std::memcpy(buffer, bytes_.data() + (offset - base_), n);
+  }
+
+ private:
+  std::string_view bytes_;
+  std::uint64_t base_;
+};
+
+template <class T>
+T take(std::string_view& bytes) {
+  T v{};
+  if (bytes.size() < sizeof v) throw Error("fuzz.laz: too short");
+  std::memcpy(&v, bytes.data(), sizeof v);
+  bytes.remove_prefix(sizeof v);
+  return v;
+}
+
+}  // namespace
+
+// Without the LAS header, so that every mutation reaches the chunk table and the point decoders.
+void laz_chunks(std::string_view bytes) {
+  const auto record_length = take<std::uint16_t>(bytes);
+  const auto point_count = take<std::uint32_t>(bytes);
+  const auto vlr_length = take<std::uint16_t>(bytes);
+  const auto point_data_offset = take<std::uint32_t>(bytes);
+  if (bytes.size() < vlr_length) throw Error("fuzz.laz: too short for the VLR");
+  // The LAS reader caps the count at the compressed bytes; here a smaller cap keeps each run fast.
+  if (point_count > (1u << 20)) throw Error("fuzz.laz: more than 2^20 points");
+  const auto* vlr_bytes = reinterpret_cast<const std::uint8_t*>(bytes.data());
+  const laz::LazVlr vlr = laz::parse_laz_vlr("fuzz.laz", vlr_bytes, vlr_length, 0, record_length);
+  const MemorySource points(bytes.substr(vlr_length), point_data_offset);
+  std::uint64_t sum = 0;  // reads every decoded byte, so ASan sees the whole record buffer
+  laz::decode_laz_points("fuzz.laz", points, vlr, point_data_offset, points.size(), point_count, record_length, 1,
+                         [&](std::uint64_t, const std::uint8_t* records, std::size_t n) {
+                           for (std::size_t i = 0; i < n * record_length; ++i) sum += records[i];
+                         });
+  if (sum == 0xFFFFFFFFFFFFFFFFull) std::abort();  // never: keeps the loop from being optimised away
+}
+
 void ply(std::string_view bytes) { tin(bytes, TinFormat::Ply, "fuzz.ply"); }
 void obj(std::string_view bytes) { tin(bytes, TinFormat::Obj, "fuzz.obj"); }
 void off(std::string_view bytes) { tin(bytes, TinFormat::Off, "fuzz.off"); }
@@ -88,7 +139,7 @@ void pieces(std::string_view bytes) {
 void manifest(std::string_view bytes) { parse_tile_job(std::string(bytes), "fuzz-job"); }
 
 const std::vector<Target>& targets() {
-  static const std::vector<Target> all = {{"text", text},       {"las", las},          {"laz", laz},          {"ply", ply},
+  static const std::vector<Target> all = {{"text", text},       {"las", las},          {"laz", laz},          {"laz_chunks", laz_chunks}, {"ply", ply},
                                           {"obj", obj},         {"off", off},          {"landxml", landxml},
                                           {"levels", levels},   {"classes", classes},  {"crs", crs},
                                           {"tile_points", tile_points}, {"tile_originals", tile_originals},

@@ -14,6 +14,10 @@ namespace tinopt::fuzz {
 void text(std::string_view bytes);     // text points (XYZ/CSV/PTS), parse_text_points
 void las(std::string_view bytes);      // LAS header, VLRs, EVLRs, CRS records and point records, read_las_points
 void laz(std::string_view bytes);      // LAZ (laszip VLR, chunk table, decoders) through read_las_points
+// The LAZ decoder alone, from memory: u16 record length, u32 point count (at most 2^20), u16 VLR length,
+// u32 point data offset, the laszip VLR payload, then the file's bytes from that offset (the chunk-table
+// offset first) to its first EVLR or its end (fuzz/laz_chunks_seed.py makes these from LAZ files).
+void laz_chunks(std::string_view bytes);
 void ply(std::string_view bytes);      // read_tin(istream, Ply): ASCII and binary PLY
 void obj(std::string_view bytes);      // read_tin(istream, Obj)
 void off(std::string_view bytes);      // read_tin(istream, Off)

@@ -12,7 +12,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 seconds=${1:-60}
 shift || true
-all=(text las laz ply obj off landxml levels classes crs tile_points tile_originals tile_share pieces manifest)
+all=(text las laz laz_chunks ply obj off landxml levels classes crs tile_points tile_originals tile_share pieces manifest)
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=("${all[@]}")
 
@@ -37,7 +37,7 @@ CC=clang CXX=clang++ TARGET=fuzz_all build build-fuzz -DCMAKE_CXX_COMPILER=clang
 # max_len per target: a few times the largest useful seed; longer inputs only slow the fuzzer down.
 max_len() {
   case $1 in
-    las | laz) echo 262144 ;;
+    las | laz | laz_chunks) echo 262144 ;;
     levels | classes) echo 4096 ;;
     *) echo 16384 ;;
   esac
@@ -49,6 +49,9 @@ extra_seeds() {
     text) ls "$ROOT"/testdata/*.xyz ;;
     las) ls "$ROOT"/../shared/data/las/*.las 2>/dev/null || true ;;
     laz) ls "$ROOT"/../shared/data/las/*.laz 2>/dev/null || true ;;
+    laz_chunks)  # the sample LAZ files without their LAS header (fuzz/laz_chunks_seed.py)
+      python3 "$ROOT/fuzz/laz_chunks_seed.py" "$ROOT/build-fuzz/seeds-laz_chunks" "$ROOT"/../shared/data/las/*.laz 2>/dev/null &&
+        ls "$ROOT"/build-fuzz/seeds-laz_chunks/* 2>/dev/null || true ;;
   esac
 }
 

@@ -14,6 +14,7 @@ add_executable(tinopt_tests
   core/test_holes.cpp
   core/test_energy.cpp
   core/test_fork_join.cpp
+  core/test_spill.cpp
   core/test_grid_outline.cpp
   core/test_rasterize.cpp
   core/test_reorder.cpp

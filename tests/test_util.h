@@ -1,7 +1,10 @@
 // Small helpers shared by the tests: deterministic random points, temp folders, running the CLI.
 #pragma once
 #include <cstdint>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
+#include <sys/mount.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <filesystem>
@@ -27,6 +30,18 @@ inline std::vector<Vec3> random_points(std::size_t n, std::uint64_t seed, double
 }
 
 // A fresh empty folder under the system temp dir, removed by the destructor.
+// A small tmpfs at `dir` for as long as the object lives (root only; empty `error` when mounted).
+struct SmallDisk {
+  std::string dir, error;
+  SmallDisk(const std::string& d, const char* options) : dir(d) {
+    std::filesystem::create_directories(dir);
+    if (mount("tmpfs", dir.c_str(), "tmpfs", 0, options) != 0) error = std::strerror(errno);
+  }
+  ~SmallDisk() {
+    if (error.empty()) umount2(dir.c_str(), MNT_DETACH);
+  }
+};
+
 struct TempDir {
   std::filesystem::path path;
   TempDir() {

@@ -32,9 +32,6 @@ struct EvalCache {
   std::vector<double> delta;
   std::vector<std::uint8_t> stamp;  // the sweep that last listed or woke the edge (sweep_region)
   int next_stamp = 1;
-  // Two regions: the region whose list holds the edge this level (kBorder: neither). One byte read
-  // where owned_by() would read the edge's triangle and both ends' owners.
-  std::vector<std::uint8_t> region;
   explicit EvalCache(std::size_t edges) : code(edges, kStale), delta(edges, 0), stamp(edges, 0) {}
   std::uint8_t get(Index e) { return std::atomic_ref<std::uint8_t>(code[e]).load(std::memory_order_relaxed); }
   void set(Index e, std::uint8_t c) { std::atomic_ref<std::uint8_t>(code[e]).store(c, std::memory_order_relaxed); }
@@ -72,15 +69,17 @@ struct RegionLevel {
   bool quiet = false;  // some sweep made no swap
 };
 
-// The sweeps of one level over one region's edges. With `owner` set, only swaps whose four corners are
-// owned by `region` are made: the region then reads and writes nothing another region touches.
+// The sweeps of one level over one region's edges: all of them, or with `owner` set, those whose
+// edge_region is `region` (one byte read where owned_by() would read the edge's triangle and both ends'
+// owners; a scan instead of a list of ids, 12 bytes a point less). Then only swaps whose four corners are
+// owned by `region` are made: the region reads and writes nothing another region touches.
 //
 // A sweep visits the live edges (EvalCache::live) that it found at its start, in blocks of nearby ids
 // (the TIN is in Hilbert order, see reorder.h) in random block order, shuffled within each block. After
 // each block it visits the edges that the block's swaps woke, until none is left, each at most once per
 // sweep: a swap that makes the next one possible (a crease zipping up) is followed within the sweep.
 // The work thus follows the swaps: a settled area costs a scan of one byte per edge and sweep.
-RegionLevel sweep_region(OptMesh& m, const std::vector<Index>& edges, const std::uint8_t* owner,
+RegionLevel sweep_region(OptMesh& m, const std::uint8_t* owner, const std::uint8_t* edge_region,
                          std::uint8_t region, double temperature, int sweeps, std::uint8_t first_stamp, double floor,
                          Rng rng, EvalCache& cache, std::vector<double>* trace) {
   constexpr std::size_t kBlock = 2048;
@@ -92,7 +91,7 @@ RegionLevel sweep_region(OptMesh& m, const std::vector<Index>& edges, const std:
   std::uint8_t now = 0;
   auto wake = [&](Index a, bool quad_changed) {
     cache.touch(a, quad_changed);
-    if (cache.get(a) != kStale || cache.stamp[a] == now || (owner && cache.region[a] != region)) return;
+    if (cache.get(a) != kStale || cache.stamp[a] == now || (owner && edge_region[a] != region)) return;
     cache.stamp[a] = now;
     woken.push_back(a);
   };
@@ -121,8 +120,8 @@ RegionLevel sweep_region(OptMesh& m, const std::vector<Index>& edges, const std:
   for (int k = 0; k < sweeps && !out.quiet; ++k) {
     now = static_cast<std::uint8_t>(first_stamp + k);
     live.clear();
-    for (Index e : edges)
-      if (cache.live(e, temperature)) {
+    for (Index e = 0; e < static_cast<Index>(m.edges()); ++e)
+      if ((!owner || edge_region[e] == region) && cache.live(e, temperature)) {
         cache.stamp[e] = now;
         live.push_back(e);
       }
@@ -182,11 +181,7 @@ namespace {
 class Regions {
  public:
   Regions(const OptMesh& m, const OptimizeOptions& o, const SwapCounters& counters)
-      : two_(o.threads >= 2 && m.edges() >= kParallelEdges && !counters.trace) {
-    if (two_) return;
-    split_.edges[0].resize(m.edges());
-    std::iota(split_.edges[0].begin(), split_.edges[0].end(), Index{0});
-  }
+      : two_(o.threads >= 2 && m.edges() >= kParallelEdges && !counters.trace) {}
   int count() const { return two_ ? 2 : 1; }
   bool two() const { return two_; }
 
@@ -196,8 +191,8 @@ class Regions {
     const double nt = static_cast<double>(m.tin->triangles.size());
     split_in_two(m, static_cast<std::size_t>(std::fmod(level * 0.6180339887498949, 1.0) * nt), split_);
   }
-  std::vector<Index>& edges(int region) { return split_.edges[region]; }
   const std::uint8_t* owner() const { return two_ ? split_.owner.data() : nullptr; }
+  const std::uint8_t* edge_region() const { return two_ ? split_.edge_region.data() : nullptr; }
 
  private:
   bool two_;
@@ -209,11 +204,6 @@ class Regions {
 void run_level(OptMesh& m, const OptimizeOptions& o, double floor, Regions& regions, int level, double temperature,
                EvalCache& cache, std::vector<double>* trace, RegionLevel (&parts)[2]) {
   regions.place(m, level);
-  if (regions.two()) {
-    cache.region.assign(m.edges(), kBorder);
-    for (int r = 0; r < 2; ++r)
-      for (Index e : regions.edges(r)) cache.region[e] = static_cast<std::uint8_t>(r);
-  }
   const int sweeps = effective_sweeps_per_level(o);
   // Both regions stamp a sweep with the same value; stamps start afresh before they would repeat.
   if (cache.next_stamp + sweeps > 255) {
@@ -224,7 +214,7 @@ void run_level(OptMesh& m, const OptimizeOptions& o, double floor, Regions& regi
   cache.next_stamp += sweeps;
   in_halves(regions.two(), [&](int r) {
     const Rng rng(o.seed ^ (0x9e3779b97f4a7c15ull * static_cast<std::uint64_t>(2 * level + r + 1)));
-    parts[r] = sweep_region(m, regions.edges(r), regions.owner(), static_cast<std::uint8_t>(r), temperature, sweeps,
+    parts[r] = sweep_region(m, regions.owner(), regions.edge_region(), static_cast<std::uint8_t>(r), temperature, sweeps,
                             first_stamp, floor, rng, cache, regions.two() ? nullptr : trace);
   });
 }

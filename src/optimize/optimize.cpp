@@ -11,6 +11,7 @@
 #include "optimize/regions.h"
 #include "core/reorder.h"
 #include "core/rng.h"
+#include "core/spill.h"
 
 namespace tinopt {
 
@@ -178,8 +179,9 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
     rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return rep;
   }
-  // F after must never exceed F before: the way back, in the caller's numbering (12 bytes a triangle).
-  const std::vector<Triangle> input = o.strategy == Strategy::Anneal ? tin.triangles : std::vector<Triangle>{};
+  // F after must never exceed F before: the way back, in the caller's numbering, parked on disk (12 bytes a
+  // triangle that the optimiser's arrays can use).
+  Parked<Triangle> input(o.strategy == Strategy::Anneal ? tin.triangles : std::vector<Triangle>{});
   // Work in Hilbert order (cache-friendly sweeps); the caller gets its vertex order back at the end.
   const Reordering order = reorder_for_locality(tin);
   OptMesh m = make_opt_mesh(tin, o.energy, o.rules);
@@ -211,7 +213,7 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
   // Compared in the caller's numbering and order (an unchanged TIN gives the same bits); a changed one
   // whose F ended above the input's, by rounding or by the annealing itself, is given back as it was.
   if (o.strategy == Strategy::Anneal && rep.energy_after > rep.energy_before) {
-    tin.triangles = input;
+    tin.triangles = input.take();
     build_neighbours(tin);
     rep.restored_input = true;
     rep.after = rep.before;

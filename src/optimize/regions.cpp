@@ -12,11 +12,9 @@ void split_in_two(const OptMesh& m, std::size_t offset, Split& s) {
     const std::uint8_t half = (t + nt - offset % nt) % nt < nt / 2 ? 0 : 1;
     for (Index v : tin.triangles[t]) s.owner[v] = s.owner[v] == 255 || s.owner[v] == half ? half : kBorder;
   }
-  s.edges[0].clear();
-  s.edges[1].clear();
+  s.edge_region.resize(m.edges());
   for (Index e = 0; e < static_cast<Index>(m.edges()); ++e)
-    for (std::uint8_t half : {0, 1})
-      if (owned_by(m, s.owner.data(), half, e)) s.edges[half].push_back(e);
+    s.edge_region[e] = owned_by(m, s.owner.data(), 0, e) ? 0 : owned_by(m, s.owner.data(), 1, e) ? 1 : kBorder;
 }
 
 void split_in_tiles(const OptMesh& m, std::size_t tiles, Tiles& out) {

@@ -21,8 +21,8 @@ inline constexpr std::uint8_t kBorder = 2;
 inline constexpr std::size_t kParallelEdges = 50'000;
 
 struct Split {
-  std::vector<std::uint8_t> owner;  // per vertex: 0, 1 or kBorder
-  std::vector<Index> edges[2];      // the interior edges of each half, ascending
+  std::vector<std::uint8_t> owner;        // per vertex: 0, 1 or kBorder
+  std::vector<std::uint8_t> edge_region;  // per interior edge: the half both its ends belong to, or kBorder
 };
 
 void split_in_two(const OptMesh& m, std::size_t offset, Split& split);

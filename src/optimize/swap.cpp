@@ -65,22 +65,21 @@ OptMesh make_opt_mesh(Tin& tin, const EnergyParams& energy, const SwapRules& rul
   // Lengths and (c, alpha) energies: every entry on its own, so large TINs fill two halves at once.
   const std::size_t ne = m.edges();
   const bool curvature = energy.kind == EnergyKind::Curvature;
-  m.edge_len.resize(ne);
   if (!curvature) m.edge_energy.resize(ne);
   for_halves(ne, [&](std::size_t lo, std::size_t hi) {
     for (std::size_t e = lo; e < hi; ++e) {
       const Index h = m.edge_half[e], t = h / 3, n = tin.neighbours[t][h % 3];
       const Triangle& a = tin.triangles[t];
-      m.edge_len[e] = edge_length(tin, a[next3(h % 3)], a[prev3(h % 3)]);
       if (!curvature)
-        m.edge_energy[e] = edge_energy(energy.kind, energy.gamma, m.edge_len[e], m.normals[t], m.normals[n]);
+        m.edge_energy[e] = edge_energy(energy.kind, energy.gamma, edge_length(tin, a[next3(h % 3)], a[prev3(h % 3)]),
+                                       m.normals[t], m.normals[n]);
     }
   });
   if (curvature) {
     m.vertex_h.assign(tin.vertices.size(), 0.0);
     for (std::size_t e = 0; e < m.edges(); ++e) {
       const Quad q = quad_of(m, static_cast<Index>(e));
-      const double lb = quarter_lb(tin, m.edge_len[e], m.normals[q.t], m.normals[q.n], q.p, q.s);
+      const double lb = quarter_lb(tin, edge_length(tin, q.p, q.q), m.normals[q.t], m.normals[q.n], q.p, q.s);
       m.vertex_h[q.p] += lb;
       m.vertex_h[q.q] += lb;
     }
@@ -170,7 +169,9 @@ Rejection dihedral_rule(const OptMesh& m, const SwapEval& ev, const OuterEdges& 
   return Rejection::None;
 }
 
-// Ids and cached lengths of the outer edges (boundary ones are never needed: they carry no energy).
+// Ids and lengths of the outer edges (boundary ones are never needed: they carry no energy). The lengths
+// come from the quad's corners, already loaded, rather than from a per-edge array: 24 bytes a point less,
+// and no cache miss.
 struct OuterIds {
   Index id[4];
   double len[4];
@@ -180,18 +181,19 @@ OuterIds outer_ids(const OptMesh& m, const Quad& q) {
   OuterIds out{{m.edge_of[3 * q.t + prev3(q.i)], m.edge_of[3 * q.t + next3(q.i)], m.edge_of[3 * q.n + prev3(q.j)],
                 m.edge_of[3 * q.n + next3(q.j)]},
                {}};
-  for (int k = 0; k < 4; ++k) out.len[k] = out.id[k] == kNone ? 0 : m.edge_len[out.id[k]];
+  const Index u[4] = {q.r, q.q, q.s, q.p}, v[4] = {q.p, q.r, q.q, q.s};
+  for (int k = 0; k < 4; ++k) out.len[k] = out.id[k] == kNone ? 0 : edge_length(*m.tin, u[k], v[k]);
   return out;
 }
 
 // Curvature: each changed edge moves l*b/4 at both its ends; only r, p, q, s are touched. Fills ev.dh,
 // ev.delta and ev.scale.
-void curvature_delta(const OptMesh& m, Index e, const OuterEdges& outer, SwapEval& ev) {
+void curvature_delta(const OptMesh& m, const OuterEdges& outer, SwapEval& ev) {
   const Tin& tin = *m.tin;
   const Quad& q = ev.quad;
   const OuterIds ids = outer_ids(m, q);
   const double new_rs = quarter_lb(tin, ev.new_length, ev.nt, ev.nn, q.r, q.q);
-  const double old_pq = quarter_lb(tin, m.edge_len[e], m.normals[q.t], m.normals[q.n], q.p, q.s);
+  const double old_pq = quarter_lb(tin, edge_length(tin, q.p, q.q), m.normals[q.t], m.normals[q.n], q.p, q.s);
   double dh[4] = {new_rs, -old_pq, -old_pq, new_rs};  // r, p, q, s
   const int slot_u[4] = {0, 2, 3, 1}, slot_v[4] = {1, 0, 2, 3};  // r-p, q-r, s-q, p-s as indices into dh
   for (int k = 0; k < 4; ++k) {
@@ -256,7 +258,7 @@ SwapEval evaluate_swap(const OptMesh& m, Index e) {
   const OuterEdges outer = outer_edges(m, ev);
   if ((ev.rejection = dihedral_rule(m, ev, outer)) != Rejection::None) return ev;
   ev.new_length = edge_length(*m.tin, ev.quad.r, ev.quad.s);
-  if (m.energy.kind == EnergyKind::Curvature) curvature_delta(m, e, outer, ev);
+  if (m.energy.kind == EnergyKind::Curvature) curvature_delta(m, outer, ev);
   else edge_energy_delta(m, e, outer, ev);
   return ev;
 }
@@ -287,7 +289,6 @@ void apply_swap(OptMesh& m, Index e, const SwapEval& ev) {
   ++m.valence[q.s];
   m.normals[q.t] = ev.nt;
   m.normals[q.n] = ev.nn;
-  m.edge_len[e] = ev.new_length;
   if (m.energy.kind == EnergyKind::Curvature) {
     const Index vid[4] = {q.r, q.p, q.q, q.s};
     for (int k = 0; k < 4; ++k) m.vertex_h[vid[k]] += ev.dh[k];

@@ -44,7 +44,6 @@ struct OptMesh {
   std::vector<Index> edge_of;       // per half-edge 3t+i: interior edge id, or kNone on the boundary
   std::vector<Index> edge_half;     // per edge: one of its two half-edges
   std::vector<double> edge_energy;  // per edge: its current E_e (c and alpha energies)
-  std::vector<double> edge_len;     // per edge: 3D length of its current diagonal (vertices never move)
   std::vector<Index> valence;       // per vertex: number of incident edges
   std::vector<std::uint8_t> locked; // per edge: never swapped (breaklines)
   std::vector<double> vertex_h;     // curvature energy only: 1/4 sum l_e b_e per vertex

@@ -1,6 +1,8 @@
 // The second half of `run` (write the TINs, contour, compare, check, draw, report), shared with `tiles merge`,
 // which arrives there with the TINs joined from the tiles instead of computed.
 #pragma once
+#include <malloc.h>
+
 #include <chrono>
 #include <string>
 #include <vector>
@@ -16,7 +18,11 @@ namespace tinopt {
 
 using RunClock = std::chrono::steady_clock;
 
-// Stage timer: the wall time of each stage goes into the report's "timings".
+// The process's peak resident memory so far (getrusage), in bytes.
+std::size_t peak_memory_bytes();
+
+// Stage timer: the wall time of each stage goes into the report's "timings", and the peak resident
+// memory when it ended into "peak_memory_after" (so the stage that set the peak can be told).
 class RunStages {
  public:
   explicit RunStages(const RunHooks& hooks) : hooks_(hooks) {}
@@ -29,18 +35,24 @@ class RunStages {
     add(name_, std::chrono::duration<double>(RunClock::now() - start_).count());
     if (hooks_.step_done) hooks_.step_done();
   }
-  void add(const std::string& name, double seconds) { timings_[name] = timings_.value(name, 0.0) + seconds; }
+  void add(const std::string& name, double seconds) {
+    malloc_trim(0);  // the stage's freed small blocks back to the system, so they do not count in later peaks
+    timings_[name] = timings_.value(name, 0.0) + seconds;
+    peaks_[name] = peak_memory_bytes();
+  }
   nlohmann::json timings(double total) const {
     nlohmann::json t = timings_;
     t["total"] = total;
     return t;
   }
+  const nlohmann::json& peaks() const { return peaks_; }
 
  private:
   const RunHooks& hooks_;
   std::string name_;
   RunClock::time_point start_;
   nlohmann::json timings_ = nlohmann::json::object();
+  nlohmann::json peaks_ = nlohmann::json::object();
 };
 
 // Height curves of both TINs at the same levels, which the Delaunay TIN's height range decides.

@@ -17,18 +17,13 @@
 #include "report/report_html.h"
 #include "report/stats_json.h"
 #include "core/fork_join.h"
+#include "core/spill.h"
 #include "core/tin_diff.h"
 #include "io/tin_io.h"
 #include "core/tin_stats.h"
 #include "core/validate.h"
 
 namespace tinopt {
-namespace {
-
-using Clock = RunClock;
-using nlohmann::json;
-
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 std::size_t peak_memory_bytes() {
   rusage u{};
@@ -36,6 +31,12 @@ std::size_t peak_memory_bytes() {
   return static_cast<std::size_t>(u.ru_maxrss) * 1024;  // Linux reports KiB
 }
 
+namespace {
+
+using Clock = RunClock;
+using nlohmann::json;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 json to_json(const CurveStats& c) {
   return {{"features", c.features}, {"closed", c.closed}, {"vertices", c.vertices}, {"total_length", c.length_m}};
@@ -294,10 +295,16 @@ RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   const auto& constrained = points.triangulation.constrained_edges;
   optimize_options.locked_edges.insert(optimize_options.locked_edges.end(), constrained.begin(), constrained.end());
   stages.begin("optimize", "");  // the optimiser shows its temperature levels instead of a bar
-  // A whole copy: lending the Delaunay TIN's vertices to it during the optimisation (the run's memory peak)
-  // and copying them back after raised that peak at 1 M points (461 MB against 448: the heap's layout).
-  Tin optimized = delaunay;
+  // The optimiser works on the Delaunay TIN's own arrays, while its triangles wait on disk: the optimisation
+  // is the run's memory peak, and one TIN less there is 72 bytes a point. The vertices come back from the
+  // optimiser in their order and bits.
+  Parked<Triangle> delaunay_triangles(delaunay.triangles), delaunay_neighbours(delaunay.neighbours);
+  Tin optimized = std::move(delaunay);
   const OptimizeReport opt_report = optimize(optimized, optimize_options, hooks.on_level);
+  delaunay.vertices = optimized.vertices;
+  delaunay.triangles = delaunay_triangles.take();
+  delaunay.neighbours = delaunay_neighbours.take();
+  delaunay.crs = optimized.crs;
   stages.end();
 
   return finish_run(o, points, optimized, opt_report, target_crs, out, stages, t0);
@@ -358,6 +365,7 @@ RunResult finish_run(const RunOptions& o, PointsTin& points, Tin& optimized, con
   // The page shows the timings, so it is built with the figures up to here; report.json then adds its own cost.
   r["timings"] = stages.timings(seconds_since(t0));
   r["peak_memory_bytes"] = peak_memory_bytes();
+  r["peak_memory_after"] = stages.peaks();
   if (o.html) write_text(out.staged("report.html"), report_html(r, pictures.images));
   r["timings"] = stages.timings(seconds_since(t0));
   write_text(out.staged("report.json"), r.dump(2) + "\n");

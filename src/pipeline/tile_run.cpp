@@ -376,12 +376,10 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
     if (!f.flush()) throw Error(out.staged(name) + ": cannot write (disk full?)");
   }
   write_text(out.staged("status.json"), status.dump(1) + "\n");
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
   timings["total"] = seconds_since(t_start);
   timings["optimize_search"] = rep.seconds_search;
   write_text(out.staged("timings.json"),
-             json{{"seconds", timings}, {"peak_memory_bytes", static_cast<std::size_t>(u.ru_maxrss) * 1024}}.dump(1) + "\n");
+             json{{"seconds", timings}, {"peak_memory_bytes", peak_memory_bytes()}}.dump(1) + "\n");
   out.commit();
   return status;
 }

@@ -83,18 +83,6 @@ std::string big_input(const test::TempDir& tmp) {
   return tmp / "big.xyz";
 }
 
-// A small tmpfs at `dir` for as long as the object lives (root only; empty `error` when mounted).
-struct SmallDisk {
-  std::string dir, error;
-  SmallDisk(const std::string& d, const char* options) : dir(d) {
-    fs::create_directories(dir);
-    if (mount("tmpfs", dir.c_str(), "tmpfs", 0, options) != 0) error = std::strerror(errno);
-  }
-  ~SmallDisk() {
-    if (error.empty()) umount2(dir.c_str(), MNT_DETACH);
-  }
-};
-
 class Interrupted : public ::testing::TestWithParam<int> {};
 
 // The signal comes while files are staged: they go, the old outputs (--overwrite) stay as they were, and
@@ -190,7 +178,7 @@ TEST(AllOrNothing, OptimizeWithAnUnwritableReportFolderWritesNothing) {
   test::TempDir tmp;
   ASSERT_EQ(test::run_tinopt("triangulate '" + kRoad + "' -o '" + (tmp / "in.ply") + "' -q", tmp).status, 0);
   fs::create_directory(tmp.path / "ro");
-  SmallDisk ro(tmp / "ro", "ro,size=64k");  // root writes through chmod; a read-only mount stops it too
+  test::SmallDisk ro(tmp / "ro", "ro,size=64k");  // root writes through chmod; a read-only mount stops it too
   if (!ro.error.empty()) chmod((tmp / "ro").c_str(), 0555);
   if (!ro.error.empty() && geteuid() == 0) GTEST_SKIP() << "cannot mount a read-only tmpfs: " << ro.error;
   const test::RunResult r = test::run_tinopt(
@@ -219,7 +207,7 @@ TEST(AllOrNothing, OptimizeWritesTheTinAndTheReportTogether) {
 TEST(FullDisk, EveryWriterFailsCleanly) {
   test::TempDir tmp;
   ASSERT_EQ(test::run_tinopt("triangulate '" + kRoad + "' -o '" + (tmp / "t.ply") + "' -q", tmp).status, 0);
-  SmallDisk disk(tmp / "disk", "size=256k");
+  test::SmallDisk disk(tmp / "disk", "size=256k");
   if (!disk.error.empty()) GTEST_SKIP() << "cannot mount a small tmpfs here: " << disk.error;
   const std::string d = disk.dir;
   for (const std::string& cmd :

@@ -124,6 +124,15 @@ TEST_F(RunOnRoad, ReportAgreesWithStatsOfTheWrittenTins) {
   for (const char* stage : {"read", "triangulate", "optimize", "contour", "write_tins", "render", "total"})
     EXPECT_TRUE(r["timings"][stage].is_number()) << stage;
   EXPECT_GT(r["peak_memory_bytes"].get<double>(), 1e6);
+  // The peak after each stage never falls, and the last one is the run's (report.json is written after).
+  double before = 0;
+  for (const char* stage : {"read", "triangulate", "optimize", "write_tins", "contour", "write_contours", "difference",
+                            "stats", "render"}) {
+    const double after = r["peak_memory_after"][stage].get<double>();
+    EXPECT_GE(after, before) << stage;
+    before = after;
+  }
+  EXPECT_LE(before, r["peak_memory_bytes"].get<double>());
 }
 
 TEST_F(RunOnRoad, ContoursMatchTinoptContourRunSeparately) {
@@ -165,7 +174,8 @@ TEST_F(RunOnRoad, PageEmbedsThePicturesAndTheTables) {
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);  // self-contained
 }
 
-// What may differ between two runs with the same seed: report.json's "timings", "peak_memory_bytes" and
+// What may differ between two runs with the same seed: report.json's "timings", "peak_memory_bytes",
+// "peak_memory_after" and
 // optimize "seconds" and "stage_seconds", the same figures in report.html, and the command line (here: the output folder).
 std::string without_run_specifics(const std::string& dir, const std::string& name) {
   std::string text = test::read_file(dir + "/" + name);
@@ -174,6 +184,7 @@ std::string without_run_specifics(const std::string& dir, const std::string& nam
     json j = json::parse(text);
     j.erase("timings");
     j.erase("peak_memory_bytes");
+    j.erase("peak_memory_after");
     j["optimize"].erase("seconds");
     j["optimize"].erase("stage_seconds");
     return j.dump();

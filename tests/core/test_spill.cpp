@@ -1,0 +1,72 @@
+#include "core/spill.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "core/tin.h"
+#include "test_util.h"
+
+namespace {
+
+using tinopt::Parked;
+using tinopt::Triangle;
+
+std::vector<Triangle> triangles(std::size_t n) {
+  std::vector<Triangle> v(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = {static_cast<int>(i), static_cast<int>(3 * i + 1), -static_cast<int>(i)};
+  return v;
+}
+
+// Sets TMPDIR for one test and puts the old value back.
+class TmpdirVariable {
+ public:
+  explicit TmpdirVariable(const std::string& dir) {
+    if (const char* old = std::getenv("TMPDIR")) old_ = old, had_ = true;
+    ::setenv("TMPDIR", dir.c_str(), 1);
+  }
+  ~TmpdirVariable() { had_ ? (void)::setenv("TMPDIR", old_.c_str(), 1) : (void)::unsetenv("TMPDIR"); }
+
+ private:
+  std::string old_;
+  bool had_ = false;
+};
+
+TEST(Parked, GivesBackTheSameArrayFromAFileThatNobodySees) {
+  const tinopt::test::TempDir dir;
+  const TmpdirVariable tmp(dir.path.string());
+  const std::vector<Triangle> original = triangles(300'001);
+  Parked<Triangle> parked(original);
+  EXPECT_TRUE(parked.on_disk());
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path));  // unlinked at once: nothing to clean up after a crash
+  EXPECT_EQ(parked.take(), original);
+}
+
+TEST(Parked, StaysInMemoryWhenTheFileCannotBeMade) {
+  const TmpdirVariable tmp("/nonexistent-tinopt-folder");
+  const std::vector<Triangle> original = triangles(1000);
+  Parked<Triangle> parked(original);
+  EXPECT_FALSE(parked.on_disk());
+  EXPECT_EQ(parked.take(), original);
+}
+
+TEST(Parked, StaysInMemoryWhenTheDiskIsFull) {
+  tinopt::test::TempDir tmp;
+  const tinopt::test::SmallDisk disk((tmp.path / "small").string(), "size=64k");
+  if (!disk.error.empty()) GTEST_SKIP() << "cannot mount a small tmpfs: " << disk.error;
+  const TmpdirVariable dir(disk.dir);
+  const std::vector<Triangle> original = triangles(300'000);  // 3.6 MB: the write stops with ENOSPC
+  Parked<Triangle> parked(original);
+  EXPECT_FALSE(parked.on_disk());
+  EXPECT_EQ(parked.take(), original);
+  EXPECT_TRUE(std::filesystem::is_empty(disk.dir));
+}
+
+TEST(Parked, AnEmptyArrayComesBackEmpty) {
+  Parked<Triangle> parked(std::vector<Triangle>{});
+  EXPECT_TRUE(parked.take().empty());
+}
+
+}  // namespace
