@@ -87,6 +87,9 @@ RegionLevel sweep_region(OptMesh& m, const std::uint8_t* owner, const std::uint8
   out.counters.trace = trace;
   std::vector<std::uint32_t> blocks;
   std::vector<Index> live, woken, batch;
+  // Room for every edge at once, so the list never doubles: pages it does not fill are never touched
+  // (apps/main.cpp maps large arrays on their own), where doubling touched up to twice what it holds.
+  live.reserve(m.edges());
   std::size_t swaps = 0;
   std::uint8_t now = 0;
   auto wake = [&](Index a, bool quad_changed) {

@@ -183,9 +183,12 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
   // triangle that the optimiser's arrays can use).
   Parked<Triangle> input(o.strategy == Strategy::Anneal ? tin.triangles : std::vector<Triangle>{});
   // Work in Hilbert order (cache-friendly sweeps); the caller gets its vertex order back at the end.
-  const Reordering order = reorder_for_locality(tin);
+  Reordering order = reorder_for_locality(tin);
   OptMesh m = make_opt_mesh(tin, o.energy, o.rules);
   lock_edges(m, order.old_vertex, o.locked_edges);
+  // The way back to the caller's order waits on disk during the search too (12 bytes a point).
+  Parked<Index> old_vertex(order.old_vertex), old_triangle(order.old_triangle);
+  order = {};
   const double floor = tie_floor(m);
   SwapCounters counters;
   const auto t1 = std::chrono::steady_clock::now();
@@ -207,6 +210,8 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
       break;
   }
   const auto t2 = std::chrono::steady_clock::now();
+  m = OptMesh{};  // its arrays go before restore_order and the energy table below make theirs
+  order = {old_vertex.take(), old_triangle.take()};
   restore_order(tin, order);
   rep.after = energy_table(tin, o.energy.gamma);
   rep.energy_after = functional(rep.after, tin, o.energy);
