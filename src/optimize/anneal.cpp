@@ -57,6 +57,54 @@ struct EvalCache {
   }
 };
 
+// A sweep's visits are random within a block, so each one would wait on memory for the edge, then its
+// triangles, then the triangle across. The visit 16 ahead asks for the edge's own rows, 8 ahead for its
+// first triangle's rows, 4 ahead for the second's, 2 ahead for what lies around the quad, each read of the
+// stage before by then in cache.
+// Cache hits that a visit settles from its code alone are not followed.
+bool will_evaluate(EvalCache& cache, Index e) {
+  const std::uint8_t c = cache.get(e);
+  return c == kStale || c == kAllowed;
+}
+
+void prefetch_edge(const OptMesh& m, const EvalCache& cache, Index e) {
+  __builtin_prefetch(&m.edge_half[e]);
+  __builtin_prefetch(&cache.code[e]);
+  __builtin_prefetch(&cache.delta[e]);
+}
+
+void prefetch_quad(const OptMesh& m, EvalCache& cache, Index e) {
+  if (!will_evaluate(cache, e)) return;
+  const Index t = m.edge_half[e] / 3;
+  __builtin_prefetch(&m.tin->triangles[t]);
+  __builtin_prefetch(&m.tin->neighbours[t]);
+  __builtin_prefetch(&m.normals[t]);
+  __builtin_prefetch(&m.edge_of[3 * t]);
+}
+
+void prefetch_far_side(const OptMesh& m, EvalCache& cache, Index e) {
+  if (!will_evaluate(cache, e)) return;
+  const Index h = m.edge_half[e], t = h / 3, n = m.tin->neighbours[t][h % 3];
+  const Triangle& a = m.tin->triangles[t];
+  __builtin_prefetch(&m.tin->triangles[n]);
+  __builtin_prefetch(&m.tin->neighbours[n]);
+  __builtin_prefetch(&m.normals[n]);
+  __builtin_prefetch(&m.edge_of[3 * n]);
+  for (Index v : a) __builtin_prefetch(&m.tin->vertices[v]);
+}
+
+void prefetch_around(const OptMesh& m, EvalCache& cache, Index e) {
+  if (!will_evaluate(cache, e)) return;
+  const Index h = m.edge_half[e], t = h / 3, n = m.tin->neighbours[t][h % 3];
+  for (Index x : {t, n})
+    for (Index k = 0; k < 3; ++k) {
+      if (const Index y = m.tin->neighbours[x][k]; y != kNone) __builtin_prefetch(&m.normals[y]);
+      if (const Index id = m.edge_of[3 * x + k]; id != kNone) __builtin_prefetch(&m.edge_energy[id]);
+      __builtin_prefetch(&m.valence[m.tin->triangles[x][k]]);
+    }
+  for (Index v : m.tin->triangles[n]) __builtin_prefetch(&m.tin->vertices[v]);
+}
+
 template <class T>
 void shuffle(T* a, std::size_t n, Rng& rng) {
   for (std::size_t i = n; i > 1; --i) std::swap(a[i - 1], a[rng.below(static_cast<std::uint32_t>(i))]);
@@ -120,6 +168,15 @@ RegionLevel sweep_region(OptMesh& m, const std::uint8_t* owner, const std::uint8
     ++swaps;
     for_each_affected_edge(m, ev.quad.t, ev.quad.n, wake);
   };
+  auto visit_all = [&](const Index* list, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i + 16 < n) prefetch_edge(m, cache, list[i + 16]);
+      if (i + 8 < n) prefetch_quad(m, cache, list[i + 8]);
+      if (i + 4 < n) prefetch_far_side(m, cache, list[i + 4]);
+      if (i + 2 < n) prefetch_around(m, cache, list[i + 2]);
+      visit(list[i]);
+    }
+  };
   for (int k = 0; k < sweeps && !out.quiet; ++k) {
     now = static_cast<std::uint8_t>(first_stamp + k);
     live.clear();
@@ -135,12 +192,12 @@ RegionLevel sweep_region(OptMesh& m, const std::uint8_t* owner, const std::uint8
     for (std::uint32_t b : blocks) {
       const std::size_t lo = b * kBlock, n = std::min(kBlock, live.size() - lo);
       shuffle(live.data() + lo, n, rng);
-      for (std::size_t i = 0; i < n; ++i) visit(live[lo + i]);
+      visit_all(live.data() + lo, n);
       while (!woken.empty()) {
         batch.swap(woken);
         woken.clear();
         shuffle(batch.data(), batch.size(), rng);
-        for (Index e : batch) visit(e);
+        visit_all(batch.data(), batch.size());
       }
     }
     out.counters.swaps += swaps;
