@@ -23,6 +23,7 @@ inline constexpr std::size_t kParallelEdges = 50'000;
 struct Split {
   std::vector<std::uint8_t> owner;        // per vertex: 0, 1 or kBorder
   std::vector<std::uint8_t> edge_region;  // per interior edge: the half both its ends belong to, or kBorder
+  std::vector<std::uint8_t> seen[2];      // working space: the halves each vertex has triangles in
 };
 
 void split_in_two(const OptMesh& m, std::size_t offset, Split& split);
