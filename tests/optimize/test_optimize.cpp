@@ -10,6 +10,7 @@
 #include "mesh_fixtures.h"
 #include "optimize/optimize.h"
 #include "core/predicates.h"
+#include "core/reorder.h"
 #include "optimize/regions.h"
 #include "core/validate.h"
 
@@ -216,6 +217,40 @@ TEST(OptimizeGreedy, TraceIsDownhillAndEndsInALocalMinimum) {
     const GreedyRun g = run_greedy(m);
     check_greedy(m, g);
     EXPECT_TRUE(validate(tin).ok);
+  }
+}
+
+// Large enough (over 100 k triangles) that split_in_two marks the halves on two threads.
+TEST(Regions, HalvesOwnExactlyTheVerticesWhoseTrianglesAllLieInThem) {
+  Tin tin = test::random_terrain(60000, 76);
+  reorder_for_locality(tin);  // as the optimiser does: each half is then one compact area
+  const OptMesh m = make_opt_mesh(tin, {}, {});
+  const std::size_t nt = tin.triangles.size(), nv = tin.vertices.size();
+  ASSERT_GE(nt, 100'000u);
+  Split split;
+  for (std::size_t offset : {std::size_t{0}, nt / 3, nt - 1}) {
+    split_in_two(m, offset, split);
+    // The definition, one triangle at a time: bit 1 for a triangle of half 0, bit 2 for half 1.
+    std::vector<int> halves(nv, 0);
+    for (std::size_t t = 0; t < nt; ++t)
+      for (Index v : tin.triangles[t]) halves[v] |= (t + nt - offset) % nt < nt / 2 ? 1 : 2;
+    std::size_t border = 0, differ = 0;
+    for (std::size_t v = 0; v < nv; ++v) {
+      const int want = halves[v] == 1 ? 0 : halves[v] == 2 ? 1 : kBorder;
+      differ += split.owner[v] != want;
+      border += want == kBorder;
+    }
+    EXPECT_EQ(differ, 0u) << "offset " << offset;
+    EXPECT_GT(border, 0u);
+    std::size_t wrong_edges = 0, in_halves = 0;
+    for (Index e = 0; e < static_cast<Index>(m.edges()); ++e) {
+      const Quad q = quad_of(m, e);
+      const int want = split.owner[q.p] == split.owner[q.q] && split.owner[q.p] != kBorder ? split.owner[q.p] : kBorder;
+      wrong_edges += split.edge_region[e] != want;
+      in_halves += want != kBorder;
+    }
+    EXPECT_EQ(wrong_edges, 0u) << "offset " << offset;
+    EXPECT_GT(in_halves, m.edges() * 9 / 10);
   }
 }
 
