@@ -8,6 +8,8 @@
 # goes to tests/corpus/<target>/, which the test suite replays.
 # FUZZ_NO_INSTALL=1: exit 77 (skipped) when clang or libFuzzer is missing instead of installing them.
 # FUZZ_SEED=N: libFuzzer's random seed (the CTest smoke run uses a fixed one).
+# A session of 60 seconds or more per target ends with the determinism and two-thread tests under
+# ThreadSanitizer (scripts/tsan.sh, its own build-tsan/); FUZZ_TSAN=0 leaves them out.
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 seconds=${1:-60}
@@ -92,5 +94,16 @@ for t in "${targets[@]}"; do
   echo "$line"
   summary+=("$line")
 done
-[ ${#targets[@]} -gt 1 ] && printf '%s\n' "---" "${summary[@]}"
+if [ "$seconds" -ge 60 ] && [ "${FUZZ_TSAN:-1}" = 1 ]; then
+  start=$(date +%s)
+  if bash "$ROOT/scripts/tsan.sh" >"$ROOT/build-fuzz/tsan.log" 2>&1; then
+    line="tsan: ok, $(($(date +%s) - start)) s (log build-fuzz/tsan.log)"
+  else
+    status=1
+    line="tsan: FAILED (log build-fuzz/tsan.log)"
+  fi
+  echo "$line"
+  summary+=("$line")
+fi
+[ ${#summary[@]} -gt 1 ] && printf '%s\n' "---" "${summary[@]}"
 exit "$status"
