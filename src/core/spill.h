@@ -37,7 +37,7 @@ class Parked {
   Parked() = default;
   // A copy of v, written out now; v itself is left to the caller (to move away or to free).
   explicit Parked(const std::vector<T>& v) : size_(v.size()) {
-    if (!file_.append(v.data(), v.size() * sizeof(T))) kept_ = v;
+    if (!v.empty() && !file_.append(v.data(), v.size() * sizeof(T))) kept_ = v;  // nothing to park: no file
   }
   bool on_disk() const { return file_.open(); }
   // The array back (once).

@@ -181,7 +181,8 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
   }
   // F after must never exceed F before: the way back, in the caller's numbering, parked on disk (12 bytes a
   // triangle that the optimiser's arrays can use).
-  Parked<Triangle> input(o.strategy == Strategy::Anneal ? tin.triangles : std::vector<Triangle>{});
+  static const std::vector<Triangle> nothing;  // both branches lvalues: no copy of the triangles on the way
+  Parked<Triangle> input(o.strategy == Strategy::Anneal ? tin.triangles : nothing);
   // Work in Hilbert order (cache-friendly sweeps); the caller gets its vertex order back at the end.
   Reordering order = reorder_for_locality(tin);
   OptMesh m = make_opt_mesh(tin, o.energy, o.rules);
