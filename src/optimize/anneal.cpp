@@ -96,10 +96,11 @@ void prefetch_far_side(const OptMesh& m, EvalCache& cache, Index e) {
 void prefetch_around(const OptMesh& m, EvalCache& cache, Index e) {
   if (!will_evaluate(cache, e)) return;
   const Index h = m.edge_half[e], t = h / 3, n = m.tin->neighbours[t][h % 3];
+  const double* energy = m.edge_energy.empty() ? nullptr : m.edge_energy.data();  // none for curvature
   for (Index x : {t, n})
     for (Index k = 0; k < 3; ++k) {
       if (const Index y = m.tin->neighbours[x][k]; y != kNone) __builtin_prefetch(&m.normals[y]);
-      if (const Index id = m.edge_of[3 * x + k]; id != kNone) __builtin_prefetch(&m.edge_energy[id]);
+      if (const Index id = m.edge_of[3 * x + k]; id != kNone && energy) __builtin_prefetch(energy + id);
       __builtin_prefetch(&m.valence[m.tin->triangles[x][k]]);
     }
   for (Index v : m.tin->triangles[n]) __builtin_prefetch(&m.tin->vertices[v]);
