@@ -34,7 +34,6 @@ class Parked {
   static_assert(std::is_trivially_copyable_v<T>);
 
  public:
-  Parked() = default;
   // A copy of v, written out now; v itself is left to the caller (to move away or to free).
   explicit Parked(const std::vector<T>& v) : size_(v.size()) {
     if (!v.empty() && !file_.append(v.data(), v.size() * sizeof(T))) kept_ = v;  // nothing to park: no file
