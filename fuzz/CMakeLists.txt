@@ -6,7 +6,7 @@ target_link_libraries(tinopt_fuzz_targets PUBLIC tinopt_io tinopt_laz tinopt_pip
 
 if(TINOPT_FUZZ)
   add_custom_target(fuzz_all)
-  foreach(name text las laz laz_chunks ply obj off landxml levels classes crs tile_points tile_originals tile_share pieces manifest)
+  foreach(name text las laz laz_chunks ply obj off landxml levels classes crs tile_points tile_originals tile_share tile_constraints pieces manifest)
     add_executable(fuzz_${name} fuzz_${name}.cpp)
     target_link_libraries(fuzz_${name} PRIVATE tinopt_fuzz_targets)
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)

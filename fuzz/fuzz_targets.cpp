@@ -131,6 +131,8 @@ void tile_originals(std::string_view bytes) { read_tile_originals(memory_file(by
 
 void tile_share(std::string_view bytes) { read_tile_share(memory_file(bytes)); }
 
+void tile_constraints(std::string_view bytes) { read_tile_constraints(memory_file(bytes)); }
+
 void pieces(std::string_view bytes) {
   std::istringstream in{std::string(bytes)};
   read_pieces(in, "fuzz.pieces");
@@ -143,7 +145,7 @@ const std::vector<Target>& targets() {
                                           {"obj", obj},         {"off", off},          {"landxml", landxml},
                                           {"levels", levels},   {"classes", classes},  {"crs", crs},
                                           {"tile_points", tile_points}, {"tile_originals", tile_originals},
-                                          {"tile_share", tile_share},
+                                          {"tile_share", tile_share},   {"tile_constraints", tile_constraints},
                                           {"pieces", pieces},   {"manifest", manifest}};
   return all;
 }

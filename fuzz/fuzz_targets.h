@@ -28,6 +28,7 @@ void crs(std::string_view bytes);      // the --crs option text (crs_from_user_i
 void tile_points(std::string_view bytes);  // a tiled job's tile file: read_tile_header, read_tile_cells
 void tile_originals(std::string_view bytes);  // a tile's lon/lat as read: read_tile_originals
 void tile_share(std::string_view bytes);   // a tile's result: read_tile_share
+void tile_constraints(std::string_view bytes);  // a tiled job's lines: read_tile_constraints
 void pieces(std::string_view bytes);       // a tile's contour pieces: read_pieces
 void manifest(std::string_view bytes);     // a tiled job's manifest.json: parse_tile_job
 

@@ -14,7 +14,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
 
 seconds=${1:-60}
 shift || true
-all=(text las laz laz_chunks ply obj off landxml levels classes crs tile_points tile_originals tile_share pieces manifest)
+all=(text las laz laz_chunks ply obj off landxml levels classes crs tile_points tile_originals tile_share tile_constraints pieces manifest)
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=("${all[@]}")
 

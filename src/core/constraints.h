@@ -21,6 +21,8 @@ struct ConstraintLine {
 struct Constraints {
   std::vector<ConstraintLine> breaklines;
   std::vector<ConstraintLine> boundary;  // rings
+  bool draped = false;  // the 2D lines' z hold their heights on the TIN of every point already (tiled runs
+                        // drape in the plan); false: draped when triangulated
   bool empty() const { return breaklines.empty() && boundary.empty(); }
 };
 

@@ -67,6 +67,9 @@ void write_text(const std::string& path, const std::string& text);
 
 // One input file in report.json's input.files[] (docs/report.md); tiles plan keeps them in its manifest.
 nlohmann::json input_file_json(const InputFileReport& file);
+// What each constraint file gave, in report.json's constraints section; tiles plan keeps them too.
+nlohmann::json constraint_files_json(const std::vector<ConstraintFileReport>& files);
+std::vector<ConstraintFileReport> constraint_files_from_json(const nlohmann::json& files);
 
 // Writes every output of `run` into `out` and commits it. points.triangulation.tin and `optimized` are in
 // points.frame. `curves`: the height curves when the caller has them (null: contoured here). `extra`: keys

@@ -68,21 +68,6 @@ json input_json(const PointReadReport& read, const TriangulateResult& tri, const
           {"units_note", frame.units_note}};
 }
 
-json constraint_files_json(const std::vector<ConstraintFileReport>& files) {
-  json a = json::array();
-  for (const ConstraintFileReport& f : files)
-    a.push_back({{"path", f.path},
-                 {"layer", f.layer},
-                 {"features", f.features},
-                 {"lines", f.lines},
-                 {"lines_2d", f.lines_2d},
-                 {"points", f.points},
-                 {"dropped", f.dropped},
-                 {"crs_note", f.crs_note},
-                 {"warnings", f.warnings}});
-  return a;
-}
-
 // What the breaklines, boundaries and --max-edge did (docs/report.md); only when one was given.
 json constraints_json(const PointsTin& points, const TriangulateOptions& options) {
   const TriangulateResult& t = points.triangulation;
@@ -308,6 +293,39 @@ RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   stages.end();
 
   return finish_run(o, points, optimized, opt_report, target_crs, out, stages, t0);
+}
+
+json constraint_files_json(const std::vector<ConstraintFileReport>& files) {
+  json a = json::array();
+  for (const ConstraintFileReport& f : files)
+    a.push_back({{"path", f.path},
+                 {"layer", f.layer},
+                 {"features", f.features},
+                 {"lines", f.lines},
+                 {"lines_2d", f.lines_2d},
+                 {"points", f.points},
+                 {"dropped", f.dropped},
+                 {"crs_note", f.crs_note},
+                 {"warnings", f.warnings}});
+  return a;
+}
+
+std::vector<ConstraintFileReport> constraint_files_from_json(const json& files) {
+  std::vector<ConstraintFileReport> out;
+  for (const json& f : files) {
+    ConstraintFileReport r;
+    r.path = f.at("path").get<std::string>();
+    r.layer = f.at("layer").get<std::string>();
+    r.crs_note = f.at("crs_note").get<std::string>();
+    r.features = f.at("features").get<std::size_t>();
+    r.lines = f.at("lines").get<std::size_t>();
+    r.lines_2d = f.at("lines_2d").get<std::size_t>();
+    r.points = f.at("points").get<std::size_t>();
+    r.dropped = f.at("dropped").get<std::size_t>();
+    r.warnings = f.at("warnings").get<std::vector<std::string>>();
+    out.push_back(std::move(r));
+  }
+  return out;
 }
 
 RunResult finish_run(const RunOptions& o, PointsTin& points, Tin& optimized, const OptimizeReport& opt_report,

@@ -46,7 +46,7 @@ std::string inputs_named(const PointReadReport& read) {
 }
 
 // The constraint files, in the points' CRS, moved into their frame; what each gave goes to the hooks.
-Constraints read_constraints(const ConstraintFiles& files, PointsTin& out, const StageHooks& hooks) {
+Constraints read_constraint_files(const ConstraintFiles& files, PointsTin& out, const StageHooks& hooks) {
   Constraints c;
   auto read = [&](const std::string& path, bool boundary) {
     ConstraintFileReport report;
@@ -111,6 +111,13 @@ void tell_constraints(const TriangulateResult& r, const std::function<void(const
 
 }  // namespace
 
+Constraints read_constraints(const ConstraintFiles& files, std::vector<ConstraintLine> outline, const std::string& input,
+                             PointsTin& out, const StageHooks& hooks) {
+  Constraints c = read_constraint_files(files, out, hooks);
+  use_outline(std::move(outline), input, c, out, hooks);
+  return c;
+}
+
 PointsTin points_to_tin(const std::vector<std::string>& inputs, const PointReadOptions& read,
                         const TriangulateOptions& triangulate_options, const FrameOptions& frame_options,
                         const StageHooks& hooks, const ConstraintFiles& constraint_files) {
@@ -135,8 +142,7 @@ PointsTin points_to_tin(const std::vector<std::string>& inputs, const PointReadO
   if (hooks.message && !out.frame.note.empty()) hooks.message(out.frame.note);
   if (hooks.message && !out.frame.units_note.empty()) hooks.message("note: " + out.frame.units_note);
 
-  Constraints constraints = read_constraints(constraint_files, out, hooks);
-  use_outline(std::move(cloud.outline), inputs.front(), constraints, out, hooks);
+  Constraints constraints = read_constraints(constraint_files, std::move(cloud.outline), inputs.front(), out, hooks);
 
   t = std::chrono::steady_clock::now();
   try {

@@ -48,6 +48,12 @@ PointsTin points_to_tin(const std::vector<std::string>& inputs, const PointReadO
                         const TriangulateOptions& triangulate, const FrameOptions& frame,
                         const StageHooks& hooks = {}, const ConstraintFiles& constraints = {});
 
+// The constraint files read in out.crs and moved into out.frame, then `outline` (the input's raster outline,
+// in out.crs) as the boundary unless a boundary file was given. What each gave goes to out.breaklines and
+// out.boundary, and to the hooks.
+Constraints read_constraints(const ConstraintFiles& files, std::vector<ConstraintLine> outline, const std::string& input,
+                             PointsTin& out, const StageHooks& hooks);
+
 // `tin` (the vertices of points.triangulation.tin, any connectivity) in the input CRS, or in target_crs
 // when it is not empty.
 Tin tin_for_output(const PointsTin& points, Tin tin, const std::string& target_crs = "");

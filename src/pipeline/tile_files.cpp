@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 
@@ -14,7 +15,8 @@ namespace {
 static_assert(std::endian::native == std::endian::little, "the tile files are written as the memory holds them");
 
 constexpr char kPointsMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'P', '1'};
-constexpr char kShareMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'R', '2'};
+constexpr char kShareMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'R', '3'};
+constexpr char kConstraintsMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'C', '1'};
 constexpr char kOriginalsMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'O', '1'};
 constexpr int kMaxCells = 4096;
 
@@ -182,6 +184,10 @@ void write_tile_share(const std::string& path, const TileShare& s) {
     put(out, static_cast<std::uint64_t>(t->size()));
     put_all(out, *t);
   }
+  put(out, static_cast<std::uint64_t>(s.constrained.size()));
+  put_all(out, s.constrained);
+  put(out, static_cast<std::uint64_t>(s.breakline_edges.size()));
+  put_all(out, s.breakline_edges);
   finish(out, file);
 }
 
@@ -210,8 +216,66 @@ TileShare read_tile_share(const std::string& path) {
       for (Index v : tri)
         if (v < 0 || static_cast<std::uint64_t>(v) >= n) in.fail(at, "a triangle names vertex " + std::to_string(v));
   }
-  if (in.offset() != in.size()) in.fail(in.offset(), "unexpected bytes after the triangles");
+  auto check = [&](std::uint64_t at, Index v) {
+    if (v < 0 || static_cast<std::uint64_t>(v) >= n) in.fail(at, "an edge names vertex " + std::to_string(v));
+  };
+  std::uint64_t at = in.offset();
+  s.constrained = in.get_all<std::array<Index, 2>>(in.get<std::uint64_t>("the constrained edge count"), "constrained edges");
+  for (const auto& e : s.constrained) check(at, e[0]), check(at, e[1]);
+  at = in.offset();
+  s.breakline_edges = in.get_all<std::array<Index, 3>>(in.get<std::uint64_t>("the breakline edge count"), "breakline edges");
+  for (const auto& e : s.breakline_edges) {
+    check(at, e[0]), check(at, e[1]);
+    if (e[2] < 0) in.fail(at, "a breakline edge names line " + std::to_string(e[2]));
+  }
+  if (in.offset() != in.size()) in.fail(in.offset(), "unexpected bytes after the edges");
   return s;
+}
+
+void write_tile_constraints(const std::string& path, const Constraints& c) {
+  AtomicFile file(path, true);
+  std::ofstream out(file.temp_path(), std::ios::binary);
+  out.write(kConstraintsMagic, 8);
+  put(out, static_cast<std::uint64_t>(c.breaklines.size()));
+  put(out, static_cast<std::uint64_t>(c.boundary.size()));
+  for (const auto* lines : {&c.breaklines, &c.boundary})
+    for (const ConstraintLine& l : *lines) {
+      put(out, static_cast<std::uint8_t>(l.has_z));
+      put(out, static_cast<std::uint32_t>(l.where.size()));
+      out.write(l.where.data(), static_cast<std::streamsize>(l.where.size()));
+      put(out, static_cast<std::uint64_t>(l.points.size()));
+      put_all(out, l.points);
+    }
+  finish(out, file);
+}
+
+Constraints read_tile_constraints(const std::string& path) {
+  Reader in(path);
+  in.magic(kConstraintsMagic, "tinopt tiles constraints file");
+  Constraints c;
+  c.draped = true;
+  const auto breaklines = in.get<std::uint64_t>("the breakline count");
+  const auto rings = in.get<std::uint64_t>("the ring count");
+  // Every line takes at least 13 bytes: the counts must fit the file before anything is allocated.
+  if (breaklines > in.size() / 13 || rings > in.size() / 13) in.fail(8, "claims more lines than the file holds");
+  for (std::uint64_t k = 0; k < breaklines + rings; ++k) {
+    ConstraintLine l;
+    const std::uint64_t at = in.offset();
+    const auto has_z = in.get<std::uint8_t>("a line's z flag");
+    if (has_z > 1) in.fail(at, "bad z flag " + std::to_string(has_z));
+    l.has_z = has_z == 1;
+    const auto len = in.get<std::uint32_t>("a line's name length");
+    std::vector<char> name = in.get_all<char>(len, "name bytes");
+    l.where.assign(name.begin(), name.end());
+    const std::uint64_t count_at = in.offset();
+    l.points = in.get_all<Vec3>(in.get<std::uint64_t>("a line's point count"), "line points");
+    if (l.points.size() < 2) in.fail(count_at, "a line of " + std::to_string(l.points.size()) + " points");
+    for (const Vec3& p : l.points)
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) in.fail(count_at, "a point that is not finite");
+    (k < breaklines ? c.breaklines : c.boundary).push_back(std::move(l));
+  }
+  if (in.offset() != in.size()) in.fail(in.offset(), "unexpected bytes after the lines");
+  return c;
 }
 
 }  // namespace tinopt

@@ -4,15 +4,20 @@
 // (row-major from the tile's lower left), then x y z doubles cell by cell, in input order within a cell.
 // The points are in the job's geometry frame (z scaled, lon/lat projected); with lon/lat input, tiles/ID.lonlat
 // holds the points as read, x y z doubles in the same order ("TINOPTO1", uint64 count first).
-// Tile result (results/ID/tin.bin): "TINOPTR2", uint64 vertices, each uint64 global id + x y z doubles (in the
+// Tile result (results/ID/tin.bin): "TINOPTR3", uint64 vertices, each uint64 global id + x y z doubles (in the
 // frame), uint8 1 when the lon/lat as read follow (x y z doubles per vertex) else 0, then for the Delaunay and
-// the optimised TIN: uint64 triangles, each 3 int32 into those vertices.
+// the optimised TIN: uint64 triangles, each 3 int32 into those vertices; then uint64 constrained edges, each 2
+// int32, and uint64 breakline edges, each 3 int32 (from, to, line).
+// Constraints (constraints.bin): "TINOPTC1", uint64 breaklines, uint64 rings, then each line: uint8 has_z,
+// uint32 length of its name (`where`), the name, uint64 points, x y z doubles (in the frame; a 2D line's z is
+// its height on the TIN of every point, draped by the plan).
 #pragma once
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "core/constraints.h"
 #include "core/tin.h"
 #include "core/vec3.h"
 
@@ -47,8 +52,13 @@ struct TileShare {
   std::vector<Vec3> vertices;      // in the geometry frame
   std::vector<Vec3> original;      // lon/lat input: each vertex as read (else empty)
   std::vector<Triangle> delaunay, optimized;
+  std::vector<std::array<Index, 2>> constrained;     // the constrained edges of owned triangles (both TINs have them)
+  std::vector<std::array<Index, 3>> breakline_edges; // {from, to, line}: consecutive vertices of a breakline's chain
 };
 void write_tile_share(const std::string& path, const TileShare& share);
 TileShare read_tile_share(const std::string& path);
+
+void write_tile_constraints(const std::string& path, const Constraints& c);
+Constraints read_tile_constraints(const std::string& path);  // draped set: the 2D lines' z are their heights
 
 }  // namespace tinopt

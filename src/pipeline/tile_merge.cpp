@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 
 #include "contour/contour_pieces.h"
 #include "core/energy.h"
@@ -48,6 +50,40 @@ PointReadReport read_report(const TileJob& job) {
     r.files.push_back(std::move(file));
   }
   return r;
+}
+
+// Each breakline's chains from its edges {line, from, to}: joined where one edge ends at the next one's start,
+// split where the line leaves the TIN. Lines in order; a line's chains from the one that starts it.
+std::vector<std::vector<Index>> link_breaklines(std::vector<std::array<Index, 3>> edges, std::vector<std::size_t>& chain_lines) {
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  std::vector<std::vector<Index>> chains;
+  for (std::size_t begin = 0; begin < edges.size();) {
+    std::size_t end = begin;
+    while (end < edges.size() && edges[end][0] == edges[begin][0]) ++end;
+    std::map<Index, std::size_t> from;  // start vertex -> edge
+    std::set<Index> ends;
+    for (std::size_t k = begin; k < end; ++k) from.emplace(edges[k][1], k), ends.insert(edges[k][2]);
+    std::vector<char> used(end - begin, 0);
+    auto follow = [&](std::size_t k) {
+      std::vector<Index> chain{edges[k][1]};
+      while (!used[k - begin]) {
+        used[k - begin] = 1;
+        chain.push_back(edges[k][2]);
+        const auto next = from.find(edges[k][2]);
+        if (next == from.end()) break;
+        k = next->second;
+      }
+      chains.push_back(std::move(chain));
+      chain_lines.push_back(static_cast<std::size_t>(edges[begin][0]));
+    };
+    for (std::size_t k = begin; k < end; ++k)  // chain starts first, then closed lines
+      if (!ends.count(edges[k][1])) follow(k);
+    for (std::size_t k = begin; k < end; ++k)
+      if (!used[k - begin]) follow(k);
+    begin = end;
+  }
+  return chains;
 }
 
 }  // namespace
@@ -126,17 +162,29 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
     if (job.frame.geographic) points.original.push_back(all[k].original);
   }
   all = {};
-  if (del.vertices.size() != distinct)
-    throw Error(job.dir + ": the tiles' triangles use " + std::to_string(del.vertices.size()) + " of the " +
+  // The lines' vertices sort last (kConstraintTile): the data points come first.
+  const std::size_t data_vertices = static_cast<std::size_t>(
+      std::lower_bound(ids.begin(), ids.end(), kConstraintTile << kTileIdShift) - ids.begin());
+  if (data_vertices != distinct)
+    throw Error(job.dir + ": the tiles' triangles use " + std::to_string(data_vertices) + " of the " +
                 std::to_string(distinct) + " distinct points: the tiles do not fit together");
   Tin optimized;
+  std::vector<std::array<Index, 2>>& constrained = points.triangulation.constrained_edges;
+  std::vector<std::array<Index, 3>> breakline_edges;
   for (const TileShare& s : shares) {
     auto global = [&](Index v) {
       return static_cast<Index>(std::lower_bound(ids.begin(), ids.end(), s.ids[v]) - ids.begin());
     };
     for (const Triangle& t : s.delaunay) del.triangles.push_back({global(t[0]), global(t[1]), global(t[2])});
     for (const Triangle& t : s.optimized) optimized.triangles.push_back({global(t[0]), global(t[1]), global(t[2])});
+    for (const auto& e : s.constrained)
+      constrained.push_back({std::min(global(e[0]), global(e[1])), std::max(global(e[0]), global(e[1]))});
+    for (const auto& e : s.breakline_edges) breakline_edges.push_back({e[2], global(e[0]), global(e[1])});
   }
+  // An edge two tiles' triangles share came from both.
+  std::sort(constrained.begin(), constrained.end());
+  constrained.erase(std::unique(constrained.begin(), constrained.end()), constrained.end());
+  points.triangulation.breakline_vertices = link_breaklines(std::move(breakline_edges), points.triangulation.breakline_chain_lines);
   shares = {};
   // A triangle claimed twice, or two tiles triangulating a seam differently, shows here as a non-manifold edge.
   build_neighbours(del, job.dir + ": merged Delaunay TIN");
@@ -156,6 +204,13 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
     if (band_triangles > 0) {
       OptimizeOptions oo = o.optimize;
       oo.locked_edges = locked_edges(band.tin, in_band);
+      if (!constrained.empty()) {
+        std::vector<Index> local(optimized.vertices.size(), kNone);
+        for (std::size_t k = 0; k < band.vertex.size(); ++k) local[band.vertex[k]] = static_cast<Index>(k);
+        for (const auto& e : constrained)
+          if (local[e[0]] != kNone && local[e[1]] != kNone)
+            oo.locked_edges.push_back({std::min(local[e[0]], local[e[1]]), std::max(local[e[0]], local[e[1]])});
+      }
       band_report = optimize(band.tin, oo, hooks.on_level);
       optimized = put_back(optimized, band);
       build_neighbours(optimized, job.dir + ": optimised TIN after the seam pass");
@@ -200,7 +255,23 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
   // The report's input and optimiser sections, summed over the tiles.
   points.read = read_report(job);
   points.triangulation.input_points = job.points;
-  points.triangulation.duplicates_merged = job.points - del.vertices.size();
+  TriangulateResult& tri = points.triangulation;
+  if (job.constraints) {
+    points.breaklines = job.breakline_files;
+    points.boundary = job.boundary_files;
+    for (const json& s : statuses) {
+      const json& c = s.at("constraints");
+      const std::string where = "status.json of tile " + s.value("tile", json()).dump();
+      tri.constraint_vertices += json_integer<std::size_t>(c, "vertices_inserted", where);
+      tri.draped_vertices += json_integer<std::size_t>(c, "vertices_draped", where);
+      tri.constraint_on_points += json_integer<std::size_t>(c, "vertices_on_points", where);
+      tri.points_outside += json_integer<std::size_t>(c, "points_outside_boundary", where);
+      tri.intersection_vertices = json_integer<std::size_t>(c, "crossings", where);
+      tri.intersection_z_spread = std::max(tri.intersection_z_spread, c.at("crossing_z_spread").get<double>());
+    }
+  }
+  // Folded into another point: neither a vertex nor dropped outside the boundary.
+  tri.duplicates_merged = job.points - data_vertices - tri.points_outside;
   OptimizeReport rep;
   rep.faces = optimized.triangles.size();
   rep.strategy = to_string(o.optimize.strategy);

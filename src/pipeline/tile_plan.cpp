@@ -17,7 +17,9 @@
 #include "pipeline/json_integer.h"
 #include "pipeline/run_outputs.h"
 #include "pipeline/tile_files.h"
+#include "pipeline/stages.h"
 #include "pipeline/tile_grid.h"
+#include "pipeline/tile_source.h"
 #include "pipeline/tiles.h"
 
 namespace tinopt {
@@ -36,8 +38,6 @@ double nice_floor(double v) {
 
 void refuse_unsupported(const TilePlanOptions& o) {
   const RunOptions& r = o.run;
-  if (!r.constraints.breaklines.empty() || !r.constraints.boundary.empty())
-    throw Error("tiles: --breaklines and --boundary are not supported in tiled runs yet; use `tinopt run`");
   if (r.triangulate.max_edge > 0) throw Error("tiles: --max-edge is not supported in tiled runs yet; use `tinopt run`");
   if (o.tile_size < 0 || !std::isfinite(o.tile_size)) throw Error("tiles: --tile-size must be positive");
   if (o.halo < 0 || !std::isfinite(o.halo)) throw Error("tiles: --halo must be positive");
@@ -53,7 +53,7 @@ void prepare_job_dir(const TilePlanOptions& o) {
       throw Error(o.job_dir + ": exists and is not empty (give --overwrite to replace the job in it)");
     if (!fs::exists(dir / "manifest.json") && !fs::exists(dir / "tiles"))
       throw Error(o.job_dir + ": holds files that are not a tinopt tiles job; refusing to replace them");
-    for (const char* name : {"manifest.json", "tiles", "results", ".plan", "slurm", "parallel.log"})
+    for (const char* name : {"manifest.json", "tiles", "results", ".plan", "slurm", "parallel.log", "constraints.bin"})
       fs::remove_all(dir / name, ec);
   }
   fs::create_directories(dir / "tiles", ec);
@@ -86,6 +86,7 @@ struct Spill {
   GeometryFrame frame;  // chosen from the first file with points: every later one moves into it
   bool framed = false;
   json files = json::array();
+  std::vector<ConstraintLine> outline;  // a single raster input's valid-pixel outline, in its CRS
 };
 
 json frame_json(const GeometryFrame& f) {
@@ -135,8 +136,7 @@ Spill spill_inputs(const TilePlanOptions& o, const fs::path& spill_path, const S
   for_each_point_file(
       o.run.inputs, o.run.read,
       [&](std::size_t k, PointCloud&& cloud, const InputFileReport& file) {
-        if (!cloud.outline.empty() && hooks.message)
-          hooks.message(file.path + ": tiled runs cover the hull of the points, not the raster's valid-pixel outline");
+        s.outline = std::move(cloud.outline);  // for_each_point_file keeps it only for a single input
         // z in the inputs' unit, for the contour levels; x, y, z then in the geometry frame, where the tiles work.
         for (const Vec3& p : cloud.points) s.zmin = std::min(s.zmin, p.z), s.zmax = std::max(s.zmax, p.z);
         if (crs_is_geographic(cloud.crs)) {
@@ -256,6 +256,81 @@ void write_tile(const fs::path& part_path, const std::string& out_path, const Ti
   }
 }
 
+// Whether p lies inside the convex polygon `hull` (counter-clockwise) or on it.
+bool inside_hull(const Vec3& p, const std::vector<Vec3>& hull) {
+  for (std::size_t k = 0; k < hull.size(); ++k)
+    if (orient2d(hull[k], hull[(k + 1) % hull.size()], p) < 0) return false;
+  return hull.size() >= 3;
+}
+
+// A 2D line's points get their heights on the TIN of every point, as `run` drapes them: each point's
+// neighbourhood of cells is triangulated, grown until the triangle it falls in is final (pipeline/tiles.h).
+void drape_lines(Constraints& c, const TileJob& job, DuplicatePolicy duplicates, const StageHooks& hooks) {
+  std::map<std::pair<std::int64_t, std::int64_t>, std::vector<Vec3*>> by_cell;  // (gx, gy)
+  const TileGrid grid(job.tile_size);
+  for (auto* lines : {&c.breaklines, &c.boundary})
+    for (ConstraintLine& l : *lines) {
+      if (l.has_z) continue;
+      for (std::size_t i = 0; i < l.points.size(); ++i) {
+        Vec3& p = l.points[i];
+        if (!inside_hull(p, job.hull))
+          throw Error(l.where + ": point " + std::to_string(i + 1) +
+                      " lies outside the points, so a 2D line has no height there (give it z, or keep it inside)");
+        by_cell[{static_cast<std::int64_t>(std::floor(p.x / grid.cell)), static_cast<std::int64_t>(std::floor(p.y / grid.cell))}]
+            .push_back(&p);
+      }
+    }
+  if (by_cell.empty()) return;
+  const ProgressFn bar = hooks.progress ? hooks.progress("Draping 2D lines") : ProgressFn{};
+  PointSource src(job);
+  std::size_t done = 0;
+  for (const auto& [cell, points] : by_cell) {
+    CellSet loaded;
+    std::int64_t r = 1;
+    loaded.add({cell.first - r, cell.second - r, cell.first + r + 1, cell.second + r + 1}, src.all());
+    std::vector<Vec3> at;
+    for (const Vec3* p : points) at.push_back(*p);
+    for (;;) {
+      std::vector<Vec3> pts;
+      std::vector<std::uint64_t> ids;
+      src.load(loaded, pts, ids);
+      const bool everything = loaded.cells.size() >= static_cast<std::size_t>((src.all().x1 - src.all().x0) * (src.all().y1 - src.all().y0));
+      std::vector<DrapeHit> hits = drape_points(std::move(pts), at, duplicates);
+      CellSet more;
+      bool settled = true;
+      for (const DrapeHit& h : hits) {
+        if (everything) break;
+        if (!h.inside) {
+          settled = false;
+          break;
+        }
+        settled = is_final(h.corners[0], h.corners[1], h.corners[2], loaded, src, more) && settled;
+      }
+      if (settled) {
+        for (std::size_t k = 0; k < points.size(); ++k) {
+          if (!hits[k].inside) throw Error("tiles plan: cannot drape a 2D line point on the points");
+          points[k]->z = hits[k].z;
+        }
+        break;
+      }
+      if (more.cells.empty()) {  // outside the loaded points' hull: a wider neighbourhood
+        r *= 2;
+        more.add({cell.first - r, cell.second - r, cell.first + r + 1, cell.second + r + 1}, src.all());
+      }
+      for (const auto& k : more.cells) loaded.cells.insert(k);
+    }
+    if (bar) bar(static_cast<double>(++done) / static_cast<double>(by_cell.size()));
+  }
+  if (hooks.step_done) hooks.step_done();
+}
+
+std::size_t line_points(const Constraints& c) {
+  std::size_t n = 0;
+  for (const auto* lines : {&c.breaklines, &c.boundary})
+    for (const ConstraintLine& l : *lines) n += l.points.size();
+  return n;
+}
+
 }  // namespace
 
 TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
@@ -277,8 +352,29 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
   // Ctrl-C or kill before the manifest is in place leaves no half job: the work folder and the tiles go.
   CleanupOnSignal work_on_signal(work.string(), true);
   auto tiles_on_signal = std::make_unique<CleanupOnSignal>((dir / "tiles").string(), true);
+  // An error once tiles are written takes them along too: a failed plan leaves no part of a job.
+  struct UnlessPlanned {
+    fs::path dir;
+    bool planned = false;
+    ~UnlessPlanned() {
+      std::error_code e;
+      if (!planned) fs::remove_all(dir / "tiles", e), fs::remove(dir / "constraints.bin", e);
+    }
+  } unless_planned{dir};
 
-  const Spill s = spill_inputs(o, work / "points.bin", hooks);
+  Spill s = spill_inputs(o, work / "points.bin", hooks);
+  // The breaklines and boundaries in the frame; their points join the hull, as they join the TIN.
+  PointsTin framed;
+  framed.crs = s.crs;
+  framed.frame = s.frame;
+  Constraints constraints = read_constraints(o.run.constraints, std::move(s.outline), o.run.inputs.front(), framed, hooks);
+  const std::vector<Vec3> points_hull = s.hull;
+  if (!constraints.empty()) {
+    std::vector<Vec3> both = s.hull;
+    for (const auto* lines : {&constraints.breaklines, &constraints.boundary})
+      for (const ConstraintLine& l : *lines) both.insert(both.end(), l.points.begin(), l.points.end());
+    s.hull = convex_hull(std::move(both));
+  }
   const double width = std::max(s.xmax - s.xmin, 0.0), height = std::max(s.ymax - s.ymin, 0.0);
   const double area = std::max(width * height, 1e-300);
   const double spacing = std::sqrt(area / static_cast<double>(s.points));
@@ -337,6 +433,14 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
     if (bar) bar(static_cast<double>(job.tiles.size()) / static_cast<double>(counts.size()));
   }
   if (hooks.step_done) hooks.step_done();
+  if (!constraints.empty()) {
+    job.hull = points_hull;  // draping: a 2D line point must lie within the points
+    drape_lines(constraints, job, o.run.triangulate.duplicates, hooks);
+    write_tile_constraints((dir / "constraints.bin").string(), constraints);
+    job.constraints = true;
+    job.breakline_files = framed.breaklines;
+    job.boundary_files = framed.boundary;
+  }
 
   // The fullest tile with its halo at the tile's own density.
   const double with_halo = static_cast<double>(most) * std::pow((tile + 2 * halo) / tile, 2);
@@ -367,6 +471,13 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
   m["inputs"] = o.run.inputs;
   m["read"] = s.files;
   m["tiles"] = tiles;
+  if (!constraints.empty())
+    m["constraints"] = {{"file", "constraints.bin"},
+                        {"breaklines", constraints.breaklines.size()},
+                        {"rings", constraints.boundary.size()},
+                        {"line_points", line_points(constraints)},
+                        {"breakline_files", constraint_files_json(framed.breaklines)},
+                        {"boundary_files", constraint_files_json(framed.boundary)}};
   json hull = json::array();
   for (const Vec3& v : s.hull) hull.push_back({v.x, v.y});
   m["hull"] = hull;
@@ -381,6 +492,7 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
     if (!out.flush()) throw Error(file.path() + ": cannot write");
   }
   file.commit();
+  unless_planned.planned = true;
   return job;
 }
 
@@ -425,6 +537,12 @@ TileJob parse_tile_job(const std::string& text, const std::string& job_dir) {
     job.option_args = m.at("options").get<std::vector<std::string>>();
     job.read = m.at("read");
     for (const json& v : m.at("hull")) job.hull.push_back({v.at(0).get<double>(), v.at(1).get<double>(), 0});
+    if (m.contains("constraints")) {
+      const json& c = m.at("constraints");
+      job.constraints = true;
+      job.breakline_files = constraint_files_from_json(c.at("breakline_files"));
+      job.boundary_files = constraint_files_from_json(c.at("boundary_files"));
+    }
     for (const json& t : m.at("tiles")) {
       TileInfo info{json_integer<int>(t, "id", path), json_integer<std::int64_t>(t, "col", path),
                     json_integer<std::int64_t>(t, "row", path), json_integer<std::size_t>(t, "points", path)};

@@ -20,6 +20,7 @@
 #include "pipeline/tile_files.h"
 #include "pipeline/tile_grid.h"
 #include "pipeline/tile_share.h"
+#include "pipeline/tile_source.h"
 #include "pipeline/tiles.h"
 #include "triangulate/trim.h"
 
@@ -29,145 +30,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a / b - ((a % b != 0) && ((a < 0) != (b < 0))); }
-
-// Global cells: cell (gx, gy) is cell (gx - 16 col, gy - 16 row) of tile (col, row).
-struct CellBox {
-  std::int64_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // [x0, x1) x [y0, y1)
-};
-
-// The cells a tile has loaded: its own, its halo, and what the checks asked for (a strip along the hull,
-// the cells of a point inside a circle). Ordered, so that the same cells load the same points in the same order.
-struct CellSet {
-  std::set<std::pair<std::int64_t, std::int64_t>> cells;  // (gy, gx)
-  bool contains(std::int64_t gx, std::int64_t gy) const { return cells.count({gy, gx}) > 0; }
-  void add(const CellBox& b, const CellBox& all) {
-    for (std::int64_t gy = std::max(b.y0, all.y0); gy < std::min(b.y1, all.y1); ++gy)
-      for (std::int64_t gx = std::max(b.x0, all.x0); gx < std::min(b.x1, all.x1); ++gx) cells.insert({gy, gx});
-  }
-};
-
-class PointSource {
- public:
-  PointSource(const TileJob& job) : job_(job), grid_(job.tile_size) {
-    for (const TileInfo& t : job.tiles) {
-      all_.x0 = std::min(all_.x0, t.col * kTileCells), all_.x1 = std::max(all_.x1, (t.col + 1) * kTileCells);
-      all_.y0 = std::min(all_.y0, t.row * kTileCells), all_.y1 = std::max(all_.y1, (t.row + 1) * kTileCells);
-    }
-  }
-  const TileGrid& grid() const { return grid_; }
-  const CellBox& all() const { return all_; }
-  std::string path(int id) const { return (fs::path(job_.dir) / "tiles" / (std::to_string(id) + ".bin")).string(); }
-
-  const TilePointsHeader& header(int id) {
-    auto it = headers_.find(id);
-    if (it == headers_.end()) {
-      TilePointsHeader h = read_tile_header(path(id));
-      const TileInfo& t = job_.tiles[id];
-      if (h.col != t.col || h.row != t.row || h.cells != kTileCells || h.offsets.back() != t.points)
-        throw Error(path(id) + ": does not match the manifest's tile " + std::to_string(id));
-      it = headers_.emplace(id, std::move(h)).first;
-    }
-    return it->second;
-  }
-
-  // Every point of the cells, runs of neighbouring cells of one tile row read at once, with its global id.
-  void load(const CellSet& set, std::vector<Vec3>& points, std::vector<std::uint64_t>& ids) {
-    for (auto it = set.cells.begin(); it != set.cells.end();) {
-      const auto [gy, gx] = *it;
-      const std::int64_t col = floor_div(gx, kTileCells), row = floor_div(gy, kTileCells);
-      std::int64_t end = gx + 1;
-      for (++it; it != set.cells.end() && it->first == gy && it->second == end && floor_div(end, kTileCells) == col; ++it)
-        ++end;
-      const int id = job_.tile_at(col, row);
-      if (id < 0) continue;
-      read_tile_cells(path(id), header(id), static_cast<int>(gx - col * kTileCells), static_cast<int>(gy - row * kTileCells),
-                      static_cast<int>(end - col * kTileCells), static_cast<int>(gy - row * kTileCells) + 1,
-                      std::uint64_t(id) << kTileIdShift, points, ids);
-    }
-  }
-
-  // The points of one global cell (empty when no tile holds it), read once.
-  const std::vector<Vec3>& cell(std::int64_t gx, std::int64_t gy) {
-    const auto key = std::pair{gx, gy};
-    auto it = cells_.find(key);
-    if (it != cells_.end()) return it->second;
-    std::vector<Vec3> pts;
-    const std::int64_t col = floor_div(gx, kTileCells), row = floor_div(gy, kTileCells);
-    const int id = job_.tile_at(col, row);
-    if (id >= 0) {
-      const TilePointsHeader& h = header(id);
-      const std::size_t k = static_cast<std::size_t>((gy - row * kTileCells) * kTileCells + (gx - col * kTileCells));
-      if (h.counts[k] > 0) {
-        std::vector<std::uint64_t> ids;
-        read_tile_cells(path(id), h, static_cast<int>(gx - col * kTileCells), static_cast<int>(gy - row * kTileCells),
-                        static_cast<int>(gx - col * kTileCells) + 1, static_cast<int>(gy - row * kTileCells) + 1, 0,
-                        pts, ids);
-        ++cells_read_;
-      }
-    }
-    return cells_.emplace(key, std::move(pts)).first->second;
-  }
-  std::size_t cells_read() const { return cells_read_; }
-
- private:
-  const TileJob& job_;
-  TileGrid grid_;
-  CellBox all_{INT64_MAX, INT64_MAX, INT64_MIN, INT64_MIN};
-  std::map<int, TilePointsHeader> headers_;
-  std::map<std::pair<std::int64_t, std::int64_t>, std::vector<Vec3>> cells_;
-  std::size_t cells_read_ = 0;
-};
-
 double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
-// Whether the triangle (a, b, c) is final: no point of a cell outside `loaded` lies in its circumcircle or on it.
-// When one does, the cells to load next go into `more`: that point's cell, and the circle's whole box when it
-// is small, so that the next round settles the neighbourhood at once.
-bool is_final(const Vec3& a, const Vec3& b, const Vec3& c, const CellSet& loaded, PointSource& src, CellSet& more) {
-  const double bx = b.x - a.x, by = b.y - a.y, cx = c.x - a.x, cy = c.y - a.y;
-  const double d = 2 * (bx * cy - by * cx);
-  const double b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
-  const double ux = a.x + (cy * b2 - by * c2) / d, uy = a.y + (bx * c2 - cx * b2) / d;
-  const double r = std::hypot(ux - a.x, uy - a.y) * (1 + 1e-9) + 1e-300;
-  const TileGrid& g = src.grid();
-  const CellBox& all = src.all();
-  // The cells the circle's box touches, within the job's cells (a degenerate circle: all of them).
-  auto cell_of = [&](double v) {
-    const double k = std::floor(v / g.cell);
-    return static_cast<std::int64_t>(std::clamp(k, -9e15, 9e15));
-  };
-  CellBox box = all;
-  if (std::isfinite(ux) && std::isfinite(uy) && std::isfinite(r))
-    box = {std::max(cell_of(ux - r), all.x0), std::max(cell_of(uy - r), all.y0),
-           std::min(cell_of(ux + r) + 1, all.x1), std::min(cell_of(uy + r) + 1, all.y1)};
-  // The offending cell nearest the triangle: a big circle can hold many points far away, and loading the
-  // nearest one first changes the triangle, so the next round asks again with a smaller circle.
-  const double mx = (a.x + b.x + c.x) / 3, my = (a.y + b.y + c.y) / 3;
-  double best = HUGE_VAL;
-  CellBox nearest{};
-  for (std::int64_t gy = box.y0; gy < box.y1; ++gy)
-    for (std::int64_t gx = box.x0; gx < box.x1; ++gx) {
-      if (loaded.contains(gx, gy)) continue;
-      // The cell's rectangle against the circle first.
-      const double x0 = static_cast<double>(gx) * g.cell, y0 = static_cast<double>(gy) * g.cell;
-      const double dx = std::max({x0 - ux, 0.0, ux - (x0 + g.cell)}), dy = std::max({y0 - uy, 0.0, uy - (y0 + g.cell)});
-      if (std::isfinite(r) && dx * dx + dy * dy > r * r) continue;
-      const double dist = std::hypot(x0 + g.cell / 2 - mx, y0 + g.cell / 2 - my);
-      if (dist >= best) continue;
-      for (const Vec3& p : src.cell(gx, gy))
-        if (incircle(a, b, c, p) >= 0) {
-          best = dist;
-          nearest = {gx, gy, gx + 1, gy + 1};
-          break;
-        }
-    }
-  if (best == HUGE_VAL) return true;
-  more.add(nearest, all);
-  if ((box.x1 - box.x0) * (box.y1 - box.y0) <= 64) more.add(box, all);
-  return false;
 }
 
 // The cells within `halo` cells of the hull edge h0 -> h1, where it passes within `reach` of the point c.
@@ -190,6 +54,63 @@ bool on_global_hull(const Vec3& p, const Vec3& q, const std::vector<Vec3>& hull)
   for (const Vec3& h : hull)
     if (orient2d(p, q, h) < 0) return false;
   return true;
+}
+
+std::uint64_t edge_key(Index a, Index b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+}
+
+// The share's constrained and breakline edges (those of owned Delaunay triangles), and what the lines did
+// here, for report.json: a line point counts in the tile whose box holds it (tile 0 where no tile is), a
+// point outside the boundary in its own tile. The crossings are the same in every tile.
+json share_constraints(const TriangulateResult& tr, const std::vector<char>& owned, const std::vector<std::uint64_t>& vid,
+                       const Constraints& lines, const TileJob& job, const TileGrid& g, int id,
+                       const std::vector<std::uint64_t>& input_ids, TileShare& share) {
+  if (lines.empty()) return json();
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> owned_edges;
+  for (std::size_t t = 0; t < tr.tin.triangles.size(); ++t)
+    if (owned[t])
+      for (Index i = 0; i < 3; ++i) {
+        const std::uint64_t a = vid[tr.tin.triangles[t][i]], b = vid[tr.tin.triangles[t][next3(i)]];
+        owned_edges.push_back({std::min(a, b), std::max(a, b)});
+      }
+  std::sort(owned_edges.begin(), owned_edges.end());
+  auto is_owned = [&](Index a, Index b) {
+    return std::binary_search(owned_edges.begin(), owned_edges.end(), std::pair{std::min(vid[a], vid[b]), std::max(vid[a], vid[b])});
+  };
+  auto local = [&](Index v) {
+    return static_cast<Index>(std::lower_bound(share.ids.begin(), share.ids.end(), vid[v]) - share.ids.begin());
+  };
+  for (const auto& e : tr.constrained_edges)
+    if (is_owned(e[0], e[1])) share.constrained.push_back({local(e[0]), local(e[1])});
+  for (std::size_t c = 0; c < tr.breakline_vertices.size(); ++c) {
+    const std::vector<Index>& chain = tr.breakline_vertices[c];
+    for (std::size_t j = 0; j + 1 < chain.size(); ++j)
+      if (is_owned(chain[j], chain[j + 1]))
+        share.breakline_edges.push_back({local(chain[j]), local(chain[j + 1]), static_cast<Index>(tr.breakline_chain_lines[c])});
+  }
+  std::size_t inserted = 0, draped = 0, on_points = 0, outside = 0, r = 0;
+  for (const auto* set : {&lines.breaklines, &lines.boundary})
+    for (const ConstraintLine& l : *set)
+      for (const Vec3& p : l.points) {
+        const TileKey k = g.tile_of(p.x, p.y);
+        if (std::max(job.tile_at(k.col, k.row), 0) == id) {
+          if (tr.line_point_added.at(r)) ++inserted, draped += !l.has_z;
+          else ++on_points;
+        }
+        ++r;
+      }
+  if (!tr.vertex_of_input.empty())
+    for (std::size_t i = 0; i < input_ids.size(); ++i)
+      outside += (input_ids[i] >> kTileIdShift) == static_cast<std::uint64_t>(id) && tr.vertex_of_input[i] == kNone;
+  return {{"vertices_inserted", inserted},
+          {"vertices_draped", draped},
+          {"vertices_on_points", on_points},
+          {"points_outside_boundary", outside},
+          {"crossings", tr.intersection_vertices},
+          {"crossing_z_spread", tr.intersection_z_spread},
+          {"constrained_edges", share.constrained.size()}};
 }
 
 struct Loaded {
@@ -219,6 +140,10 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
   TriangulateResult tr;
   const GeometryFrame& frame = job.frame;  // the tile files are in it already
   std::vector<std::uint64_t> vid;  // global id of each TIN vertex
+  Constraints lines;
+  if (job.constraints) lines = read_tile_constraints((fs::path(job.dir) / "constraints.bin").string());
+  std::vector<std::uint64_t> constrained_keys;  // of the TIN's constrained edges, sorted
+  std::vector<std::uint64_t> input_ids;         // of the points triangulated, in their order
   std::size_t loaded_points = 0, checked = 0, rounds = 0;
   for (;;) {
     ++rounds;
@@ -231,7 +156,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
       // The convex hull first: the checks below compare the TIN's boundary with the hull of all points.
       TriangulateOptions hull = o.triangulate;
       hull.sliver_ratio = 0;
-      tr = triangulate(in.points, hull);
+      tr = triangulate(in.points, lines, hull);
     } catch (const Error& e) {
       // Too few or collinear points around an outlier: a wider neighbourhood, until there is nothing more.
       if (!everything) {
@@ -249,6 +174,13 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
       const Index v = tr.vertex_of_input.empty() ? static_cast<Index>(i) : tr.vertex_of_input[i];
       if (v >= 0 && vid[v] == kNoGlobalId) vid[v] = in.ids[i];
     }
+    for (std::size_t v = 0; v < tr.constraint_vertex_number.size(); ++v)
+      if (tr.constraint_vertex_number[v] >= 0)
+        vid[v] = kConstraintTile << kTileIdShift | static_cast<std::uint64_t>(tr.constraint_vertex_number[v]);
+    input_ids = std::move(in.ids);
+    constrained_keys.clear();
+    for (const auto& e : tr.constrained_edges) constrained_keys.push_back(edge_key(e[0], e[1]));
+    std::sort(constrained_keys.begin(), constrained_keys.end());
     timings["triangulate"] = timings.value("triangulate", 0.0) + seconds_since(t);
 
     // Every triangle that meets the tile must be final, and the TIN must not end inside the tile short of
@@ -262,14 +194,21 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
         return std::max({a.x, b.x, c.x}) >= core.x0 && std::min({a.x, b.x, c.x}) <= core.x1 &&
                std::max({a.y, b.y, c.y}) >= core.y0 && std::min({a.y, b.y, c.y}) <= core.y1;
       };
+      // Those it owns too: tile 0 owns the triangles only lines made where no tile holds points (tile_share.cpp).
+      const std::vector<char> owns = job.constraints ? owned_triangles(job, g, tin, vid, id) : std::vector<char>{};
+      const Blockers blockers(tin, tr.constrained_edges, g);
       for (std::size_t k = 0; k < tin.triangles.size(); ++k) {
         const Vec3 &a = tin.vertices[tin.triangles[k][0]], &b = tin.vertices[tin.triangles[k][1]],
                    &c = tin.vertices[tin.triangles[k][2]];
-        if (!meets_core(a, b, c)) continue;
+        if (!meets_core(a, b, c) && (owns.empty() || !owns[k])) continue;
         ++checked;
-        is_final(a, b, c, loaded, src, more);
+        is_final(a, b, c, loaded, src, more, blockers);
         for (int e = 0; e < 3; ++e) {
           if (tin.neighbours[k][e] != kNone) continue;
+          // A ring's edge bounds the clipped TIN wherever it runs: only the others must lie on the hull.
+          if (std::binary_search(constrained_keys.begin(), constrained_keys.end(),
+                                 edge_key(tin.triangles[k][next3(e)], tin.triangles[k][prev3(e)])))
+            continue;
           const Vec3 &p = tin.vertices[tin.triangles[k][next3(e)]], &q = tin.vertices[tin.triangles[k][prev3(e)]];
           if (!meets_core(p, q, q) || on_global_hull(p, q, job.hull)) continue;
           // The halo cut the TIN short of the hull: load a strip along the hull edges near this one.
@@ -297,7 +236,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
 
   // Hull slivers go as in `run`: peeling starts at the TIN's boundary, which meets the tile only on the hull
   // of all points (checked above); where the halo cut the TIN, the peeling stays in the halo.
-  if (o.triangulate.sliver_ratio > 0) trim_hull_slivers(tr.tin, o.triangulate.sliver_ratio);
+  if (o.triangulate.sliver_ratio > 0) trim_hull_slivers(tr.tin, o.triangulate.sliver_ratio, &tr.constrained_edges);
   const std::vector<char> owned = owned_triangles(job, g, tr.tin, vid, id);
 
   // The optimiser may move only what lies wholly inside the tile. It gets the triangles with a corner in the
@@ -307,6 +246,13 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
   SubTin sub = sub_tin(tr.tin, in_tile);
   OptimizeOptions oo = o.optimize;
   oo.locked_edges = locked_edges(sub.tin, in_tile);
+  if (!tr.constrained_edges.empty()) {
+    std::vector<Index> local(tr.tin.vertices.size(), kNone);
+    for (std::size_t k = 0; k < sub.vertex.size(); ++k) local[sub.vertex[k]] = static_cast<Index>(k);
+    for (const auto& e : tr.constrained_edges)
+      if (local[e[0]] != kNone && local[e[1]] != kNone)
+        oo.locked_edges.push_back({std::min(local[e[0]], local[e[1]]), std::max(local[e[0]], local[e[1]])});
+  }
   const OptimizeReport rep = optimize(sub.tin, oo, hooks.on_level);
   Tin optimized = put_back(tr.tin, sub);
   timings["optimize"] = seconds_since(t3);
@@ -315,11 +261,21 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
   // The share: owned triangles of both TINs, their vertices (in the frame), their contour pieces.
   const auto t4 = std::chrono::steady_clock::now();
   TileShare share = make_share(tr.tin, owned, optimized, owned_opt, vid);
+  const json line_counts = share_constraints(tr, owned, vid, lines, job, g, id, input_ids, share);
   if (frame.geographic) {
     // The lon/lat as read, from each point's own tile: the outputs give them back bit for bit.
     share.original.resize(share.ids.size());
     std::map<int, std::vector<std::size_t>> by_tile;
-    for (std::size_t k = 0; k < share.ids.size(); ++k) by_tile[static_cast<int>(share.ids[k] >> kTileIdShift)].push_back(k);
+    for (std::size_t k = 0; k < share.ids.size(); ++k) {
+      if ((share.ids[k] >> kTileIdShift) != kConstraintTile) {
+        by_tile[static_cast<int>(share.ids[k] >> kTileIdShift)].push_back(k);
+        continue;
+      }
+      // A vertex the lines made goes back as in `run` (crs/frame.h restore_exact): through the frame.
+      std::vector<Vec3> p{share.vertices[k]};
+      from_metric(frame.metric, p);
+      share.original[k] = p[0];
+    }
     for (const auto& [t, ks] : by_tile) {
       std::vector<std::uint64_t> positions;
       for (std::size_t k : ks) positions.push_back(share.ids[k] & ((std::uint64_t{1} << kTileIdShift) - 1));
@@ -354,6 +310,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
                  {"tin_triangles", tr.tin.triangles.size()},
                  {"owned_triangles", {{"delaunay", share.delaunay.size()}, {"optimized", share.optimized.size()}}},
                  {"locked_edges", oo.locked_edges.size()},
+                 {"constraints", line_counts},
                  {"final_checks", {{"triangles", checked}, {"cells_read", src.cells_read()}, {"rounds", rounds}}},
                  {"contour_pieces", {{"delaunay", del_pieces.size()}, {"optimized", opt_pieces.size()}}},
                  {"optimize", {{"strategy", rep.strategy},

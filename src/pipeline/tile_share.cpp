@@ -16,7 +16,10 @@ std::vector<char> owned_triangles(const TileJob& job, const TileGrid& grid, cons
     std::sort(ys.begin(), ys.end());
     const TileKey key = grid.tile_of((xs[0] + xs[1] + xs[2]) / 3, (ys[0] + ys[1] + ys[2]) / 3);
     int owner = job.tile_at(key.col, key.row);
-    if (owner < 0) owner = static_cast<int>(std::min({vid[tri[0]], vid[tri[1]], vid[tri[2]]}) >> kTileIdShift);
+    if (owner < 0) {
+      const std::uint64_t first = std::min({vid[tri[0]], vid[tri[1]], vid[tri[2]]}) >> kTileIdShift;
+      owner = first == kConstraintTile ? 0 : static_cast<int>(first);  // corners the lines made only: tile 0
+    }
     owned[t] = owner == tile;
   }
   return owned;

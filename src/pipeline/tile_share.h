@@ -17,6 +17,10 @@ namespace tinopt {
 // A vertex's global id: the id of the tile whose file holds the point, << kTileIdShift, | its position there.
 inline constexpr int kTileIdShift = 40;
 inline constexpr std::uint64_t kNoGlobalId = std::numeric_limits<std::uint64_t>::max();
+// The tile id of the vertices the lines made (breakline and ring points, crossings): their global id is
+// kConstraintTile << kTileIdShift | their TriangulateResult::constraint_vertex_number, the same in every tile,
+// since every tile inserts every line.
+inline constexpr std::uint64_t kConstraintTile = (std::uint64_t{1} << (64 - kTileIdShift)) - 1;
 
 struct TileBox {
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // [x0, x1) x [y0, y1)

@@ -14,7 +14,10 @@
 //   the same way in every tile.
 // - Ownership: a triangle belongs to the tile that holds its centroid (computed from sorted coordinates, so
 //   both sides get the same bits), or, when no tile holds points there, to the tile of its first vertex
-//   (smallest global id).
+//   (smallest global id), or to tile 0 when only lines made its corners.
+// - Constraints: every tile inserts every breakline and ring (their points' heights draped by the plan), so
+//   the lines' vertices and crossings are the same everywhere, and a triangle whose circumcircle holds no
+//   point that was not loaded is the global constrained Delaunay triangle. Constrained edges stay locked.
 // - Locking: the optimiser may swap only edges whose two triangles have all their corners inside the tile.
 //   Every other edge (the seam band and the halo) keeps its Delaunay triangles, which the neighbour sees too.
 // - Seam pass: once every tile is done, merge optimises the band within seam_band of every seam with the
@@ -58,7 +61,9 @@ struct TileJob {
   std::size_t points = 0;
   double xmin = 0, ymin = 0, xmax = 0, ymax = 0;  // in the frame
   double zmin = 0, zmax = 0;                      // as read: the contour levels are in the inputs' height unit
-  std::vector<Vec3> hull;     // the convex hull of every point (counter-clockwise; z unused)
+  std::vector<Vec3> hull;     // the convex hull of every point and line point (counter-clockwise; z unused)
+  bool constraints = false;   // breaklines or boundary rings in dir/constraints.bin (pipeline/tile_files.h)
+  std::vector<ConstraintFileReport> breakline_files, boundary_files;
   ContourLevels levels_spec;  // with the interval chosen
   std::vector<double> levels; // the global contour levels
   std::vector<std::string> option_args;  // the run options given to plan, as command-line words
@@ -79,7 +84,8 @@ struct TilePlanOptions {
 };
 
 // Reads every input once, one file at a time, and writes job_dir/manifest.json and job_dir/tiles/ID.bin.
-// Throws Error for options tiles cannot honour yet (breaklines, boundaries, --max-edge).
+// Breaklines and boundaries (and a single raster input's outline) go to job_dir/constraints.bin, in the frame,
+// 2D lines draped on the TIN of every point. Throws Error for what tiles cannot honour yet (--max-edge).
 TileJob plan_tiles(const TilePlanOptions& options, const StageHooks& hooks = {});
 
 // Reads job_dir/manifest.json. Throws Error naming the file when it is missing or not a tinopt tiles manifest.

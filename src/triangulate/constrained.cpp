@@ -12,6 +12,7 @@
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -20,6 +21,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/predicates.h"
 #include "triangulate/cgal_points.h"
 #include "triangulate/delaunay.h"
 #include "triangulate/trim.h"
@@ -47,15 +49,10 @@ std::uint64_t pair_key(Index a, Index b) {
 
 // The z of (x, y) on the triangulation of the points, or NaN outside it.
 double drape(const Cdtp& t, const std::vector<Vec3>& points, double x, double y) {
-  const K::Point_2 p(x, y);
-  const Cdtp::Face_handle f = t.locate(p);
+  const Cdtp::Face_handle f = t.locate(K::Point_2(x, y));
   if (t.is_infinite(f)) return std::nan("");
-  Vec3 c[3];
-  for (int i = 0; i < 3; ++i) c[i] = points[f->vertex(i)->info().id];
-  const double d = (c[1].x - c[0].x) * (c[2].y - c[0].y) - (c[2].x - c[0].x) * (c[1].y - c[0].y);
-  const double l1 = ((x - c[0].x) * (c[2].y - c[0].y) - (c[2].x - c[0].x) * (y - c[0].y)) / d;
-  const double l2 = ((c[1].x - c[0].x) * (y - c[0].y) - (x - c[0].x) * (c[1].y - c[0].y)) / d;
-  return c[0].z + l1 * (c[1].z - c[0].z) + l2 * (c[2].z - c[0].z);
+  return height_on({points[f->vertex(0)->info().id], points[f->vertex(1)->info().id], points[f->vertex(2)->info().id]},
+                   x, y);
 }
 
 // Builds the constrained triangulation and converts it; the points keep their input numbering until merged.
@@ -69,8 +66,6 @@ class Builder {
     std::vector<DuplicatePair> duplicates = cgal_points::insert_points(t_, points_, progress, 0.8);
     cgal_points::check_dimension(t_, duplicates.size());
     const std::size_t n = points_.size();
-    // Heights of the 2D lines from the points alone, before any constraint changes the triangulation.
-    std::vector<std::vector<double>> z_lines = line_heights(c_.breaklines), z_rings = line_heights(c_.boundary);
     MergeResult merged = merge_duplicates(std::move(points_), std::move(duplicates), o_.duplicates);
     r_.duplicates_merged = merged.merged;
     vertices_ = std::move(merged.points);
@@ -79,6 +74,8 @@ class Builder {
         v->info().id = merged.vertex_of_input[v->info().id];
     vertex_of_input_ = std::move(merged.vertex_of_input);
     data_vertices_ = vertices_.size();
+    // Heights of the 2D lines from the (merged) points alone, before any constraint changes the triangulation.
+    std::vector<std::vector<double>> z_lines = line_heights(c_.breaklines), z_rings = line_heights(c_.boundary);
 
     for (std::size_t k = 0; k < c_.breaklines.size(); ++k) insert_line(c_.breaklines[k], z_lines[k], false, k);
     for (std::size_t k = 0; k < c_.boundary.size(); ++k) insert_line(c_.boundary[k], z_rings[k], true, k);
@@ -102,7 +99,11 @@ class Builder {
           z[k].push_back(l.points[i].z);
           continue;
         }
-        const double h = drape(t_, points_, l.points[i].x, l.points[i].y);
+        if (c_.draped) {
+          z[k].push_back(l.points[i].z);
+          continue;
+        }
+        const double h = drape(t_, vertices_, l.points[i].x, l.points[i].y);
         if (std::isnan(h))
           throw Error(l.where + ": point " + std::to_string(i + 1) +
                       " lies outside the points, so a 2D line has no height there (give it z, or keep it inside)");
@@ -116,15 +117,19 @@ class Builder {
     // A face kept as hint may be gone after a constraint went in; a vertex stays, so ask it for one.
     const Vertex v = t_.insert(K::Point_2(p.x, p.y), last_ == Vertex{} ? Cdtp::Face_handle{} : last_->face());
     last_ = v;
-    if (v->info().id == kNone) {
+    const bool added = v->info().id == kNone;
+    r_.line_point_added.push_back(added);
+    if (added) {
       v->info().id = static_cast<Index>(vertices_.size());
       vertices_.push_back({p.x, p.y, z});
+      number_.push_back(static_cast<std::int64_t>(r_.line_points));
       ++r_.constraint_vertices;
       if (!has_z) ++r_.draped_vertices;
     } else {
       ++r_.constraint_on_points;
       if (has_z) vertices_[v->info().id].z = z;  // the surveyed line wins over the point it lands on
     }
+    ++r_.line_points;
     return v;
   }
 
@@ -153,9 +158,11 @@ class Builder {
       const double f = k / pieces;
       const Vertex v = t_.insert(K::Point_2(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)), last_->face());
       last_ = v;
+      ++split_positions_;
       if (v->info().id == kNone) {
         v->info().id = static_cast<Index>(vertices_.size());
         vertices_.push_back({v->point().x(), v->point().y(), za + f * (zb - za)});
+        number_.push_back(-static_cast<std::int64_t>(split_positions_));  // numbered once the line points are counted
         ++r_.constraint_vertices;
         ++r_.split_vertices;
       }
@@ -167,6 +174,11 @@ class Builder {
   // the 3D lines through it (draped 2D lines only where no 3D line passes: surveyed heights win).
   void interpolate_crossings() {
     const Index first = static_cast<Index>(vertices_.size());
+    // Split vertices after the line points, crossings after both.
+    const auto lines = static_cast<std::int64_t>(r_.line_points);
+    for (std::int64_t& k : number_)
+      if (k < 0) k = lines - k - 1;
+    std::int64_t crossing = lines + static_cast<std::int64_t>(split_positions_);
     std::unordered_map<Index, std::array<double, 4>> acc[2];  // [has_z]: sum, count, min, max of the lines' z
     for (const Segment& s : segments_) {
       const Vec3 a = vertices_[s.a->info().id], b = vertices_[s.b->info().id];
@@ -175,6 +187,7 @@ class Builder {
         if (v->info().id == kNone) {
           v->info().id = static_cast<Index>(vertices_.size());
           vertices_.push_back({v->point().x(), v->point().y(), 0});
+          number_.push_back(crossing++);
           ++r_.intersection_vertices;
         }
         if (v->info().id < first) continue;  // a point of the data or of a line: it has its height
@@ -244,7 +257,11 @@ class Builder {
     }
     Tin& tin = r_.tin;
     for (std::size_t v = 0; v < vertices_.size(); ++v)
-      if (new_id[v] == 0) new_id[v] = static_cast<Index>(tin.vertices.size()), tin.vertices.push_back(vertices_[v]);
+      if (new_id[v] == 0) {
+        new_id[v] = static_cast<Index>(tin.vertices.size());
+        tin.vertices.push_back(vertices_[v]);
+        r_.constraint_vertex_number.push_back(v < data_vertices_ ? -1 : number_[v - data_vertices_]);
+      }
     if (faces.empty()) throw Error("the boundary encloses none of the points' triangles: the TIN would be empty");
     tin.triangles.resize(faces.size());
     tin.neighbours.resize(faces.size());
@@ -279,7 +296,7 @@ class Builder {
     std::vector<Index> chain;
     std::size_t line = 0;
     auto flush = [&] {
-      if (chain.size() >= 2) r_.breakline_vertices.push_back(chain);
+      if (chain.size() >= 2) r_.breakline_vertices.push_back(chain), r_.breakline_chain_lines.push_back(line);
       chain.clear();
     };
     for (const Segment& s : segments_) {
@@ -307,6 +324,8 @@ class Builder {
   TriangulateResult& r_;
   Cdtp t_;
   std::vector<Vec3> vertices_;  // merged data points, then constraint vertices, then crossings
+  std::vector<std::int64_t> number_;  // of each constraint vertex (vertices_ from data_vertices_ on)
+  std::size_t split_positions_ = 0;
   std::vector<std::int32_t> vertex_of_input_;
   std::size_t data_vertices_ = 0;
   std::vector<Segment> segments_;
@@ -314,6 +333,49 @@ class Builder {
 };
 
 }  // namespace
+
+double height_on(std::array<Vec3, 3> c, double x, double y) {
+  std::sort(c.begin(), c.end(), [](const Vec3& a, const Vec3& b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
+  const Vec3 q{x, y, 0};
+  // On a corner or an edge, from that corner or edge alone: a neighbouring triangle gives the same bits.
+  for (int i = 0; i < 3; ++i)
+    if (c[i].x == x && c[i].y == y) return c[i].z;
+  for (int i = 0; i < 3; ++i)
+    for (int j = i + 1; j < 3; ++j) {
+      const Vec3 &a = c[i], &b = c[j];
+      if (orient2d(a, b, q) != 0) continue;
+      const double dx = b.x - a.x, dy = b.y - a.y;
+      const double f = ((x - a.x) * dx + (y - a.y) * dy) / (dx * dx + dy * dy);
+      if (f >= 0 && f <= 1) return a.z + f * (b.z - a.z);
+    }
+  const double d = (c[1].x - c[0].x) * (c[2].y - c[0].y) - (c[2].x - c[0].x) * (c[1].y - c[0].y);
+  const double l1 = ((x - c[0].x) * (c[2].y - c[0].y) - (c[2].x - c[0].x) * (y - c[0].y)) / d;
+  const double l2 = ((c[1].x - c[0].x) * (y - c[0].y) - (x - c[0].x) * (c[1].y - c[0].y)) / d;
+  return c[0].z + l1 * (c[1].z - c[0].z) + l2 * (c[2].z - c[0].z);
+}
+
+std::vector<DrapeHit> drape_points(std::vector<Vec3> points, const std::vector<Vec3>& at, DuplicatePolicy duplicates) {
+  Cdtp t;
+  std::vector<DuplicatePair> pairs = cgal_points::insert_points(t, points, {}, 0);
+  MergeResult merged = merge_duplicates(std::move(points), std::move(pairs), duplicates);
+  points = std::move(merged.points);
+  if (!merged.vertex_of_input.empty())
+    for (auto v = t.finite_vertices_begin(); v != t.finite_vertices_end(); ++v)
+      v->info().id = merged.vertex_of_input[v->info().id];
+  std::vector<DrapeHit> hits(at.size());
+  if (t.dimension() < 2) return hits;
+  Cdtp::Face_handle hint;
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    const Cdtp::Face_handle f = t.locate(K::Point_2(at[k].x, at[k].y), hint);
+    hint = f;
+    if (t.is_infinite(f)) continue;
+    DrapeHit& h = hits[k];
+    h.inside = true;
+    for (int i = 0; i < 3; ++i) h.corners[i] = points[f->vertex(i)->info().id];
+    h.z = height_on(h.corners, at[k].x, at[k].y);
+  }
+  return hits;
+}
 
 TriangulateResult triangulate(std::vector<Vec3> points, const Constraints& constraints,
                               const TriangulateOptions& options, const ProgressFn& progress) {

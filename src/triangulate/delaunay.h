@@ -38,6 +38,7 @@ struct TriangulateResult {
   std::vector<std::array<Index, 2>> constrained_edges;  // TIN edges on a breakline or ring (vertex pairs, a < b)
   std::vector<std::vector<Index>> breakline_vertices;  // each breakline as its chain of TIN vertices (split where
                                                       // it leaves the boundary), for writers that keep them
+  std::vector<std::size_t> breakline_chain_lines;     // the breakline of each chain (index into Constraints::breaklines)
   std::size_t constraint_vertices = 0;      // vertices added by breakline and ring points
   std::size_t split_vertices = 0;           // of them, added to split segments longer than max_edge
   std::size_t constraint_on_points = 0;     // breakline/ring points at the XY of a data point (a 3D one sets its z)
@@ -45,6 +46,12 @@ struct TriangulateResult {
   std::size_t intersection_vertices = 0;    // where constraints cross: z is the mean of the crossing 3D lines' z
                                             // there (of the draped 2D lines' where no 3D line crosses)
   double intersection_z_spread = 0;         // the largest difference between those lines' z at a crossing
+  // Per TIN vertex: -1 for a data point's, else its number among the constraints' vertices, the same whatever
+  // points are given: a line point's position over the breaklines then the rings (the first of the same XY),
+  // then the crossings in the order met (lines in order, each from its start). Tiled runs name vertices by it.
+  std::vector<std::int64_t> constraint_vertex_number;
+  std::size_t line_points = 0;              // points of all the lines, as given
+  std::vector<char> line_point_added;       // per line point (the same order): 1 when it made a vertex of its own
   std::size_t points_outside = 0;           // input points outside the boundary: dropped (vertex_of_input kNone)
   std::size_t max_edge_removed = 0;         // triangles removed by max_edge
   std::size_t max_edge_kept = 0;            // longer than max_edge but kept (triangulate/trim.h)
@@ -56,6 +63,19 @@ struct TriangulateResult {
 // The points are taken by value: move them in when they are no longer needed, to save a copy.
 TriangulateResult triangulate(std::vector<Vec3> points, const TriangulateOptions& options = {},
                               const ProgressFn& progress = {});
+
+// The height at (x, y) on the triangle `corners` of a TIN (plane through them), in bits that do not depend on
+// the order the corners come in, nor on which of two triangles a point on their edge was found in.
+double height_on(std::array<Vec3, 3> corners, double x, double y);
+
+// Where each of `at` falls on the Delaunay TIN of `points` (the one triangulate() builds, duplicates merged by
+// the policy): the triangle's corners and the height there (height_on), or inside false outside the hull.
+struct DrapeHit {
+  bool inside = false;
+  std::array<Vec3, 3> corners{};
+  double z = 0;
+};
+std::vector<DrapeHit> drape_points(std::vector<Vec3> points, const std::vector<Vec3>& at, DuplicatePolicy duplicates);
 
 // As above, with the constraints: without any (and max_edge and sliver_ratio 0) exactly the Delaunay TIN above. Crossing
 // constraints meet at a new vertex. Throws Error naming the line (`where`) for a 2D line point outside the

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -14,9 +15,13 @@
 
 #include "contour/contour.h"
 #include "core/validate.h"
+#include "io/tin_io.h"
+#include "pipeline/run_pipeline.h"
 #include "pipeline/stages.h"
+#include "pipeline/tiles.h"
 #include "terrains.h"
 #include "test_util.h"
+#include "tiled_run.h"
 
 namespace tinopt {
 namespace {
@@ -174,6 +179,34 @@ TEST(RasterOutline, NodataHolesStayOpenAndTheirPixelsGetNoTriangle) {
   // The convex hull bridges the lake and the cut corner.
   const Tin hull = dem_tin(path, false).triangulation.tin;
   EXPECT_GT(hull.triangles.size(), tin.triangles.size());
+}
+
+// Tiled runs follow the outline too: a lon/lat DEM with a lake, in 3 x 3 tiles, merges into exactly the
+// single run's TIN, lake open, no triangle over the nodata corner.
+TEST(RasterOutline, TiledRunOfALonLatDemWithALakeIsTheSingleRunsTin) {
+  test::TempDir tmp;
+  const std::string path = tmp / "lake.tif";
+  auto hole = [](int c, int r) { return (c >= 30 && c < 44 && r >= 20 && r < 31) || (c + r < 6); };
+  write_lonlat_dem(path, 90, 70, hole);  // about 5.6 x 6.5 km
+  RunOptions o;
+  o.inputs = {path};
+  o.optimize.strategy = Strategy::None;
+  o.html = false;
+  o.contour_format = "geojson";
+  const test::Tiled t = test::tiled_run(o, tmp / "job", tmp / "merged", 2500);
+  ASSERT_GE(t.job.tiles.size(), 9u);
+  EXPECT_TRUE(t.job.constraints);
+  const RunResult& merged = t.merged;
+  o.outdir = tmp / "single";
+  const RunResult single = run_pipeline(o);
+  const Tin a = read_tin(tmp / "merged/delaunay.ply"), b = read_tin(tmp / "single/delaunay.ply");
+  ASSERT_EQ(a.triangles.size(), b.triangles.size());
+  EXPECT_TRUE(test::triangle_set(a) == test::triangle_set(b));
+  const Validation v = validate(a);
+  EXPECT_TRUE(v.ok) << (v.problems.empty() ? "" : v.problems[0]);
+  EXPECT_EQ(v.boundary_loops, 2u);
+  EXPECT_EQ(merged.report["constraints"]["boundary_files"], single.report["constraints"]["boundary_files"]);
+  EXPECT_EQ(merged.report["contours"]["delaunay"]["features"], single.report["contours"]["delaunay"]["features"]);
 }
 
 }  // namespace

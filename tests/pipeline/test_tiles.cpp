@@ -23,6 +23,7 @@
 #include "pipeline/tiles.h"
 #include "terrains.h"
 #include "test_util.h"
+#include "tiled_run.h"
 #include "truth_rmse.h"
 
 namespace tinopt {
@@ -31,6 +32,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using test::TempDir;
+using test::Tiled;
+using test::tiled_run;
+using test::triangle_set;
 
 void write_xyz(const std::string& path, const std::vector<Vec3>& points) {
   std::FILE* f = std::fopen(path.c_str(), "w");
@@ -50,48 +54,9 @@ RunOptions base_options(const std::string& input, Strategy strategy) {
   return o;
 }
 
-struct Tiled {
-  TileJob job;
-  RunResult merged;
-};
-
-// plan, every tile (in `order`, or 0..N-1), merge.
-Tiled tiled_run(const RunOptions& o, const std::string& job_dir, const std::string& outdir, double tile,
-                const std::vector<int>& order = {}) {
-  TilePlanOptions p;
-  p.run = o;
-  p.job_dir = job_dir;
-  p.tile_size = tile;
-  Tiled t;
-  t.job = plan_tiles(p);
-  std::vector<int> ids = order;
-  if (ids.empty())
-    for (const TileInfo& info : t.job.tiles) ids.push_back(info.id);
-  for (int id : ids) run_tile(t.job, id, o);
-  RunOptions m = o;
-  m.outdir = outdir;
-  t.merged = merge_tiles(read_tile_job(job_dir), m);
-  return t;
-}
-
 RunResult single_run(RunOptions o, const std::string& outdir) {
   o.outdir = outdir;
   return run_pipeline(o);
-}
-
-// Triangles by their corners' coordinates, each rotated to start at its smallest corner.
-std::multiset<std::array<double, 6>> triangle_set(const Tin& tin) {
-  std::multiset<std::array<double, 6>> s;
-  for (const Triangle& t : tin.triangles) {
-    int k = 0;
-    for (int i = 1; i < 3; ++i) {
-      const Vec3 &a = tin.vertices[t[i]], &b = tin.vertices[t[k]];
-      if (std::pair{a.x, a.y} < std::pair{b.x, b.y}) k = i;
-    }
-    const Vec3 &a = tin.vertices[t[k]], &b = tin.vertices[t[(k + 1) % 3]], &c = tin.vertices[t[(k + 2) % 3]];
-    s.insert({a.x, a.y, b.x, b.y, c.x, c.y});
-  }
-  return s;
 }
 
 double rel(double a, double b) { return std::abs(a - b) / std::max(std::abs(b), 1e-300); }
@@ -412,11 +377,161 @@ TEST(TilesPlan, RefusesWhatTiledRunsCannotDoYet) {
   TilePlanOptions p;
   p.run = base_options(tmp / "p.xyz", Strategy::None);
   p.job_dir = tmp / "job";
-  p.run.constraints.breaklines = {tmp / "lines.gpkg"};
-  EXPECT_NE(test::error_of([&] { plan_tiles(p); }).find("--breaklines"), std::string::npos);
-  p.run.constraints = {};
   p.run.triangulate.max_edge = 5;
   EXPECT_NE(test::error_of([&] { plan_tiles(p); }).find("--max-edge"), std::string::npos);
+}
+
+// Breaklines and a boundary with a hole, across the seams of 3 x 3 tiles: the road without points on its
+// creases, the four creases as 3D breaklines, a 2D line (draped) across them, clipped to a concave ring
+// with a hole. Every tile inserts every line, so the merge is the single run's constrained TIN.
+class ConstrainedTiles : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    tmp_ = new TempDir;
+    std::vector<Vec3> points = terrains::sample_lidar(terrains::extent(road_), 30000, terrains::LidarPattern::Random, 9,
+                                                      [](double x, double y) { return terrains::road_height(road_, x, y); });
+    write_xyz(*tmp_ / "road.xyz", points);
+    char line[128];
+    std::string features;
+    auto add = [&](const std::vector<Vec3>& l, bool z) {
+      std::string coords;
+      for (const Vec3& q : l) {
+        if (z) std::snprintf(line, sizeof line, "%s[%.17g, %.17g, %.17g]", coords.empty() ? "" : ", ", q.x, q.y, q.z);
+        else std::snprintf(line, sizeof line, "%s[%.17g, %.17g]", coords.empty() ? "" : ", ", q.x, q.y);
+        coords += line;
+      }
+      features += std::string(features.empty() ? "" : ",") +
+                  R"({"type": "Feature", "properties": {}, "geometry": {"type": "LineString", "coordinates": [)" + coords + "]}}";
+    };
+    for (const terrains::RoadCreaseLine& l : terrains::road_crease_lines(road_, 3.0)) creases_.push_back(l.points), add(l.points, true);
+    const double x0 = road_.origin_x, y0 = road_.origin_y;
+    add({{x0 + 15, y0 + 20, 0}, {x0 + 95, y0 + 105, 0}, {x0 + 185, y0 + 170, 0}}, false);
+    test::write_file(*tmp_ / "lines.geojson", R"({"type": "FeatureCollection", "features": [)" + features + "]}");
+    auto pt = [&](double u, double v) {
+      std::snprintf(line, sizeof line, "[%.17g, %.17g]", x0 + u, y0 + v);
+      return std::string(line);
+    };
+    // An L (concave at (120, 110)) with a hole that a seam (x0 + 80 lies on no grid line, but 160 does) crosses.
+    test::write_file(*tmp_ / "area.geojson",
+                     R"({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {}, "geometry":
+                     {"type": "Polygon", "coordinates": [[)" + pt(8, 8) + "," + pt(192, 8) + "," + pt(192, 110) + "," +
+                         pt(120, 110) + "," + pt(120, 192) + "," + pt(8, 192) + "],[" + pt(140, 30) + "," + pt(175, 30) +
+                         "," + pt(175, 70) + "," + pt(140, 70) + "]]}}]}");
+  }
+  static void TearDownTestSuite() { delete tmp_; }
+  static RunOptions options(Strategy s) {
+    RunOptions o = base_options(*tmp_ / "road.xyz", s);
+    o.constraints.breaklines = {*tmp_ / "lines.geojson"};
+    o.constraints.boundary = {*tmp_ / "area.geojson"};
+    return o;
+  }
+  // How many of the creases' segments are edges of the TIN (a crossing splits one).
+  static std::size_t crease_edges(const Tin& tin) {
+    std::map<std::pair<double, double>, Index> at;
+    for (std::size_t v = 0; v < tin.vertices.size(); ++v) at[{tin.vertices[v].x, tin.vertices[v].y}] = static_cast<Index>(v);
+    std::set<std::pair<Index, Index>> edges;
+    for (const Triangle& t : tin.triangles)
+      for (int i = 0; i < 3; ++i) edges.insert({std::min(t[i], t[(i + 1) % 3]), std::max(t[i], t[(i + 1) % 3])});
+    std::size_t n = 0;
+    for (const std::vector<Vec3>& l : creases_)
+      for (std::size_t i = 0; i + 1 < l.size(); ++i) {
+        const auto a = at.find({l[i].x, l[i].y}), b = at.find({l[i + 1].x, l[i + 1].y});
+        if (a != at.end() && b != at.end()) n += edges.count({std::min(a->second, b->second), std::max(a->second, b->second)});
+      }
+    return n;
+  }
+  static std::size_t crease_segments() {
+    std::size_t n = 0;
+    for (const auto& l : creases_) n += l.size() - 1;
+    return n;
+  }
+  static inline TempDir* tmp_ = nullptr;
+  static inline const terrains::RoadParams road_{};
+  static inline std::vector<std::vector<Vec3>> creases_;
+};
+
+TEST_F(ConstrainedTiles, DelaunayMergeIsTheSingleRunsConstrainedTinWithItsHeightsAndCounts) {
+  const RunOptions o = options(Strategy::None);
+  const Tiled t = tiled_run(o, *tmp_ / "job-none", *tmp_ / "out-none", 80);
+  ASSERT_EQ(t.job.tiles.size(), 9u);
+  single_run(o, *tmp_ / "single-none");
+  const Tin merged = read_tin(*tmp_ / "out-none/delaunay.ply"), single = read_tin(*tmp_ / "single-none/delaunay.ply");
+  // A ring edge 184 m long hides the points beyond it: the triangles beside it are final without them, so
+  // no tile loads the whole job.
+  for (const json& st : t.merged.report["tiles"]["status"])
+    EXPECT_LT(st["points_loaded"].get<std::size_t>(), t.job.points / 2) << st["tile"];
+  EXPECT_EQ(merged.triangles.size(), single.triangles.size());
+  EXPECT_TRUE(triangle_set(merged) == triangle_set(single));
+  // The same vertices with the same heights, the draped line's and the crossings' too.
+  auto sorted = [](std::vector<Vec3> v) {
+    std::sort(v.begin(), v.end(), [](const Vec3& a, const Vec3& b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); });
+    return v;
+  };
+  EXPECT_TRUE(sorted(merged.vertices) == sorted(single.vertices));
+  const json a = read_json(*tmp_ / "out-none/report.json"), b = read_json(*tmp_ / "single-none/report.json");
+  for (const char* k : {"breaklines", "lines_2d_draped", "constrained_edges", "vertices_inserted", "vertices_draped",
+                        "vertices_on_points", "crossings", "points_outside_boundary"})
+    EXPECT_EQ(a["constraints"][k], b["constraints"][k]) << k;
+  EXPECT_GT(b["constraints"]["crossings"].get<int>(), 4);  // the 2D line and the rings across the creases
+  EXPECT_GT(b["constraints"]["points_outside_boundary"].get<int>(), 1000);
+  EXPECT_EQ(a["input"]["duplicates_merged"], b["input"]["duplicates_merged"]);
+  EXPECT_EQ(a["tins"]["delaunay"]["validation"], b["tins"]["delaunay"]["validation"]);
+  EXPECT_EQ(b["tins"]["delaunay"]["validation"]["boundary_loops"].get<int>(), 2);  // the L and the hole
+  EXPECT_EQ(crease_edges(merged), crease_edges(single));
+  EXPECT_GT(crease_edges(merged), crease_segments() / 2);  // those the boundary keeps
+  for (const char* w : {"delaunay", "optimized"}) {
+    EXPECT_EQ(a["contours"][w]["features"], b["contours"][w]["features"]) << w;
+    EXPECT_LT(rel(a["contours"][w]["total_length"], b["contours"][w]["total_length"]), 1e-12) << w;
+  }
+  EXPECT_EQ(ends_inside(merged, *tmp_ / "out-none/contours-delaunay.geojson"), 0u);
+  // LandXML keeps the breaklines as chains in the merge too: the five lines, each one chain here.
+  RunOptions x = o;
+  x.tin_format = "xml";
+  tiled_run(x, *tmp_ / "job-xml", *tmp_ / "out-xml", 80);
+  single_run(x, *tmp_ / "single-xml");
+  const std::string mx = test::read_file(*tmp_ / "out-xml/delaunay.xml"), sx = test::read_file(*tmp_ / "single-xml/delaunay.xml");
+  auto count = [](const std::string& text, const std::string& what) {
+    std::size_t n = 0;
+    for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count(mx, "<Breakline"), count(sx, "<Breakline"));
+  EXPECT_GE(count(sx, "<Breakline"), 5u);
+}
+
+TEST_F(ConstrainedTiles, OptimisedMergeKeepsEveryConstrainedEdgeAndIsValid) {
+  const RunOptions o = options(Strategy::Greedy);
+  tiled_run(o, *tmp_ / "job-greedy", *tmp_ / "out-greedy", 80);
+  single_run(o, *tmp_ / "single-greedy");
+  const Tin merged = read_tin(*tmp_ / "out-greedy/optimized.ply"), single = read_tin(*tmp_ / "single-greedy/optimized.ply");
+  const Validation v = validate(merged, {.terrain = true});
+  EXPECT_TRUE(v.ok) << (v.problems.empty() ? "" : v.problems.front());
+  EXPECT_EQ(v.boundary_loops, 2u);
+  EXPECT_EQ(crease_edges(merged), crease_edges(single));
+  EXPECT_EQ(crease_edges(merged), crease_edges(read_tin(*tmp_ / "out-greedy/delaunay.ply")));
+  const json a = read_json(*tmp_ / "out-greedy/report.json"), b = read_json(*tmp_ / "single-greedy/report.json");
+  EXPECT_EQ(a["constraints"]["constrained_edges"], b["constraints"]["constrained_edges"]);
+  EXPECT_LT(rel(compute_stats(merged).xy_area, compute_stats(single).xy_area), 1e-12);
+  const double f_merged = total_energy(merged, {}), f_single = total_energy(single, {});
+  EXPECT_LT(rel(f_merged, f_single), 0.01) << f_merged << " vs " << f_single;
+  EXPECT_LT(f_merged, total_energy(read_tin(*tmp_ / "out-greedy/delaunay.ply"), {}));
+  EXPECT_GT(a["optimize"]["swaps"].get<int>(), 100);
+}
+
+TEST(TilesWithConstraints, A2DLinePointOutsideThePointsIsRefusedByThePlan) {
+  TempDir tmp;
+  write_xyz(tmp / "p.xyz", test::random_points(200, 3));  // in a 100 m square
+  test::write_file(tmp / "l.geojson", R"({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {},
+      "geometry": {"type": "LineString", "coordinates": [[50, 50], [300, 50]]}}]})");
+  TilePlanOptions p;
+  p.run = base_options(tmp / "p.xyz", Strategy::None);
+  p.run.constraints.breaklines = {tmp / "l.geojson"};
+  p.job_dir = tmp / "job";
+  const std::string e = test::error_of([&] { plan_tiles(p); });
+  EXPECT_NE(e.find("point 2 lies outside the points"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(tmp / "job/manifest.json"));
+  EXPECT_FALSE(fs::exists(tmp / "job/tiles/0.bin"));  // nothing of the job is left
+  EXPECT_FALSE(fs::exists(tmp / "job/constraints.bin"));
 }
 
 // Lon/lat points: the tiles work in the metric frame of the first input (here UTM 32N, as `run` chooses),

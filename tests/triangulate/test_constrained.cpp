@@ -260,5 +260,32 @@ TEST(Constrained, MaxEdgeNeverLeavesAPointOutOrPinchesTheTin) {
   EXPECT_GT(r.max_edge_kept, 0u);
 }
 
+// Tiles drape a 2D line on their own part of the TIN: the height must not depend on the order CGAL lists a
+// triangle's corners in, nor on which of the two triangles beside an edge a point on it was found in.
+TEST(HeightOn, TheSameBitsForEveryCornerOrderAndFromBothSidesOfAnEdge) {
+  const Vec3 a{512345.123, 5401234.567, 101.3}, b{512351.789, 5401236.001, 97.7}, c{512347.5, 5401241.25, 103.9},
+             d{512353.25, 5401242.75, 99.1};  // b-c is the edge the two triangles share
+  std::size_t differ = 0;
+  for (int k = 0; k <= 100; ++k) {
+    const double f = k / 100.0;
+    const double x = b.x + f * (c.x - b.x), y = b.y + f * (c.y - b.y);  // on the shared edge (rounded)
+    const double inside_x = (a.x + b.x + c.x) / 3 + f, inside_y = (a.y + b.y + c.y) / 3 - f / 2;
+    const double z1 = height_on({a, b, c}, x, y), z2 = height_on({c, a, b}, x, y), z3 = height_on({b, a, c}, x, y);
+    const double z4 = height_on({b, d, c}, x, y), z5 = height_on({d, c, b}, x, y);
+    EXPECT_EQ(z1, z2);
+    EXPECT_EQ(z1, z3);
+    if (orient2d(b, c, {x, y, 0}) == 0) {
+      EXPECT_EQ(z1, z4) << k;
+      EXPECT_EQ(z4, z5) << k;
+    }
+    const double i1 = height_on({a, b, c}, inside_x, inside_y), i2 = height_on({c, b, a}, inside_x, inside_y);
+    EXPECT_EQ(i1, i2);
+    differ += i1 != height_on({b, c, a}, inside_x, inside_y);
+    EXPECT_NEAR(z1, b.z + f * (c.z - b.z), 1e-9);
+  }
+  EXPECT_EQ(differ, 0u);
+  EXPECT_EQ(height_on({a, b, c}, a.x, a.y), a.z);  // a corner gives its own height
+}
+
 }  // namespace
 }  // namespace tinopt
