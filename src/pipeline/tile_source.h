@@ -195,6 +195,20 @@ inline bool is_final(const Vec3& a, const Vec3& b, const Vec3& c, const CellSet&
       if (hides(u, v, p, a, b, c)) return true;
     return false;
   };
+  // A whole cell behind one edge (what an edge hides is convex: its four corners suffice), so that the
+  // points behind a long breakline or ring are not tested one by one. The margin covers the rounding of
+  // the cell bounds the tile files use (tile_grid.h).
+  auto cell_hidden = [&](double x0, double y0) {
+    if (constrained.empty()) return false;
+    if (!found) blockers = constrained.in(box), found = true;
+    const double m = 1e-6 * g.cell, x1 = x0 + g.cell + m, y1 = y0 + g.cell + m;
+    x0 -= m, y0 -= m;
+    for (const auto& [u, v] : blockers)
+      if (hides(u, v, {x0, y0, 0}, a, b, c) && hides(u, v, {x1, y0, 0}, a, b, c) && hides(u, v, {x0, y1, 0}, a, b, c) &&
+          hides(u, v, {x1, y1, 0}, a, b, c))
+        return true;
+    return false;
+  };
   double best = HUGE_VAL;
   CellBox nearest{};
   for (std::int64_t gy = box.y0; gy < box.y1; ++gy)
@@ -205,7 +219,7 @@ inline bool is_final(const Vec3& a, const Vec3& b, const Vec3& c, const CellSet&
       const double dx = std::max({x0 - ux, 0.0, ux - (x0 + g.cell)}), dy = std::max({y0 - uy, 0.0, uy - (y0 + g.cell)});
       if (std::isfinite(r) && dx * dx + dy * dy > r * r) continue;
       const double dist = std::hypot(x0 + g.cell / 2 - mx, y0 + g.cell / 2 - my);
-      if (dist >= best) continue;
+      if (dist >= best || cell_hidden(x0, y0)) continue;
       for (const Vec3& p : src.cell(gx, gy))
         if (incircle(a, b, c, p) >= 0 && !hidden(p)) {
           best = dist;
