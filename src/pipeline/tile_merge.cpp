@@ -267,8 +267,14 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
       tri.constraint_on_points += json_integer<std::size_t>(c, "vertices_on_points", where);
       tri.points_outside += json_integer<std::size_t>(c, "points_outside_boundary", where);
       tri.intersection_vertices = json_integer<std::size_t>(c, "crossings", where);
+      tri.split_vertices = json_integer<std::size_t>(c, "vertices_splitting_long_segments", where);
       tri.intersection_z_spread = std::max(tri.intersection_z_spread, c.at("crossing_z_spread").get<double>());
     }
+  }
+  for (const json& s : statuses) {
+    const std::string where = "status.json of tile " + s.value("tile", json()).dump();
+    tri.max_edge_removed += json_integer<std::size_t>(s.at("max_edge"), "removed", where);
+    tri.max_edge_kept += json_integer<std::size_t>(s.at("max_edge"), "kept", where);
   }
   // Folded into another point: neither a vertex nor dropped outside the boundary.
   tri.duplicates_merged = job.points - data_vertices - tri.points_outside;

@@ -36,9 +36,8 @@ double nice_floor(double v) {
   return p;
 }
 
-void refuse_unsupported(const TilePlanOptions& o) {
+void check_options(const TilePlanOptions& o) {
   const RunOptions& r = o.run;
-  if (r.triangulate.max_edge > 0) throw Error("tiles: --max-edge is not supported in tiled runs yet; use `tinopt run`");
   if (o.tile_size < 0 || !std::isfinite(o.tile_size)) throw Error("tiles: --tile-size must be positive");
   if (o.halo < 0 || !std::isfinite(o.halo)) throw Error("tiles: --halo must be positive");
   if (r.levels.interval < 0) throw Error("the contour interval must be positive");
@@ -334,7 +333,7 @@ std::size_t line_points(const Constraints& c) {
 }  // namespace
 
 TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
-  refuse_unsupported(o);
+  check_options(o);
   if (o.run.inputs.empty()) throw Error("no input files given");
   if (o.job_dir.empty()) throw Error("tiles plan: no job folder given (-o)");
   prepare_job_dir(o);

@@ -109,8 +109,42 @@ json share_constraints(const TriangulateResult& tr, const std::vector<char>& own
           {"vertices_on_points", on_points},
           {"points_outside_boundary", outside},
           {"crossings", tr.intersection_vertices},
+          {"vertices_splitting_long_segments", tr.split_vertices},
           {"crossing_z_spread", tr.intersection_z_spread},
           {"constrained_edges", share.constrained.size()}};
+}
+
+// The triangles --max-edge trimming must see final for the tile to trim as the whole TIN does: every cluster
+// of long triangles (joined by a shared corner, which is all the peeling rule looks at) that holds one of
+// `mine`, and every triangle at a corner of such a cluster (whether a corner is on the boundary).
+std::vector<char> trim_zone(const Tin& tin, const std::vector<char>& is_long, const std::vector<char>& mine) {
+  const std::size_t nt = tin.triangles.size(), nv = tin.vertices.size();
+  std::vector<std::size_t> start(nv + 1, 0);  // every triangle at each vertex
+  for (const Triangle& t : tin.triangles)
+    for (Index v : t) ++start[static_cast<std::size_t>(v) + 1];
+  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  std::vector<Index> at(start.back());
+  std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t t = 0; t < nt; ++t)
+    for (Index v : tin.triangles[t]) at[fill[v]++] = static_cast<Index>(t);
+  std::vector<char> zone(nt, 0), seen(nt, 0);
+  std::vector<Index> stack;
+  for (std::size_t t0 = 0; t0 < nt; ++t0) {
+    if (!is_long[t0] || !mine[t0] || seen[t0]) continue;
+    stack.push_back(static_cast<Index>(t0));
+    seen[t0] = 1;
+    while (!stack.empty()) {
+      const Index t = stack.back();
+      stack.pop_back();
+      for (Index v : tin.triangles[t])
+        for (std::size_t k = start[v]; k < start[v + 1]; ++k) {
+          const Index u = at[k];
+          zone[u] = 1;
+          if (is_long[u] && !seen[u]) seen[u] = 1, stack.push_back(u);
+        }
+    }
+  }
+  return zone;
 }
 
 struct Loaded {
@@ -156,6 +190,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
       // The convex hull first: the checks below compare the TIN's boundary with the hull of all points.
       TriangulateOptions hull = o.triangulate;
       hull.sliver_ratio = 0;
+      hull.trim_long = false;  // once the clusters of long triangles are final, below
       tr = triangulate(in.points, lines, hull);
     } catch (const Error& e) {
       // Too few or collinear points around an outlier: a wider neighbourhood, until there is nothing more.
@@ -197,10 +232,19 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
       // Those it owns too: tile 0 owns the triangles only lines made where no tile holds points (tile_share.cpp).
       const std::vector<char> owns = job.constraints ? owned_triangles(job, g, tin, vid, id) : std::vector<char>{};
       const Blockers blockers(tin, tr.constrained_edges, g);
+      std::vector<char> zone;
+      if (o.triangulate.max_edge > 0) {
+        std::vector<char> mine = owned_triangles(job, g, tin, vid, id);
+        for (std::size_t k = 0; k < tin.triangles.size(); ++k)
+          mine[k] = mine[k] || meets_core(tin.vertices[tin.triangles[k][0]], tin.vertices[tin.triangles[k][1]],
+                                          tin.vertices[tin.triangles[k][2]]);
+        zone = trim_zone(tin, long_triangles(tin, o.triangulate.max_edge, &tr.constrained_edges), mine);
+      }
       for (std::size_t k = 0; k < tin.triangles.size(); ++k) {
         const Vec3 &a = tin.vertices[tin.triangles[k][0]], &b = tin.vertices[tin.triangles[k][1]],
                    &c = tin.vertices[tin.triangles[k][2]];
-        if (!meets_core(a, b, c) && (owns.empty() || !owns[k])) continue;
+        const bool in_zone = !zone.empty() && zone[k];
+        if (!meets_core(a, b, c) && (owns.empty() || !owns[k]) && !in_zone) continue;
         ++checked;
         is_final(a, b, c, loaded, src, more, blockers);
         for (int e = 0; e < 3; ++e) {
@@ -210,7 +254,14 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
                                  edge_key(tin.triangles[k][next3(e)], tin.triangles[k][prev3(e)])))
             continue;
           const Vec3 &p = tin.vertices[tin.triangles[k][next3(e)]], &q = tin.vertices[tin.triangles[k][prev3(e)]];
-          if (!meets_core(p, q, q) || on_global_hull(p, q, job.hull)) continue;
+          if ((!meets_core(p, q, q) && !in_zone) || on_global_hull(p, q, job.hull)) continue;
+          if (in_zone) {  // where a cluster reaches the halo's end: the cells beyond
+            const auto gx = static_cast<std::int64_t>(std::floor(std::min(p.x, q.x) / g.cell)),
+                       gy = static_cast<std::int64_t>(std::floor(std::min(p.y, q.y) / g.cell));
+            const auto hx = static_cast<std::int64_t>(std::floor(std::max(p.x, q.x) / g.cell)),
+                       hy = static_cast<std::int64_t>(std::floor(std::max(p.y, q.y) / g.cell));
+            more.add({gx - halo_cells, gy - halo_cells, hx + halo_cells + 1, hy + halo_cells + 1}, src.all());
+          }
           // The halo cut the TIN short of the hull: load a strip along the hull edges near this one.
           for (std::size_t h = 0; h < job.hull.size(); ++h) {
             const Vec3 &h0 = job.hull[h], &h1 = job.hull[(h + 1) % job.hull.size()];
@@ -234,6 +285,16 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
                     " more cells loaded (triangles reaching beyond the halo)");
   }
 
+  // --max-edge as in `run`, on clusters of long triangles that are final whenever they hold one of the tile's.
+  std::size_t long_removed = 0, long_kept = 0;
+  if (o.triangulate.max_edge > 0) {
+    const std::vector<char> before = owned_triangles(job, g, tr.tin, vid, id);
+    const std::vector<char> is_long = long_triangles(tr.tin, o.triangulate.max_edge, &tr.constrained_edges);
+    std::vector<char> removed;
+    trim_long_triangles(tr.tin, o.triangulate.max_edge, &tr.constrained_edges, &removed);
+    for (std::size_t k = 0; k < before.size(); ++k)
+      if (before[k] && is_long[k]) ++(removed[k] ? long_removed : long_kept);
+  }
   // Hull slivers go as in `run`: peeling starts at the TIN's boundary, which meets the tile only on the hull
   // of all points (checked above); where the halo cut the TIN, the peeling stays in the halo.
   if (o.triangulate.sliver_ratio > 0) trim_hull_slivers(tr.tin, o.triangulate.sliver_ratio, &tr.constrained_edges);
@@ -311,6 +372,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
                  {"owned_triangles", {{"delaunay", share.delaunay.size()}, {"optimized", share.optimized.size()}}},
                  {"locked_edges", oo.locked_edges.size()},
                  {"constraints", line_counts},
+                 {"max_edge", {{"removed", long_removed}, {"kept", long_kept}}},
                  {"final_checks", {{"triangles", checked}, {"cells_read", src.cells_read()}, {"rounds", rounds}}},
                  {"contour_pieces", {{"delaunay", del_pieces.size()}, {"optimized", opt_pieces.size()}}},
                  {"optimize", {{"strategy", rep.strategy},

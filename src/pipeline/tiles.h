@@ -18,6 +18,9 @@
 // - Constraints: every tile inserts every breakline and ring (their points' heights draped by the plan), so
 //   the lines' vertices and crossings are the same everywhere, and a triangle whose circumcircle holds no
 //   point that was not loaded is the global constrained Delaunay triangle. Constrained edges stay locked.
+// - --max-edge: the peeling order is geometric (triangulate/trim.h), so a cluster of long triangles (joined
+//   by shared corners) peels the same in every TIN that holds it whole; a tile loads more cells until every
+//   cluster that holds one of its triangles, and every triangle at the cluster's corners, is final.
 // - Locking: the optimiser may swap only edges whose two triangles have all their corners inside the tile.
 //   Every other edge (the seam band and the halo) keeps its Delaunay triangles, which the neighbour sees too.
 // - Seam pass: once every tile is done, merge optimises the band within seam_band of every seam with the
@@ -85,7 +88,7 @@ struct TilePlanOptions {
 
 // Reads every input once, one file at a time, and writes job_dir/manifest.json and job_dir/tiles/ID.bin.
 // Breaklines and boundaries (and a single raster input's outline) go to job_dir/constraints.bin, in the frame,
-// 2D lines draped on the TIN of every point. Throws Error for what tiles cannot honour yet (--max-edge).
+// 2D lines draped on the TIN of every point.
 TileJob plan_tiles(const TilePlanOptions& options, const StageHooks& hooks = {});
 
 // Reads job_dir/manifest.json. Throws Error naming the file when it is missing or not a tinopt tiles manifest.

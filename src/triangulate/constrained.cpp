@@ -387,7 +387,7 @@ TriangulateResult triangulate(std::vector<Vec3> points, const Constraints& const
     Builder(points, constraints, options, r).run(progress);
     if (progress) progress(1.0);
   }
-  const TrimResult trim = trim_long_triangles(r.tin, options.max_edge, &r.constrained_edges);
+  const TrimResult trim = trim_long_triangles(r.tin, options.trim_long ? options.max_edge : 0, &r.constrained_edges);
   r.max_edge_removed = trim.removed;
   r.max_edge_kept = trim.kept;
   r.slivers_removed = trim_hull_slivers(r.tin, options.sliver_ratio, &r.constrained_edges);

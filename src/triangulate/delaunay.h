@@ -17,6 +17,8 @@ struct TriangulateOptions {
   // Triangles with an edge longer than this are removed (0: none), so that bays and voids open up;
   // triangulate/trim.h says which ones stay. Constraint segments longer than this are split first.
   double max_edge = 0;
+  bool trim_long = true;  // false: max_edge splits the constraint segments only; the caller trims (tiles run,
+                          // once the triangles it trims are final)
   // Boundary triangles whose apex lies closer to their boundary edge than this × its length are hull
   // slivers of nearly collinear outline points, removed (triangulate/trim.h; 0: the convex hull stays).
   // 1e-3 is the smallest that gives every measured grid exactly its own triangles (lon/lat DEMs, a rotated

@@ -1,8 +1,10 @@
 #include "triangulate/trim.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 namespace tinopt {
 namespace {
@@ -25,11 +27,22 @@ double longest_edge_squared(const Tin& tin, const Triangle& t, const std::vector
   return m;
 }
 
+// A triangle's place in the peeling order: its corners' XY, sorted. Not its index, so that every part of a
+// TIN that holds the triangle and its neighbours (a tile with its halo) peels it the same way.
+std::array<double, 6> order_key(const Tin& tin, Index t) {
+  std::array<std::pair<double, double>, 3> c;
+  for (int k = 0; k < 3; ++k) c[k] = {tin.vertices[tin.triangles[t][k]].x, tin.vertices[tin.triangles[t][k]].y};
+  std::sort(c.begin(), c.end());
+  return {c[0].first, c[0].second, c[1].first, c[1].second, c[2].first, c[2].second};
+}
+
 // Removes the triangles `goes(t)` names (asked again whenever a neighbour went), repeatedly, unless that
-// would leave a corner without a triangle or pinch the TIN; `candidates` are the ones to ask first.
+// would leave a corner without a triangle or pinch the TIN; `candidates` are the ones to ask first, in
+// order_key order, a removed triangle's neighbours next (the smallest key first).
 // Returns the triangles removed; compacts the TIN and `constrained` when any went.
 template <class Goes>
-std::size_t peel(Tin& tin, std::vector<Index> candidates, Goes&& goes, std::vector<std::array<Index, 2>>* constrained) {
+std::size_t peel(Tin& tin, std::vector<Index> candidates, Goes&& goes, std::vector<std::array<Index, 2>>* constrained,
+                 std::vector<char>* removed_out = nullptr) {
   const std::size_t nt = tin.triangles.size();
   std::vector<char> removed(nt, 0), boundary(tin.vertices.size(), 0);
   for (std::size_t t = 0; t < nt; ++t)
@@ -46,7 +59,8 @@ std::size_t peel(Tin& tin, std::vector<Index> candidates, Goes&& goes, std::vect
     return true;
   };
   std::vector<Index>& work = candidates;
-  std::reverse(work.begin(), work.end());  // taken from the back: the lowest-numbered first
+  auto later = [&](Index a, Index b) { return order_key(tin, a) > order_key(tin, b); };
+  std::sort(work.begin(), work.end(), later);  // taken from the back: the smallest key first
   std::size_t count = 0;
   while (!work.empty()) {
     const Index t = work.back();
@@ -54,15 +68,20 @@ std::size_t peel(Tin& tin, std::vector<Index> candidates, Goes&& goes, std::vect
     if (removed[t] || !goes(static_cast<std::size_t>(t)) || !removable(t)) continue;
     removed[t] = 1;
     ++count;
+    Triangle next{kNone, kNone, kNone};
     for (Index i = 0; i < 3; ++i) {
       boundary[tin.triangles[t][i]] = 1;
       const Index n = tin.neighbours[t][i];
       if (n == kNone) continue;
       tin.neighbours[n][neighbour_slot(tin.neighbours[n], t)] = kNone;
-      // Refused before for a pinch, which an edge gone at the corner can lift, or not on the boundary yet.
-      work.push_back(n);
+      next[i] = n;
     }
+    // Refused before for a pinch, which an edge gone at the corner can lift, or not on the boundary yet.
+    std::sort(next.begin(), next.end(), [&](Index a, Index b) { return b == kNone ? a != kNone : a != kNone && later(a, b); });
+    for (Index n : next)
+      if (n != kNone) work.push_back(n);
   }
+  if (removed_out) *removed_out = removed;
   if (count == 0) return 0;
   // A constrained edge can only be lost with a removed triangle: only those triangles' edges are checked.
   std::vector<std::uint64_t> lost;
@@ -132,18 +151,26 @@ double sliver_ratio(const Tin& tin, std::size_t t, const std::vector<std::uint64
 
 double hull_sliver_ratio(const Tin& tin, std::size_t t) { return sliver_ratio(tin, t, {}); }
 
-TrimResult trim_long_triangles(Tin& tin, double max_edge, std::vector<std::array<Index, 2>>* constrained) {
-  TrimResult r;
-  if (!(max_edge > 0)) return r;
-  const std::size_t nt = tin.triangles.size();
-  const double limit = max_edge * max_edge;
+std::vector<char> long_triangles(const Tin& tin, double max_edge, const std::vector<std::array<Index, 2>>* constrained) {
+  std::vector<char> is_long(tin.triangles.size(), 0);
+  if (!(max_edge > 0)) return is_long;
   const std::vector<std::uint64_t> keys = sorted_keys(constrained);
-  std::vector<char> is_long(nt, 0);
+  for (std::size_t t = 0; t < tin.triangles.size(); ++t)
+    is_long[t] = longest_edge_squared(tin, tin.triangles[t], keys) > max_edge * max_edge;
+  return is_long;
+}
+
+TrimResult trim_long_triangles(Tin& tin, double max_edge, std::vector<std::array<Index, 2>>* constrained,
+                               std::vector<char>* removed) {
+  TrimResult r;
+  if (removed) removed->assign(tin.triangles.size(), 0);
+  if (!(max_edge > 0)) return r;
+  const std::vector<char> is_long = long_triangles(tin, max_edge, constrained);
   std::vector<Index> candidates;
-  for (std::size_t t = 0; t < nt; ++t)
-    if ((is_long[t] = longest_edge_squared(tin, tin.triangles[t], keys) > limit)) candidates.push_back(static_cast<Index>(t));
+  for (std::size_t t = 0; t < is_long.size(); ++t)
+    if (is_long[t]) candidates.push_back(static_cast<Index>(t));
   const std::size_t long_ones = candidates.size();
-  r.removed = peel(tin, std::move(candidates), [&](std::size_t t) { return is_long[t] != 0; }, constrained);
+  r.removed = peel(tin, std::move(candidates), [&](std::size_t t) { return is_long[t] != 0; }, constrained, removed);
   r.kept = long_ones - r.removed;
   return r;
 }

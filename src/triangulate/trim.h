@@ -20,7 +20,14 @@ struct TrimResult {
 // two parts of the TIN at a single vertex (its corner on the boundary, both its edges there interior).
 // Interior triangles may go too, so a void inside the data (a lake) opens as a hole. The triangles keep
 // their order; `constrained` (vertex pairs) loses the edges no triangle has any more.
-TrimResult trim_long_triangles(Tin& tin, double max_edge, std::vector<std::array<Index, 2>>* constrained = nullptr);
+// The peeling order is the triangles' corners' XY, not their index: a part of the TIN that holds a cluster of
+// long triangles with their neighbours (a tile with its halo) trims it as the whole TIN does. `removed`: 1
+// for each triangle (numbered before the call) that went.
+TrimResult trim_long_triangles(Tin& tin, double max_edge, std::vector<std::array<Index, 2>>* constrained = nullptr,
+                               std::vector<char>* removed = nullptr);
+
+// 1 for each triangle with an edge longer than max_edge that is not in `constrained`: trim_long_triangles' candidates.
+std::vector<char> long_triangles(const Tin& tin, double max_edge, const std::vector<std::array<Index, 2>>* constrained = nullptr);
 
 // Hull slivers: a triangle on the boundary whose apex lies within max_ratio × the length of its boundary
 // edge from that edge (height over base) exists only because the outline points there are nearly, not

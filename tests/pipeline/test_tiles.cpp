@@ -371,14 +371,45 @@ TEST(TilesPlan, DefaultTileSizeKeepsOneTileUnderTheMemoryBudget) {
   EXPECT_LE(m["memory_per_tile_bytes"].get<double>(), 2.0 * static_cast<double>(p.memory_budget) + (64 << 20));
 }
 
-TEST(TilesPlan, RefusesWhatTiledRunsCannotDoYet) {
+// --max-edge across seams: two lakes, one across a tile corner, one across a seam, and a bay cut into the
+// outline, in sparse random points; the long triangles form clusters that reach over the seams, which each
+// tile must hold whole (and final) to peel them as the single run does.
+TEST(TilesWithMaxEdge, MergedTinIsTheSingleRunsTrimmedTin) {
   TempDir tmp;
-  write_xyz(tmp / "p.xyz", test::random_points(100, 1));
-  TilePlanOptions p;
-  p.run = base_options(tmp / "p.xyz", Strategy::None);
-  p.job_dir = tmp / "job";
-  p.run.triangulate.max_edge = 5;
-  EXPECT_NE(test::error_of([&] { plan_tiles(p); }).find("--max-edge"), std::string::npos);
+  const terrains::RoadParams road{};
+  std::vector<Vec3> points = terrains::sample_lidar(terrains::extent(road), 6000, terrains::LidarPattern::Random, 5,
+                                                    [&](double x, double y) { return terrains::road_height(road, x, y); });
+  std::erase_if(points, [&](const Vec3& p) {
+    const double u = p.x - road.origin_x, v = p.y - road.origin_y;
+    return std::hypot(u - 80, v - 80) < 25 || std::hypot(u - 160, v - 120) < 18 || (u > 110 && u < 140 && v < 60);
+  });
+  write_xyz(tmp / "lakes.xyz", points);
+  RunOptions o = base_options(tmp / "lakes.xyz", Strategy::None);
+  o.triangulate.max_edge = 6;
+  const Tiled t = tiled_run(o, tmp / "job", tmp / "out", 80);
+  ASSERT_EQ(t.job.tiles.size(), 9u);
+  const RunResult single = single_run(o, tmp / "single");
+  const Tin merged = read_tin(tmp / "out/delaunay.ply"), one = read_tin(tmp / "single/delaunay.ply");
+  EXPECT_EQ(merged.triangles.size(), one.triangles.size());
+  EXPECT_TRUE(triangle_set(merged) == triangle_set(one));
+  const json& a = t.merged.report["constraints"];
+  const json& b = single.report["constraints"];
+  EXPECT_EQ(a["max_edge_removed"], b["max_edge_removed"]);
+  EXPECT_EQ(a["max_edge_kept"], b["max_edge_kept"]);
+  EXPECT_GT(b["max_edge_removed"].get<int>(), 100);
+  const json& v = single.report["tins"]["delaunay"]["validation"];
+  EXPECT_GE(v["boundary_loops"].get<int>(), 3) << v;  // the outline and both lakes
+  EXPECT_EQ(t.merged.report["tins"]["delaunay"]["validation"], v);
+  EXPECT_EQ(ends_inside(merged, tmp / "out/contours-delaunay.geojson"), 0u);
+  // Annealed, the tiles optimise the trimmed TIN as `run` does: valid, with the same outline.
+  RunOptions an = o;
+  an.optimize.strategy = Strategy::Greedy;
+  tiled_run(an, tmp / "job-greedy", tmp / "out-greedy", 80);
+  const Tin g = read_tin(tmp / "out-greedy/optimized.ply");
+  const Validation gv = validate(g, {.terrain = true});
+  EXPECT_TRUE(gv.ok) << (gv.problems.empty() ? "" : gv.problems.front());
+  EXPECT_EQ(gv.boundary_loops, static_cast<std::size_t>(v["boundary_loops"].get<int>()));
+  EXPECT_LT(rel(compute_stats(g).xy_area, compute_stats(one).xy_area), 1e-12);
 }
 
 // Breaklines and a boundary with a hole, across the seams of 3 x 3 tiles: the road without points on its
