@@ -204,13 +204,7 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
     if (band_triangles > 0) {
       OptimizeOptions oo = o.optimize;
       oo.locked_edges = locked_edges(band.tin, in_band);
-      if (!constrained.empty()) {
-        std::vector<Index> local(optimized.vertices.size(), kNone);
-        for (std::size_t k = 0; k < band.vertex.size(); ++k) local[band.vertex[k]] = static_cast<Index>(k);
-        for (const auto& e : constrained)
-          if (local[e[0]] != kNone && local[e[1]] != kNone)
-            oo.locked_edges.push_back({std::min(local[e[0]], local[e[1]]), std::max(local[e[0]], local[e[1]])});
-      }
+      lock_in_sub(band, constrained, oo.locked_edges);
       band_report = optimize(band.tin, oo, hooks.on_level);
       optimized = put_back(optimized, band);
       build_neighbours(optimized, job.dir + ": optimised TIN after the seam pass");

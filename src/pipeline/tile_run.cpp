@@ -307,13 +307,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
   SubTin sub = sub_tin(tr.tin, in_tile);
   OptimizeOptions oo = o.optimize;
   oo.locked_edges = locked_edges(sub.tin, in_tile);
-  if (!tr.constrained_edges.empty()) {
-    std::vector<Index> local(tr.tin.vertices.size(), kNone);
-    for (std::size_t k = 0; k < sub.vertex.size(); ++k) local[sub.vertex[k]] = static_cast<Index>(k);
-    for (const auto& e : tr.constrained_edges)
-      if (local[e[0]] != kNone && local[e[1]] != kNone)
-        oo.locked_edges.push_back({std::min(local[e[0]], local[e[1]]), std::max(local[e[0]], local[e[1]])});
-  }
+  lock_in_sub(sub, tr.constrained_edges, oo.locked_edges);
   const OptimizeReport rep = optimize(sub.tin, oo, hooks.on_level);
   Tin optimized = put_back(tr.tin, sub);
   timings["optimize"] = seconds_since(t3);

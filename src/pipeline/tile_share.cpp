@@ -48,6 +48,19 @@ SubTin sub_tin(const Tin& tin, const VertexTest& free) {
   return s;
 }
 
+void lock_in_sub(const SubTin& sub, const std::vector<std::array<Index, 2>>& edges, std::vector<std::array<Index, 2>>& locked) {
+  if (edges.empty()) return;
+  Index most = 0;
+  for (Index v : sub.vertex) most = std::max(most, v);
+  std::vector<Index> local(static_cast<std::size_t>(most) + 1, kNone);
+  for (std::size_t k = 0; k < sub.vertex.size(); ++k) local[sub.vertex[k]] = static_cast<Index>(k);
+  auto in_sub = [&](Index v) { return v <= most ? local[v] : kNone; };
+  for (const auto& e : edges) {
+    const Index a = in_sub(e[0]), b = in_sub(e[1]);
+    if (a != kNone && b != kNone) locked.push_back({std::min(a, b), std::max(a, b)});
+  }
+}
+
 Tin put_back(const Tin& tin, const SubTin& sub) {
   Tin out;
   out.vertices = tin.vertices;

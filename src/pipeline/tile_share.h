@@ -64,6 +64,9 @@ struct SubTin {
   std::vector<std::size_t> triangle; // sub triangle -> triangle of the whole TIN it was
 };
 SubTin sub_tin(const Tin& tin, const VertexTest& free);
+// Appends the edges (vertex pairs of the whole TIN, e.g. its constrained edges) that lie in `sub` to `locked`,
+// as pairs of sub's vertices (a < b).
+void lock_in_sub(const SubTin& sub, const std::vector<std::array<Index, 2>>& edges, std::vector<std::array<Index, 2>>& locked);
 // `tin` with the triangles `sub` came from replaced by sub's (same count; neighbours not rebuilt).
 Tin put_back(const Tin& tin, const SubTin& sub);
 

@@ -19,6 +19,7 @@
 #include "crs/metric_frame.h"
 #include "io/tin_io.h"
 #include "pipeline/run_pipeline.h"
+#include "pipeline/stages.h"
 #include "pipeline/tile_files.h"
 #include "pipeline/tiles.h"
 #include "terrains.h"
@@ -401,7 +402,7 @@ TEST(TilesWithMaxEdge, MergedTinIsTheSingleRunsTrimmedTin) {
   EXPECT_GE(v["boundary_loops"].get<int>(), 3) << v;  // the outline and both lakes
   EXPECT_EQ(t.merged.report["tins"]["delaunay"]["validation"], v);
   EXPECT_EQ(ends_inside(merged, tmp / "out/contours-delaunay.geojson"), 0u);
-  // Annealed, the tiles optimise the trimmed TIN as `run` does: valid, with the same outline.
+  // Optimised (greedy), the tiles work on the trimmed TIN as `run` does: valid, with the same outline.
   RunOptions an = o;
   an.optimize.strategy = Strategy::Greedy;
   tiled_run(an, tmp / "job-greedy", tmp / "out-greedy", 80);
@@ -413,8 +414,9 @@ TEST(TilesWithMaxEdge, MergedTinIsTheSingleRunsTrimmedTin) {
 }
 
 // Breaklines and a boundary with a hole, across the seams of 3 x 3 tiles: the road without points on its
-// creases, the four creases as 3D breaklines, a 2D line (draped) across them, clipped to a concave ring
-// with a hole. Every tile inserts every line, so the merge is the single run's constrained TIN.
+// creases, the four creases as 3D breaklines, a 2D line (draped) across them, a dyke the optimiser would
+// flatten, clipped to a concave ring with a hole. Every tile inserts every line, so the merge is the single
+// run's constrained TIN.
 class ConstrainedTiles : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -437,6 +439,13 @@ class ConstrainedTiles : public ::testing::Test {
     for (const terrains::RoadCreaseLine& l : terrains::road_crease_lines(road_, 3.0)) creases_.push_back(l.points), add(l.points, true);
     const double x0 = road_.origin_x, y0 = road_.origin_y;
     add({{x0 + 15, y0 + 20, 0}, {x0 + 95, y0 + 105, 0}, {x0 + 185, y0 + 170, 0}}, false);
+    // A dyke: a 3D line 1.5 m above the ground, across four tiles; the optimiser would flatten it.
+    std::vector<Vec3> dyke;
+    for (int k = 0; k <= 160; ++k) {
+      const double x = x0 + 20 + k, y = y0 + 150 - 0.6875 * k;
+      dyke.push_back({x, y, terrains::road_height(road_, x, y) + 1.5});
+    }
+    add(dyke, true);
     test::write_file(*tmp_ / "lines.geojson", R"({"type": "FeatureCollection", "features": [)" + features + "]}");
     auto pt = [&](double u, double v) {
       std::snprintf(line, sizeof line, "[%.17g, %.17g]", x0 + u, y0 + v);
@@ -470,6 +479,24 @@ class ConstrainedTiles : public ::testing::Test {
         if (a != at.end() && b != at.end()) n += edges.count({std::min(a->second, b->second), std::max(a->second, b->second)});
       }
     return n;
+  }
+  // How many of the single run's constrained edges (creases, the 2D line, the rings, cut where they cross)
+  // are edges of the TIN, and how many there are.
+  static std::pair<std::size_t, std::size_t> constrained_kept(const Tin& tin) {
+    const RunOptions o = options(Strategy::None);
+    const PointsTin p = points_to_tin(o.inputs, o.read, o.triangulate, {}, {}, o.constraints);
+    std::map<std::pair<double, double>, Index> at;
+    for (std::size_t v = 0; v < tin.vertices.size(); ++v) at[{tin.vertices[v].x, tin.vertices[v].y}] = static_cast<Index>(v);
+    std::set<std::pair<Index, Index>> edges;
+    for (const Triangle& t : tin.triangles)
+      for (int i = 0; i < 3; ++i) edges.insert({std::min(t[i], t[(i + 1) % 3]), std::max(t[i], t[(i + 1) % 3])});
+    std::size_t kept = 0;
+    const std::vector<Vec3>& v = p.triangulation.tin.vertices;
+    for (const auto& e : p.triangulation.constrained_edges) {
+      const auto a = at.find({v[e[0]].x, v[e[0]].y}), b = at.find({v[e[1]].x, v[e[1]].y});
+      if (a != at.end() && b != at.end()) kept += edges.count({std::min(a->second, b->second), std::max(a->second, b->second)});
+    }
+    return {kept, p.triangulation.constrained_edges.size()};
   }
   static std::size_t crease_segments() {
     std::size_t n = 0;
@@ -515,7 +542,7 @@ TEST_F(ConstrainedTiles, DelaunayMergeIsTheSingleRunsConstrainedTinWithItsHeight
     EXPECT_LT(rel(a["contours"][w]["total_length"], b["contours"][w]["total_length"]), 1e-12) << w;
   }
   EXPECT_EQ(ends_inside(merged, *tmp_ / "out-none/contours-delaunay.geojson"), 0u);
-  // LandXML keeps the breaklines as chains in the merge too: the five lines, each one chain here.
+  // LandXML keeps the breaklines as chains in the merge too.
   RunOptions x = o;
   x.tin_format = "xml";
   tiled_run(x, *tmp_ / "job-xml", *tmp_ / "out-xml", 80);
@@ -527,25 +554,28 @@ TEST_F(ConstrainedTiles, DelaunayMergeIsTheSingleRunsConstrainedTinWithItsHeight
     return n;
   };
   EXPECT_EQ(count(mx, "<Breakline"), count(sx, "<Breakline"));
-  EXPECT_GE(count(sx, "<Breakline"), 5u);
+  EXPECT_GE(count(sx, "<Breakline"), 6u);  // the six lines, cut where they leave the boundary
 }
 
 TEST_F(ConstrainedTiles, OptimisedMergeKeepsEveryConstrainedEdgeAndIsValid) {
-  const RunOptions o = options(Strategy::Greedy);
-  tiled_run(o, *tmp_ / "job-greedy", *tmp_ / "out-greedy", 80);
-  single_run(o, *tmp_ / "single-greedy");
-  const Tin merged = read_tin(*tmp_ / "out-greedy/optimized.ply"), single = read_tin(*tmp_ / "single-greedy/optimized.ply");
+  const RunOptions o = options(Strategy::Anneal);
+  tiled_run(o, *tmp_ / "job-anneal", *tmp_ / "out-anneal", 80);
+  single_run(o, *tmp_ / "single-anneal");
+  const Tin merged = read_tin(*tmp_ / "out-anneal/optimized.ply"), single = read_tin(*tmp_ / "single-anneal/optimized.ply");
   const Validation v = validate(merged, {.terrain = true});
   EXPECT_TRUE(v.ok) << (v.problems.empty() ? "" : v.problems.front());
   EXPECT_EQ(v.boundary_loops, 2u);
   EXPECT_EQ(crease_edges(merged), crease_edges(single));
-  EXPECT_EQ(crease_edges(merged), crease_edges(read_tin(*tmp_ / "out-greedy/delaunay.ply")));
-  const json a = read_json(*tmp_ / "out-greedy/report.json"), b = read_json(*tmp_ / "single-greedy/report.json");
+  EXPECT_EQ(crease_edges(merged), crease_edges(read_tin(*tmp_ / "out-anneal/delaunay.ply")));
+  const auto [kept, all] = constrained_kept(merged);
+  EXPECT_EQ(kept, all);
+  EXPECT_GT(all, 200u);
+  const json a = read_json(*tmp_ / "out-anneal/report.json"), b = read_json(*tmp_ / "single-anneal/report.json");
   EXPECT_EQ(a["constraints"]["constrained_edges"], b["constraints"]["constrained_edges"]);
   EXPECT_LT(rel(compute_stats(merged).xy_area, compute_stats(single).xy_area), 1e-12);
   const double f_merged = total_energy(merged, {}), f_single = total_energy(single, {});
   EXPECT_LT(rel(f_merged, f_single), 0.01) << f_merged << " vs " << f_single;
-  EXPECT_LT(f_merged, total_energy(read_tin(*tmp_ / "out-greedy/delaunay.ply"), {}));
+  EXPECT_LT(f_merged, total_energy(read_tin(*tmp_ / "out-anneal/delaunay.ply"), {}));
   EXPECT_GT(a["optimize"]["swaps"].get<int>(), 100);
 }
 
