@@ -465,38 +465,36 @@ class ConstrainedTiles : public ::testing::Test {
     o.constraints.boundary = {*tmp_ / "area.geojson"};
     return o;
   }
-  // How many of the creases' segments are edges of the TIN (a crossing splits one).
-  static std::size_t crease_edges(const Tin& tin) {
+  // How many of the segments (by their ends' XY) are edges of the TIN.
+  static std::size_t edges_among(const Tin& tin, const std::vector<std::array<Vec3, 2>>& segments) {
     std::map<std::pair<double, double>, Index> at;
     for (std::size_t v = 0; v < tin.vertices.size(); ++v) at[{tin.vertices[v].x, tin.vertices[v].y}] = static_cast<Index>(v);
     std::set<std::pair<Index, Index>> edges;
     for (const Triangle& t : tin.triangles)
       for (int i = 0; i < 3; ++i) edges.insert({std::min(t[i], t[(i + 1) % 3]), std::max(t[i], t[(i + 1) % 3])});
     std::size_t n = 0;
-    for (const std::vector<Vec3>& l : creases_)
-      for (std::size_t i = 0; i + 1 < l.size(); ++i) {
-        const auto a = at.find({l[i].x, l[i].y}), b = at.find({l[i + 1].x, l[i + 1].y});
-        if (a != at.end() && b != at.end()) n += edges.count({std::min(a->second, b->second), std::max(a->second, b->second)});
-      }
+    for (const auto& [p, q] : segments) {
+      const auto a = at.find({p.x, p.y}), b = at.find({q.x, q.y});
+      if (a != at.end() && b != at.end()) n += edges.count({std::min(a->second, b->second), std::max(a->second, b->second)});
+    }
     return n;
   }
-  // How many of the single run's constrained edges (creases, the 2D line, the rings, cut where they cross)
-  // are edges of the TIN, and how many there are.
+  // How many of the creases' segments are edges of the TIN (a crossing splits one).
+  static std::size_t crease_edges(const Tin& tin) {
+    std::vector<std::array<Vec3, 2>> segments;
+    for (const std::vector<Vec3>& l : creases_)
+      for (std::size_t i = 0; i + 1 < l.size(); ++i) segments.push_back({l[i], l[i + 1]});
+    return edges_among(tin, segments);
+  }
+  // How many of the single run's constrained edges (creases, the other lines, the rings, cut where they
+  // cross) are edges of the TIN, and how many there are.
   static std::pair<std::size_t, std::size_t> constrained_kept(const Tin& tin) {
     const RunOptions o = options(Strategy::None);
     const PointsTin p = points_to_tin(o.inputs, o.read, o.triangulate, {}, {}, o.constraints);
-    std::map<std::pair<double, double>, Index> at;
-    for (std::size_t v = 0; v < tin.vertices.size(); ++v) at[{tin.vertices[v].x, tin.vertices[v].y}] = static_cast<Index>(v);
-    std::set<std::pair<Index, Index>> edges;
-    for (const Triangle& t : tin.triangles)
-      for (int i = 0; i < 3; ++i) edges.insert({std::min(t[i], t[(i + 1) % 3]), std::max(t[i], t[(i + 1) % 3])});
-    std::size_t kept = 0;
-    const std::vector<Vec3>& v = p.triangulation.tin.vertices;
-    for (const auto& e : p.triangulation.constrained_edges) {
-      const auto a = at.find({v[e[0]].x, v[e[0]].y}), b = at.find({v[e[1]].x, v[e[1]].y});
-      if (a != at.end() && b != at.end()) kept += edges.count({std::min(a->second, b->second), std::max(a->second, b->second)});
-    }
-    return {kept, p.triangulation.constrained_edges.size()};
+    std::vector<std::array<Vec3, 2>> segments;
+    for (const auto& e : p.triangulation.constrained_edges)
+      segments.push_back({p.triangulation.tin.vertices[e[0]], p.triangulation.tin.vertices[e[1]]});
+    return {edges_among(tin, segments), segments.size()};
   }
   static std::size_t crease_segments() {
     std::size_t n = 0;
