@@ -230,11 +230,12 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
                std::max({a.y, b.y, c.y}) >= core.y0 && std::min({a.y, b.y, c.y}) <= core.y1;
       };
       // Those it owns too: tile 0 owns the triangles only lines made where no tile holds points (tile_share.cpp).
-      const std::vector<char> owns = job.constraints ? owned_triangles(job, g, tin, vid, id) : std::vector<char>{};
+      const bool trims = o.triangulate.max_edge > 0;
+      const std::vector<char> owns = job.constraints || trims ? owned_triangles(job, g, tin, vid, id) : std::vector<char>{};
       const Blockers blockers(tin, tr.constrained_edges, g);
       std::vector<char> zone;
-      if (o.triangulate.max_edge > 0) {
-        std::vector<char> mine = owned_triangles(job, g, tin, vid, id);
+      if (trims) {
+        std::vector<char> mine = owns;
         for (std::size_t k = 0; k < tin.triangles.size(); ++k)
           mine[k] = mine[k] || meets_core(tin.vertices[tin.triangles[k][0]], tin.vertices[tin.triangles[k][1]],
                                           tin.vertices[tin.triangles[k][2]]);
