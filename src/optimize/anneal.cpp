@@ -69,6 +69,7 @@ bool will_evaluate(EvalCache& cache, Index e) {
 
 void prefetch_edge(const OptMesh& m, const EvalCache& cache, Index e) {
   __builtin_prefetch(&m.edge_half[e]);
+  __builtin_prefetch(&m.locked[e]);
   __builtin_prefetch(&cache.code[e]);
   __builtin_prefetch(&cache.delta[e]);
 }
@@ -104,6 +105,14 @@ void prefetch_around(const OptMesh& m, EvalCache& cache, Index e) {
       __builtin_prefetch(&m.valence[m.tin->triangles[x][k]]);
     }
   for (Index v : m.tin->triangles[n]) __builtin_prefetch(&m.tin->vertices[v]);
+}
+
+// Metropolis (eq. 5): an uphill change of x = delta / T is accepted with probability exp(-x), i.e. when
+// u < exp(-x). From x = 0.5 up, exp(-x) < 1 / (1 + x + x^2/2) by at least 1.4 %, far beyond rounding, so
+// most refusals are decided by that bound without calling exp, and every answer is the plain test's.
+bool accepts_uphill(double u, double x) {
+  if (x >= 0.5 && u * (1 + x * (1 + x / 2)) >= 1) return false;
+  return u < std::exp(-x);
 }
 
 template <class T>
@@ -153,15 +162,15 @@ RegionLevel sweep_region(OptMesh& m, const std::uint8_t* owner, const std::uint8
     bool fresh = false;
     std::uint8_t code = cache.get(e);
     if (code == kStale) {
-      ev = evaluate_swap(m, e);
+      evaluate_swap(m, e, ev);
       fresh = true;
       code = cache.store(e, ev, floor);
       if (code >= kRejected) ++out.counters.rejected[code - kRejected];
     }
     if (code != kAllowed) return;
     const double d = cache.delta[e];
-    if (d > 0 && (d >= kHopeless * temperature || rng.uniform() >= std::exp(-d / temperature))) return;
-    if (!fresh) ev = evaluate_swap(m, e);  // a cache hit has only the delta; apply needs the rest
+    if (d > 0 && (d >= kHopeless * temperature || !accepts_uphill(rng.uniform(), d / temperature))) return;
+    if (!fresh) evaluate_swap(m, e, ev);  // a cache hit has only the delta; apply needs the rest
     if (owner && (owner[ev.quad.r] != region || owner[ev.quad.s] != region)) return;  // on the border
     apply_swap(m, e, ev);
     out.delta += ev.delta;

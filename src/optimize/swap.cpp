@@ -246,20 +246,26 @@ void edge_energy_delta(const OptMesh& m, Index e, const OuterEdges& outer, SwapE
 
 // The rules in the order of docs/optimizer.md (each rejection counted under the first rule that fails),
 // then the energy change of the five edges that change.
-SwapEval evaluate_swap(const OptMesh& m, Index e) {
-  SwapEval ev;
+void evaluate_swap(const OptMesh& m, Index e, SwapEval& ev) {
+  // Every other field is written before it is read, on each path that reads it.
+  ev.delta = ev.scale = 0;
   if (m.locked[e]) {
     ev.rejection = Rejection::Locked;
-    return ev;
+    return;
   }
   ev.quad = quad_of(m, e);
-  if ((ev.rejection = corner_rules(m, ev.quad)) != Rejection::None) return ev;
-  if ((ev.rejection = new_triangle_rules(m, ev)) != Rejection::None) return ev;
+  if ((ev.rejection = corner_rules(m, ev.quad)) != Rejection::None) return;
+  if ((ev.rejection = new_triangle_rules(m, ev)) != Rejection::None) return;
   const OuterEdges outer = outer_edges(m, ev);
-  if ((ev.rejection = dihedral_rule(m, ev, outer)) != Rejection::None) return ev;
+  if ((ev.rejection = dihedral_rule(m, ev, outer)) != Rejection::None) return;
   ev.new_length = edge_length(*m.tin, ev.quad.r, ev.quad.s);
   if (m.energy.kind == EnergyKind::Curvature) curvature_delta(m, outer, ev);
   else edge_energy_delta(m, e, outer, ev);
+}
+
+SwapEval evaluate_swap(const OptMesh& m, Index e) {
+  SwapEval ev;
+  evaluate_swap(m, e, ev);
   return ev;
 }
 
