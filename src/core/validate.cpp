@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <numbers>
 
 #include "core/fork_join.h"
 #include "core/predicates.h"
@@ -134,24 +133,33 @@ class Checker {
     });
   }
 
-  // Every directed half-edge once; a boundary half-edge has no reversed twin anywhere.
+  // Every directed half-edge once; a boundary half-edge has no reversed twin anywhere. The half-edges
+  // a -> b are grouped by a (counting sort: an offset per vertex, then each b), so a twin is looked for
+  // among the few edges leaving one vertex. Sorting 64-bit keys of all half-edges took three times as
+  // long, with twice the memory.
   void check_edges() {
-    const std::size_t nt = tin_.triangles.size();
-    half_.resize(3 * nt);
-    // Each half sorted on its thread, then merged: the same sorted keys as one sort.
-    in_halves(split_, [&](int k) {
-      const HalfRange r = half_of(nt, k, split_);
-      for (std::size_t t = r.begin; t < r.end; ++t)
-        for (Index i = 0; i < 3; ++i)
-          half_[3 * t + i] = key(tin_.triangles[t][next3(i)], tin_.triangles[t][prev3(i)]);
-      std::sort(half_.begin() + 3 * r.begin, half_.begin() + 3 * r.end);
-    });
-    if (split_) std::inplace_merge(half_.begin(), half_.begin() + 3 * half_of(nt, 1, true).begin, half_.end());
-    in_order(half_.size(), [&](int, std::size_t lo, std::size_t hi, Problems& found) {
-      for (std::size_t k = std::max<std::size_t>(lo, 1); k < hi; ++k)
-        if (half_[k] == half_[k - 1])
-          found.add("edge (" + std::to_string(half_[k] >> 32) + ", " + std::to_string(half_[k] & 0xffffffffu) +
-                    ") is used twice in the same direction (non-manifold or inconsistently oriented)");
+    const std::size_t nt = tin_.triangles.size(), nv = tin_.vertices.size();
+    std::vector<std::size_t> first(nv + 1, 0);
+    for (const Triangle& tri : tin_.triangles)
+      for (Index i = 0; i < 3; ++i) ++first[tri[next3(i)] + 1];
+    for (std::size_t v = 0; v < nv; ++v) first[v + 1] += first[v];
+    std::vector<Index> to(3 * nt);
+    {
+      std::vector<std::size_t> fill(first.begin(), first.end() - 1);
+      for (const Triangle& tri : tin_.triangles)
+        for (Index i = 0; i < 3; ++i) to[fill[tri[next3(i)]]++] = tri[prev3(i)];
+    }
+    // In order of (a, b), as the listing of a sort of all half-edges would give them.
+    in_order(nv, [&](int, std::size_t lo, std::size_t hi, Problems& found) {
+      for (std::size_t a = lo; a < hi; ++a) {
+        Index* out = to.data() + first[a];
+        const std::size_t n = first[a + 1] - first[a];
+        std::sort(out, out + n);
+        for (std::size_t k = 1; k < n; ++k)
+          if (out[k] == out[k - 1])
+            found.add("edge (" + std::to_string(a) + ", " + std::to_string(out[k]) +
+                      ") is used twice in the same direction (non-manifold or inconsistently oriented)");
+      }
     });
     std::size_t boundary[2] = {0, 0};
     in_order(nt, [&](int k, std::size_t lo, std::size_t hi, Problems& found) {
@@ -161,17 +169,13 @@ class Checker {
           if (tin_.neighbours[t][i] != kNone) continue;
           ++count;
           const Index a = tin_.triangles[t][next3(i)], b = tin_.triangles[t][prev3(i)];
-          if (std::binary_search(half_.begin(), half_.end(), key(b, a)))
+          if (std::binary_search(to.begin() + static_cast<std::ptrdiff_t>(first[b]),
+                                 to.begin() + static_cast<std::ptrdiff_t>(first[b + 1]), a))
             found.add("edge (" + std::to_string(a) + ", " + std::to_string(b) + ") of " + tri_name(t) +
                       " is marked boundary but another triangle shares it");
         }
     });
     v_.boundary_edges = boundary[0] + boundary[1];
-    half_ = {};  // hundreds of megabytes for a large TIN, not needed after this
-  }
-
-  static std::uint64_t key(Index a, Index b) {
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
   }
 
   // Walk the fan of each vertex through the neighbour table; it must reach every incident triangle.
@@ -325,24 +329,25 @@ class Checker {
   // inside every loop, each point of the plane is covered at most once, whatever the holes and components.
   void check_plan_overlap() {
     const std::size_t nv = tin_.vertices.size();
-    // Each half of the triangles sums its corner angles into its own array (the second only when split).
-    // A sum differs from another order's in its last bits, but an interior fan's is 2 pi times its
-    // wrapping number up to rounding, far from the 3 pi the test draws the line at: the same answer.
-    std::vector<double> angle[2];
-    angle[0].assign(nv, 0.0);
-    if (split_) angle[1].assign(nv, 0.0);
+    // How often each vertex's fan wraps around it: the corners (v, a, b) whose angle holds the ray from v
+    // towards +x, i.e. a.y <= v.y < b.y. Every triangle is strictly counter-clockwise here (checked
+    // before), so each corner's angle is below pi and that test is exact: an interior fan crosses the ray
+    // once per turn. Comparisons only (a sum of atan2 corner angles took a third of the check). Each half
+    // of the triangles counts into its own array (the second only when split).
+    std::vector<std::uint8_t> turns[2];
+    turns[0].assign(nv, 0);
+    if (split_) turns[1].assign(nv, 0);
     std::vector<char> on_boundary(nv, 0);
     std::vector<BoundaryEdge> edges[2];
     in_halves(split_, [&](int k) {
       const HalfRange r = half_of(tin_.triangles.size(), k, split_);
-      std::vector<double>& sum = angle[k];
+      std::uint8_t* count = turns[k].data();
       for (std::size_t t = r.begin; t < r.end; ++t) {
         const Triangle& tri = tin_.triangles[t];
+        const double y[3] = {tin_.vertices[tri[0]].y, tin_.vertices[tri[1]].y, tin_.vertices[tri[2]].y};
         for (Index i = 0; i < 3; ++i) {
           if (tin_.neighbours[t][i] == kNone) edges[k].push_back({tri[next3(i)], tri[prev3(i)], static_cast<Index>(t)});
-          const Vec3& p = tin_.vertices[tri[i]];
-          const Vec3 u = tin_.vertices[tri[next3(i)]] - p, w = tin_.vertices[tri[prev3(i)]] - p;
-          sum[tri[i]] += std::atan2(u.x * w.y - u.y * w.x, u.x * w.x + u.y * w.y);
+          if (y[next3(i)] <= y[i] && y[prev3(i)] > y[i] && count[tri[i]] < 255) ++count[tri[i]];
         }
       }
     });
@@ -350,10 +355,10 @@ class Checker {
     edges_.insert(edges_.end(), edges[1].begin(), edges[1].end());
     for (const BoundaryEdge& e : edges_) on_boundary[e.a] = on_boundary[e.b] = 1;
     for (std::size_t v = 0; v < nv; ++v) {
-      const double a = split_ ? angle[0][v] + angle[1][v] : angle[0][v];
-      if (!on_boundary[v] && a > 3 * std::numbers::pi) {
-        problem("interior vertex " + std::to_string(v) + " is wrapped " +
-                std::to_string(std::lround(a / (2 * std::numbers::pi))) + " times: triangles overlap in plan");
+      const int wraps = split_ ? turns[0][v] + turns[1][v] : turns[0][v];
+      if (!on_boundary[v] && wraps > 1) {
+        problem("interior vertex " + std::to_string(v) + " is wrapped " + std::to_string(wraps) +
+                " times: triangles overlap in plan");
         return;
       }
     }
@@ -464,7 +469,6 @@ class Checker {
   const ValidateOptions& opt_;
   const bool split_;  // the linear passes in two halves on two threads
   Validation v_;
-  std::vector<std::uint64_t> half_;
   std::vector<BoundaryEdge> edges_;
 };
 
