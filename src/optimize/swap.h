@@ -79,7 +79,7 @@ struct SwapEval {
 // The energy change of swapping e and whether the rules allow it. delta of a swap is exactly the
 // negative of delta of the swap that undoes it (c and alpha energies).
 SwapEval evaluate_swap(const OptMesh& m, Index e);
-// The same into `ev`, which a hot loop reuses (a SwapEval is 200 bytes: no zeroing and copying per visit).
+// The same into `ev`: a hot loop evaluates into its own SwapEval (200 bytes) instead of copying one there.
 void evaluate_swap(const OptMesh& m, Index e, SwapEval& ev);
 
 // Performs the swap evaluated as `eval` (which must be allowed and current). Afterwards the swapped
