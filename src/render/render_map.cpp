@@ -108,11 +108,19 @@ PixelSurface grid_shaded(const Tin& tin, const Frame& f, const TriangleSet& near
   return ps;
 }
 
+// Whether every vertex lies in w (edges included): then so does every triangle and every edge, and the
+// layers can count them without reading their corners (three random reads a triangle on a large TIN).
+bool holds_every_vertex(const Tin& tin, const Window& w) {
+  return std::all_of(tin.vertices.begin(), tin.vertices.end(),
+                     [&](const Vec3& p) { return p.x >= w.xmin && p.x <= w.xmax && p.y >= w.ymin && p.y <= w.ymax; });
+}
+
 // More triangles than a quarter of the pixels in the window: the triangles are smaller than 2 x 2 pixels.
-bool dense(const Tin& tin, const Frame& f, const TriangleSet& near) {
+// `inside`: holds_every_vertex(tin, f.window()).
+bool dense(const Tin& tin, const Frame& f, const TriangleSet& near, bool inside) {
   const Window w = f.window();
-  std::size_t n = 0;
-  near.for_each(tin, [&](Index i) {
+  std::size_t n = inside ? tin.triangles.size() : 0;
+  if (!inside) near.for_each(tin, [&](Index i) {
     const Triangle& t = tin.triangles[i];
     const Vec3 &a = tin.vertices[t[0]], &b = tin.vertices[t[1]], &c = tin.vertices[t[2]];
     n += std::max({a.x, b.x, c.x}) >= w.xmin && std::min({a.x, b.x, c.x}) <= w.xmax &&
@@ -121,11 +129,12 @@ bool dense(const Tin& tin, const Frame& f, const TriangleSet& near) {
   return static_cast<double>(n) > 0.25 * f.width * f.height;
 }
 
-void draw_surface(cairo_t* cr, const Frame& f, const Tin& tin, const TriangleSet& near, const MapOptions& o) {
+void draw_surface(cairo_t* cr, const Frame& f, const Tin& tin, const TriangleSet& near, bool inside,
+                  const MapOptions& o) {
   const Vec3 light{std::cos(o.altitude_deg * kDeg) * std::sin(o.azimuth_deg * kDeg),
                    std::cos(o.altitude_deg * kDeg) * std::cos(o.azimuth_deg * kDeg), std::sin(o.altitude_deg * kDeg)};
   const PixelSurface ps =
-      dense(tin, f, near) ? grid_shaded(tin, f, near, o, light) : flat_shaded(tin, f, near, o, light);
+      dense(tin, f, near, inside) ? grid_shaded(tin, f, near, o, light) : flat_shaded(tin, f, near, o, light);
   const auto [zmin, zmax] = height_range(tin);
   const double zrange = zmax > zmin ? zmax - zmin : 1;
   const double flat = light.z;  // shade of level ground
@@ -168,16 +177,26 @@ void for_each_edge(const Tin& tin, const TriangleSet& set, F&& f) {
   });
 }
 
-void draw_wireframe(cairo_t* cr, const Frame& f, const Tin& tin, const TriangleSet& near, const MapOptions& o,
-                    RenderInfo& info) {
+void draw_wireframe(cairo_t* cr, const Frame& f, const Tin& tin, const TriangleSet& near, bool inside,
+                    const MapOptions& o, RenderInfo& info) {
   const Window w = f.window();
   std::size_t visible = 0;
-  double length_px = 0;
-  for_each_edge(tin, near, [&](const Vec3& p, const Vec3& q) {
-    if (!overlaps(w, p.x, p.y, q.x, q.y)) return;
-    ++visible;
-    length_px += std::hypot(q.x - p.x, q.y - p.y) * f.scale;
-  });
+  double length_px = 0;  // needed only for a wireframe that is drawn: at most max_edges edges
+  if (inside) {  // every edge is in the window: count them from the neighbour table
+    const bool have_neighbours = tin.neighbours.size() == tin.triangles.size();
+    for (std::size_t t = 0; t < tin.triangles.size(); ++t)
+      for (Index i = 0; i < 3; ++i) {
+        const Index n = have_neighbours ? tin.neighbours[t][i] : kNone;
+        visible += n == kNone || n > static_cast<Index>(t);
+      }
+  }
+  if (!inside || visible <= o.max_edges) {
+    visible = 0;
+    for_each_edge(tin, near, [&](const Vec3& p, const Vec3& q) {
+      if (!overlaps(w, p.x, p.y, q.x, q.y)) return;
+      if (++visible <= o.max_edges) length_px += std::hypot(q.x - p.x, q.y - p.y) * f.scale;
+    });
+  }
   if (visible > o.max_edges) {
     info.wireframe_skipped = true;
     info.warnings.push_back("wireframe skipped: " + std::to_string(visible) + " edges in the window (more than " +
@@ -269,8 +288,9 @@ void draw_map(cairo_t* cr, const Frame& f, const Tin& tin, const std::vector<Con
   const TriangleSet near = surface || o.wireframe
                                ? triangles_meeting(tin, {w.xmin - border, w.ymin - border, w.xmax + border, w.ymax + border})
                                : TriangleSet{};
-  if (surface) draw_surface(cr, f, tin, near, o);
-  if (o.wireframe) draw_wireframe(cr, f, tin, near, o, info);
+  const bool inside = (surface || o.wireframe) && near.all && holds_every_vertex(tin, w);
+  if (surface) draw_surface(cr, f, tin, near, inside, o);
+  if (o.wireframe) draw_wireframe(cr, f, tin, near, inside, o, info);
   if (!contours.empty()) draw_contours(cr, f, contours, o, info);
   if (o.boundary || !o.breaklines.empty()) draw_constraints(cr, f, tin, o);
   draw_highlights(cr, f, o.highlight);

@@ -297,9 +297,44 @@ TEST(RenderMap, WireframeIsSkippedWhenTooDense) {
   RenderInfo info;
   render_map_png(tin, {}, o, &info);
   EXPECT_TRUE(info.wireframe_skipped);
-  EXPECT_EQ(info.warnings.size(), 1u);
+  ASSERT_EQ(info.warnings.size(), 1u);
+  // The warning counts every edge in the window: here all of them (counted from the neighbour table).
+  std::size_t boundary = 0;
+  for (const Triangle& nb : tin.neighbours)
+    for (Index n : nb) boundary += n == kNone;
+  const std::size_t edges = (3 * tin.triangles.size() + boundary) / 2;
+  auto names_count = [](const RenderInfo& i, std::size_t n) {
+    return !i.warnings.empty() && i.warnings[0].find("skipped: " + std::to_string(n) + " edges") != std::string::npos;
+  };
+  EXPECT_TRUE(names_count(info, edges)) << info.warnings[0];
+  // A window that leaves part of the TIN out: the edges whose box meets it, read from their corners.
+  Window most = tin_window(tin, 0);
+  most.xmax -= 0.3 * most.width();
+  std::size_t meeting = 0;
+  for (std::size_t t = 0; t < tin.triangles.size(); ++t)
+    for (Index i = 0; i < 3; ++i) {
+      const Index n = tin.neighbours[t][i];
+      if (n != kNone && n < static_cast<Index>(t)) continue;
+      const Vec3 &p = tin.vertices[tin.triangles[t][next3(i)]], &q = tin.vertices[tin.triangles[t][prev3(i)]];
+      meeting += std::max(p.x, q.x) >= most.xmin && std::min(p.x, q.x) <= most.xmax &&
+                 std::max(p.y, q.y) >= most.ymin && std::min(p.y, q.y) <= most.ymax;
+    }
+  ASSERT_GT(meeting, 1000u);
+  ASSERT_LT(meeting, edges);
+  o.window = most;
+  info = {};
+  render_map_png(tin, {}, o, &info);
+  EXPECT_TRUE(names_count(info, meeting)) << (info.warnings.empty() ? "" : info.warnings[0]);
+  // With room for them all, the overview draws every edge.
+  o.window = {};
+  o.max_edges = edges;
+  info = {};
+  render_map_png(tin, {}, o, &info);
+  EXPECT_FALSE(info.wireframe_skipped);
+  EXPECT_EQ(info.edges_drawn, edges);
   // A window on a corner holds few enough.
   o.window = {0, 0, 10, 10};
+  o.max_edges = 1000;
   info = {};
   render_map_png(tin, {}, o, &info);
   EXPECT_FALSE(info.wireframe_skipped);
