@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <memory>
 #include <numeric>
 
 #include "core/fork_join.h"
@@ -219,28 +220,43 @@ RegionLevel sweep_region(OptMesh& m, const std::uint8_t* owner, const std::uint8
 }  // namespace
 
 double initial_temperature(const OptMesh& m, const OptimizeOptions& o, const ChainStart& start, double floor) {
-  double most_negative = 0;
-  std::vector<double> uphill;
-  for (Index e = 0; e < static_cast<Index>(m.edges()); ++e) {
-    const SwapEval ev = evaluate_swap(m, e);
-    if (!ev.allowed() || is_tie(ev, floor)) continue;
-    most_negative = std::min(most_negative, ev.delta);
-    if (ev.delta > 0 && o.schedule == Schedule::Adaptive) uphill.push_back(ev.delta);
-  }
+  // Every edge evaluated once (30 M at 10 M points): a large TIN's two halves of the edges on two threads,
+  // each writing its uphill changes from the start of its own part of one buffer; the second part then
+  // moves down behind the first, so the list is the one-thread list, in the same order.
+  const std::size_t ne = m.edges();
+  const bool split = o.threads >= 2 && worth_two_threads(ne);
+  std::unique_ptr<double[]> buffer(new double[std::max<std::size_t>(ne, 1)]);  // pages it never fills stay untouched
+  double lowest[2] = {0, 0};
+  std::size_t found[2] = {0, 0};
+  in_halves(split, [&](int k) {
+    const HalfRange r = half_of(ne, k, split);
+    SwapEval ev;
+    for (std::size_t e = r.begin; e < r.end; ++e) {
+      evaluate_swap(m, static_cast<Index>(e), ev);
+      if (!ev.allowed() || is_tie(ev, floor)) continue;
+      lowest[k] = std::min(lowest[k], ev.delta);
+      if (ev.delta > 0 && o.schedule == Schedule::Adaptive) buffer[r.begin + found[k]++] = ev.delta;
+    }
+  });
+  if (const std::size_t second = half_of(ne, 1, true).begin; split && found[0] < second)
+    std::copy_n(buffer.get() + second, found[1], buffer.get() + found[0]);  // downwards: overlap is fine
+  double* const uphill = buffer.get();
+  std::size_t n = found[0] + found[1];
+  const double most_negative = std::min(lowest[0], lowest[1]);
   const double factor = start.t0_factor;
   // Paper: nothing lowers F, nothing to do. Adaptive: uphill moves can still lead out of a local minimum.
-  if (o.schedule == Schedule::Paper || uphill.empty()) return -factor * most_negative;
+  if (o.schedule == Schedule::Paper || n == 0) return -factor * most_negative;
   // Adaptive: with factor 1 a typical (median) uphill swap is accepted with probability 1/4 at first;
   // a median does not grow with the number of edges as the paper's minimum does. A hot start takes the
   // median of the uphill swaps that matter: on piecewise-planar ground most are the rounding noise of
   // nearly coplanar normals (1e-5 against real changes of 0.1-10), whose median starts nearly frozen.
   if (start.hot) {
     double mean = 0;
-    for (double d : uphill) mean += d / static_cast<double>(uphill.size());
-    std::erase_if(uphill, [&](double d) { return d < kNoiseUphill * mean; });
+    for (std::size_t k = 0; k < n; ++k) mean += uphill[k] / static_cast<double>(n);
+    n = static_cast<std::size_t>(std::remove_if(uphill, uphill + n, [&](double d) { return d < kNoiseUphill * mean; }) - uphill);
   }
-  std::nth_element(uphill.begin(), uphill.begin() + uphill.size() / 2, uphill.end());
-  return factor * uphill[uphill.size() / 2] / (2 * std::log(2.0));
+  std::nth_element(uphill, uphill + n / 2, uphill + n);
+  return factor * uphill[n / 2] / (2 * std::log(2.0));
 }
 
 namespace {

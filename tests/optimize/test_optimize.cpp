@@ -7,7 +7,9 @@
 #include <numeric>
 
 #include "core/error.h"
+#include "core/fork_join.h"
 #include "mesh_fixtures.h"
+#include "optimize/anneal.h"
 #include "optimize/optimize.h"
 #include "core/predicates.h"
 #include "core/reorder.h"
@@ -406,6 +408,26 @@ TEST(OptimizeAnneal, ChainsKeepTheLowestEnergyWhateverTheThreads) {
   EXPECT_EQ(effective_chains(automatic, 1000), 4);
   EXPECT_EQ(effective_chains(automatic, 200'000), 2);
   EXPECT_EQ(effective_chains(automatic, 1'000'000), 1);
+}
+
+TEST(Anneal, FirstTemperatureIsTheSameOnOneThreadAndOnTwo) {
+  // Every edge evaluated once, a large TIN's two halves on two threads: the same uphill list, so the same
+  // bits, for the cold start (median of all uphill changes) and the hot one (above the noise cut), and for
+  // the paper's start (the most negative change).
+  Tin tin = test::random_terrain(60000, 78);
+  const OptMesh m = make_opt_mesh(tin, {}, {});
+  ASSERT_TRUE(worth_two_threads(m.edges()));
+  const double floor = tie_floor(m);
+  for (const Schedule schedule : {Schedule::Adaptive, Schedule::Paper})
+    for (const ChainStart start : {ChainStart{kColdStart, false}, ChainStart{kHotStart, true}}) {
+      OptimizeOptions one, two;
+      one.schedule = two.schedule = schedule;
+      one.threads = 1;
+      two.threads = 2;
+      const double t1 = initial_temperature(m, one, start, floor);
+      EXPECT_GT(t1, 0);
+      EXPECT_EQ(t1, initial_temperature(m, two, start, floor)) << start.hot;
+    }
 }
 
 TEST(OptimizeAnneal, NeverEndsAboveTheInput) {
