@@ -13,6 +13,7 @@ add_executable(tinopt_tests
   core/test_enum_table.cpp
   core/test_holes.cpp
   core/test_energy.cpp
+  core/test_exact_sum.cpp
   core/test_fork_join.cpp
   core/test_spill.cpp
   core/test_grid_outline.cpp

@@ -1,8 +1,10 @@
 #include "core/energy.h"
 
 #include <algorithm>
+#include <array>
 #include <vector>
 
+#include "core/exact_sum.h"
 #include "core/fork_join.h"
 
 namespace tinopt {
@@ -12,15 +14,10 @@ Vec3 triangle_normal(const Tin& tin, Index a, Index b, Index c) {
   return triangle_normal(tin, a, b, c, thickness);
 }
 
-Vec3 triangle_normal(const Tin& tin, Index a, Index b, Index c, double& thickness) {
-  // Rotate (keeping orientation) so the smallest index leads: one bit pattern per oriented triangle.
-  if (b < a && b < c) {
-    const Index t = a;
-    a = b, b = c, c = t;
-  } else if (c < a && c < b) {
-    const Index t = c;
-    c = b, b = a, a = t;
-  }
+namespace {
+
+// The normal of (a, b, c) as given, a first: callers rotate the corners into their canonical order.
+Vec3 normal_from(const Tin& tin, Index a, Index b, Index c, double& thickness) {
   const Vec3& pa = tin.vertices[a];
   const Vec3 u = tin.vertices[b] - pa, w = tin.vertices[c] - pa;
   const Vec3 n = cross(u, w);
@@ -32,6 +29,30 @@ Vec3 triangle_normal(const Tin& tin, Index a, Index b, Index c, double& thicknes
   return (1.0 / len) * n;
 }
 
+// Rotates (a, b, c), keeping its orientation, so that the corner of the smallest key leads.
+void smallest_first(Index& a, Index& b, Index& c, Index ka, Index kb, Index kc) {
+  if (kb < ka && kb < kc) {
+    const Index t = a;
+    a = b, b = c, c = t;
+  } else if (kc < ka && kc < kb) {
+    const Index t = c;
+    c = b, b = a, a = t;
+  }
+}
+
+}  // namespace
+
+Vec3 triangle_normal(const Tin& tin, Index a, Index b, Index c, double& thickness) {
+  smallest_first(a, b, c, a, b, c);  // one bit pattern per oriented triangle
+  return normal_from(tin, a, b, c, thickness);
+}
+
+Vec3 triangle_normal(const Tin& tin, Index a, Index b, Index c, const std::vector<Index>& number) {
+  smallest_first(a, b, c, number[a], number[b], number[c]);
+  double thickness;
+  return normal_from(tin, a, b, c, thickness);
+}
+
 double signed_dihedral(const Tin& tin, const Vec3& np, const Vec3& nq, Index p, Index s) {
   if (is_zero(np) || is_zero(nq)) return 0;
   const double a = angle_from_gap2(normal_gap2(np, nq));
@@ -40,17 +61,24 @@ double signed_dihedral(const Tin& tin, const Vec3& np, const Vec3& nq, Index p, 
   return dot(np, tin.vertices[s] - tin.vertices[p]) < 0 ? a : -a;
 }
 
-std::vector<Vec3> triangle_normals(const Tin& tin) {
+namespace {
+
+std::vector<Vec3> triangle_normals(const Tin& tin, const std::vector<Index>* number) {
   const std::size_t nt = tin.triangles.size();
   std::vector<Vec3> normals(nt);
   for_halves(nt, [&](std::size_t lo, std::size_t hi) {
     for (std::size_t t = lo; t < hi; ++t) {
       const Triangle& tri = tin.triangles[t];
-      normals[t] = triangle_normal(tin, tri[0], tri[1], tri[2]);
+      normals[t] = number ? triangle_normal(tin, tri[0], tri[1], tri[2], *number)
+                          : triangle_normal(tin, tri[0], tri[1], tri[2]);
     }
   });
   return normals;
 }
+
+}  // namespace
+
+std::vector<Vec3> triangle_normals(const Tin& tin) { return triangle_normals(tin, nullptr); }
 
 double total_energy(const Tin& tin, const EnergyParams& params) {
   const std::vector<Vec3> normals = triangle_normals(tin);
@@ -67,41 +95,43 @@ double total_energy(const Tin& tin, const EnergyParams& params) {
     for (double v : h) f += std::fabs(v);
     return f;
   }
-  double f = 0;
+  ExactSum f;
   for_each_interior_edge(tin, [&](Index t, Index i, Index n) {
     const Index p = tin.triangles[t][next3(i)], q = tin.triangles[t][prev3(i)];
-    f += edge_energy(params.kind, params.gamma, edge_length(tin, p, q), normals[t], normals[n]);
+    f.add(edge_energy(params.kind, params.gamma, edge_length(tin, p, q), normals[t], normals[n]));
   });
-  return f;
+  return f.value();
 }
 
-EnergyTable energy_table(const Tin& tin, double gamma) {
-  // One pass for all four: normals and lengths once. It runs twice per optimisation, so large TINs
-  // sum two halves on two threads (always cut the same way: the sums do not depend on the machine).
-  const std::vector<Vec3> normals = triangle_normals(tin);
+EnergyTable energy_table(const Tin& tin, double gamma, const std::vector<Index>* number) {
+  // One pass for all four: normals and lengths once. Large TINs sum two halves on two threads; the sums
+  // are exact, so the cut does not show in the result.
+  const std::vector<Vec3> normals = triangle_normals(tin, number);
   const std::size_t nt = tin.triangles.size();
   const bool split = worth_two_threads(nt);
-  EnergyTable partial[2];
+  std::array<ExactSum, 4> partial[2];  // Fc_g1, Fc, Fa_g1, Fa
   in_halves(split, [&](int k) {
-    EnergyTable& e = partial[k];
+    std::array<ExactSum, 4>& e = partial[k];
     const HalfRange half = half_of(nt, k, split);
     for_each_interior_edge(
         tin,
         [&](Index t, Index i, Index n) {
+          // edge_length and edge_energy are symmetric to the bit, so the term does not depend on which
+          // of the two triangles comes first.
           const double l = edge_length(tin, tin.triangles[t][next3(i)], tin.triangles[t][prev3(i)]);
           const Vec3 &a = normals[t], &b = normals[n];
           const double c1 = edge_energy(EnergyKind::Cosine, 1.0, l, a, b);
           const double a1 = edge_energy(EnergyKind::Angle, 1.0, l, a, b);
-          e.Fc_g1 += c1;
-          e.Fa_g1 += a1;
-          e.Fc += bias(c1, gamma);  // [l x]^(1/gamma) = bias of the gamma = 1 energy
-          e.Fa += bias(a1, gamma);
+          e[0].add(c1);
+          e[1].add(bias(c1, gamma));  // [l x]^(1/gamma) = bias of the gamma = 1 energy
+          e[2].add(a1);
+          e[3].add(bias(a1, gamma));
         },
         half.begin, half.end);
   });
-  if (!split) return partial[0];
-  return {partial[0].Fc_g1 + partial[1].Fc_g1, partial[0].Fc + partial[1].Fc, partial[0].Fa_g1 + partial[1].Fa_g1,
-          partial[0].Fa + partial[1].Fa};
+  if (split)
+    for (int c = 0; c < 4; ++c) partial[0][c].add(partial[1][c]);
+  return {partial[0][0].value(), partial[0][1].value(), partial[0][2].value(), partial[0][3].value()};
 }
 
 }  // namespace tinopt

@@ -68,6 +68,9 @@ inline double edge_energy(EnergyKind kind, double gamma, double length, const Ve
 Vec3 triangle_normal(const Tin& tin, Index a, Index b, Index c);
 // The same, and the triangle's thickness: 2 area / (longest edge)^2, its height over its longest edge.
 Vec3 triangle_normal(const Tin& tin, Index a, Index b, Index c, double& thickness);
+// The same, with the rotation decided by number[a], number[b], number[c] instead of a, b, c: the bits that
+// triangle_normal gives in that numbering (of which `tin` is a renumbered copy).
+Vec3 triangle_normal(const Tin& tin, Index a, Index b, Index c, const std::vector<Index>& number);
 
 // triangle_normal of every triangle. Large TINs are done in two halves on two threads (each normal
 // depends only on its triangle, so the result is the same either way).
@@ -83,13 +86,18 @@ inline double edge_length(const Tin& tin, Index a, Index b) {
 // positive where the surface is convex (a ridge), negative where concave (a valley); 0 for a degenerate face.
 double signed_dihedral(const Tin& tin, const Vec3& np, const Vec3& nq, Index p, Index s);
 
-// The whole functional, computed from scratch (for reports and to check the local updates).
+// The whole functional, computed from scratch (for reports and to check the local updates). The c and alpha
+// energies are exact sums (core/exact_sum.h): the same bits in any triangle order.
 double total_energy(const Tin& tin, const EnergyParams& params);
 
-// Table 1 of the paper for one TIN: F^c and F^a at gamma = 1 and at the chosen gamma.
+// Table 1 of the paper for one TIN: F^c and F^a at gamma = 1 and at the chosen gamma. Each is the exact sum
+// of its terms, rounded once, so it does not depend on the triangle order or the threads. With `number`,
+// `tin` is a renumbered copy (the optimiser's Hilbert order) and the normals take their rotation from the
+// original numbering: the table has the bits of energy_table of the original TIN, computed in the copy's
+// cache-friendly order.
 struct EnergyTable {
   double Fc_g1 = 0, Fc = 0, Fa_g1 = 0, Fa = 0;
 };
-EnergyTable energy_table(const Tin& tin, double gamma);
+EnergyTable energy_table(const Tin& tin, double gamma, const std::vector<Index>* number = nullptr);
 
 }  // namespace tinopt

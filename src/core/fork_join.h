@@ -17,8 +17,6 @@ namespace tinopt {
 // before; measured on this machine (2 vCPU shared, load about 13; best of 7-15 runs), two threads pay
 // there from 100 k: 100 k points projected in 176 ms against 284 ms on one thread, 134 k crossings
 // contoured in 82 ms against 115 ms.
-// Passes that sum their halves in floating point (energy_table) depend on where the cut falls: this
-// value fixes the last bits of their results for TINs of 100 k triangles or more, so it stays 100 k.
 // The optimiser's choice of two regions (kParallelEdges, optimize/regions.h) is not a cost threshold:
 // it changes the algorithm, and with it the result.
 inline constexpr std::size_t kTwoThreadItems = 100'000;

@@ -1,6 +1,7 @@
 #include "core/reorder.h"
 
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <numeric>
 #include <utility>
@@ -9,20 +10,47 @@
 
 namespace tinopt {
 
+namespace {
+
+// The classic rotate-and-flip walk of the curve, four levels at a time. The walk's state is whether the
+// remaining bits of x and y are swapped (bit 0) and complemented (bit 1); entry [state][x nibble][y nibble]
+// holds the next 8 bits of the key and the state after those four levels. Branch-free, and a quarter of the
+// steps: a triangle's key cost about 50 ns with a branch per level.
+constexpr std::array<std::uint16_t, 4 * 256> make_hilbert_table() {
+  std::array<std::uint16_t, 4 * 256> table{};
+  for (int state = 0; state < 4; ++state)
+    for (int xn = 0; xn < 16; ++xn)
+      for (int yn = 0; yn < 16; ++yn) {
+        int swapped = state & 1, complemented = state >> 1, key = 0;
+        for (int b = 3; b >= 0; --b) {
+          const int bx = (xn >> b) & 1, by = (yn >> b) & 1;
+          const int rx = (swapped ? by : bx) ^ complemented, ry = (swapped ? bx : by) ^ complemented;
+          key = (key << 2) | ((3 * rx) ^ ry);
+          if (ry == 0) {
+            complemented ^= rx;
+            swapped ^= 1;
+          }
+        }
+        table[(state << 8) | (xn << 4) | yn] = static_cast<std::uint16_t>(key | ((swapped | complemented << 1) << 8));
+      }
+  return table;
+}
+constexpr std::array<std::uint16_t, 4 * 256> kHilbertSteps = make_hilbert_table();
+
+}  // namespace
+
 std::uint32_t hilbert_key(double x, double y, double x_lo, double y_lo, double x_hi, double y_hi) {
   constexpr std::uint32_t side = 1u << 16;
   auto cell = [](double v, double lo, double hi) {
     const double f = hi > lo ? (v - lo) / (hi - lo) : 0.0;
     return static_cast<std::uint32_t>(std::clamp(f, 0.0, 1.0) * (side - 1));
   };
-  std::uint32_t cx = cell(x, x_lo, x_hi), cy = cell(y, y_lo, y_hi), key = 0;
-  for (std::uint32_t s = side / 2; s > 0; s /= 2) {  // the classic rotate-and-flip walk
-    const std::uint32_t rx = (cx & s) ? 1 : 0, ry = (cy & s) ? 1 : 0;
-    key += s * s * ((3 * rx) ^ ry);
-    if (ry == 0) {
-      if (rx == 1) cx = side - 1 - cx, cy = side - 1 - cy;
-      std::swap(cx, cy);
-    }
+  const std::uint32_t cx = cell(x, x_lo, x_hi), cy = cell(y, y_lo, y_hi);
+  std::uint32_t key = 0, state = 0;
+  for (int shift = 12; shift >= 0; shift -= 4) {
+    const std::uint32_t step = kHilbertSteps[state << 8 | ((cx >> shift) & 15) << 4 | ((cy >> shift) & 15)];
+    key = key << 8 | (step & 255);
+    state = step >> 8;
   }
   return key;
 }
@@ -51,44 +79,74 @@ Reordering reorder_for_locality(Tin& tin) {
   double xl = std::numeric_limits<double>::infinity(), yl = xl, xh = -xl, yh = -xl;
   for (const Vec3& v : tin.vertices) xl = std::min(xl, v.x), yl = std::min(yl, v.y), xh = std::max(xh, v.x), yh = std::max(yh, v.y);
 
-  // The two orders are independent (a triangle's key is its centroid's), so large TINs sort both at once.
-  std::vector<Index> old_v, old_t;
-  auto vertex_order = [&] {
-    std::vector<std::uint32_t> key(tin.vertices.size());
-    for (std::size_t i = 0; i < key.size(); ++i) key[i] = hilbert_key(tin.vertices[i].x, tin.vertices[i].y, xl, yl, xh, yh);
-    old_v = sorted_by(key);
-  };
-  auto triangle_order = [&] {
-    std::vector<std::uint32_t> key(tin.triangles.size());
-    for (std::size_t t = 0; t < key.size(); ++t) {
+  // A triangle's key is its centroid's. Its corners lie anywhere in memory (the caller's vertex order is
+  // the input's), so the loop asks for them 16 triangles ahead, and runs on two threads.
+  std::vector<std::uint32_t> triangle_key(tin.triangles.size());
+  for_halves(triangle_key.size(), [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t t = lo; t < hi; ++t) {
+      if (t + 16 < hi)
+        for (Index v : tin.triangles[t + 16]) __builtin_prefetch(&tin.vertices[v]);
       const Triangle& tri = tin.triangles[t];
       const Vec3 &a = tin.vertices[tri[0]], &b = tin.vertices[tri[1]], &c = tin.vertices[tri[2]];
-      key[t] = hilbert_key((a.x + b.x + c.x) / 3, (a.y + b.y + c.y) / 3, xl, yl, xh, yh);
+      triangle_key[t] = hilbert_key((a.x + b.x + c.x) / 3, (a.y + b.y + c.y) / 3, xl, yl, xh, yh);
     }
-    old_t = sorted_by(key);
-  };
+  });
+  // The two sorts are independent, so large TINs run them at once.
+  std::vector<Index> old_v, old_t;
   const bool split = worth_two_threads(tin.triangles.size());
   in_halves(split, [&](int k) {
-    if (k == 0) vertex_order();
-    if (k == 1 || !split) triangle_order();
+    if (k == 0) {
+      std::vector<std::uint32_t> key(tin.vertices.size());
+      for (std::size_t i = 0; i < key.size(); ++i) key[i] = hilbert_key(tin.vertices[i].x, tin.vertices[i].y, xl, yl, xh, yh);
+      old_v = sorted_by(key);
+    }
+    if (k == 1 || !split) old_t = sorted_by(triangle_key);
   });
+  triangle_key = {};
+  // Both renumberings gather from random places: ask for the rows 16 steps ahead, and for the rows a row
+  // points to 8 steps ahead.
   std::vector<Index> new_v(old_v.size());
-  for (std::size_t i = 0; i < old_v.size(); ++i) new_v[old_v[i]] = static_cast<Index>(i);
   std::vector<Vec3> vertices(tin.vertices.size());
-  for (std::size_t i = 0; i < old_v.size(); ++i) vertices[i] = tin.vertices[old_v[i]];
+  for_halves(old_v.size(), [&](std::size_t lo, std::size_t hi) {  // the halves write different rows
+    for (std::size_t i = lo; i < hi; ++i) {
+      if (i + 16 < hi) {
+        __builtin_prefetch(&tin.vertices[old_v[i + 16]]);
+        __builtin_prefetch(&new_v[old_v[i + 16]], 1);
+      }
+      new_v[old_v[i]] = static_cast<Index>(i);
+      vertices[i] = tin.vertices[old_v[i]];
+    }
+  });
   tin.vertices = std::move(vertices);
 
-  std::vector<Index> new_t(old_t.size());
-  for (std::size_t i = 0; i < old_t.size(); ++i) new_t[old_t[i]] = static_cast<Index>(i);
-  std::vector<Triangle> triangles(old_t.size()), neighbours(old_t.size());
   const std::size_t nt = old_t.size();
+  std::vector<Index> new_t(nt);
+  for_halves(nt, [&](std::size_t lo, std::size_t hi) {
+    for (std::size_t i = lo; i < hi; ++i) {
+      if (i + 16 < hi) __builtin_prefetch(&new_t[old_t[i + 16]], 1);
+      new_t[old_t[i]] = static_cast<Index>(i);
+    }
+  });
+  std::vector<Triangle> triangles(nt), neighbours(nt);
   for_halves(nt, [&](std::size_t lo, std::size_t hi) {  // each row written once: the halves never meet
-    for (std::size_t i = lo; i < hi; ++i)
+    for (std::size_t i = lo; i < hi; ++i) {
+      if (i + 16 < hi) {
+        __builtin_prefetch(&tin.triangles[old_t[i + 16]]);
+        __builtin_prefetch(&tin.neighbours[old_t[i + 16]]);
+      }
+      if (i + 8 < hi) {
+        const Index ahead = old_t[i + 8];
+        for (int k = 0; k < 3; ++k) {
+          __builtin_prefetch(&new_v[tin.triangles[ahead][k]]);
+          if (tin.neighbours[ahead][k] != kNone) __builtin_prefetch(&new_t[tin.neighbours[ahead][k]]);
+        }
+      }
       for (int k = 0; k < 3; ++k) {
         triangles[i][k] = new_v[tin.triangles[old_t[i]][k]];
         const Index n = tin.neighbours[old_t[i]][k];
         neighbours[i][k] = n == kNone ? kNone : new_t[n];
       }
+    }
   });
   tin.triangles = std::move(triangles);
   tin.neighbours = std::move(neighbours);

@@ -170,10 +170,9 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
   rep.max_dihedral_deg = o.rules.max_dihedral * 180 / std::numbers::pi;
   rep.min_thickness = o.rules.min_thickness;
   rep.seed = o.seed;
-  rep.before = energy_table(tin, o.energy.gamma);
-
-  rep.energy_before = functional(rep.before, tin, o.energy);
   if (o.strategy == Strategy::None) {
+    rep.before = energy_table(tin, o.energy.gamma);
+    rep.energy_before = functional(rep.before, tin, o.energy);
     rep.energy_after = rep.energy_before;
     rep.after = rep.before;
     rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -184,7 +183,13 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
   static const std::vector<Triangle> nothing;  // both branches lvalues: no copy of the triangles on the way
   Parked<Triangle> input(o.strategy == Strategy::Anneal ? tin.triangles : nothing);
   // Work in Hilbert order (cache-friendly sweeps); the caller gets its vertex order back at the end.
+  const bool curvature = o.energy.kind == EnergyKind::Curvature;  // not a column of the table: caller's order
+  if (curvature) rep.energy_before = total_energy(tin, o.energy);
   Reordering order = reorder_for_locality(tin);
+  // Table 1 before and after in Hilbert order, which reads memory in sequence; with the caller's numbering
+  // and exact sums it has the bits energy_table gives the caller's TIN (checked after every optimisation in tests/optimize).
+  rep.before = energy_table(tin, o.energy.gamma, &order.old_vertex);
+  if (!curvature) rep.energy_before = functional(rep.before, tin, o.energy);
   OptMesh m = make_opt_mesh(tin, o.energy, o.rules);
   lock_edges(m, order.old_vertex, o.locked_edges);
   // The way back to the caller's order waits on disk during the search too (12 bytes a point).
@@ -211,13 +216,14 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
       break;
   }
   const auto t2 = std::chrono::steady_clock::now();
-  m = OptMesh{};  // its arrays go before restore_order and the energy table below make theirs
+  m = OptMesh{};  // its arrays go before the energy table and restore_order below make theirs
   order = {old_vertex.take(), old_triangle.take()};
+  rep.after = energy_table(tin, o.energy.gamma, &order.old_vertex);
   restore_order(tin, order);
-  rep.after = energy_table(tin, o.energy.gamma);
-  rep.energy_after = functional(rep.after, tin, o.energy);
-  // Compared in the caller's numbering and order (an unchanged TIN gives the same bits); a changed one
-  // whose F ended above the input's, by rounding or by the annealing itself, is given back as it was.
+  rep.energy_after = curvature ? total_energy(tin, o.energy) : functional(rep.after, tin, o.energy);
+  // Both tables add the terms a fresh energy_table of the caller's TIN would, exactly, so an unchanged TIN
+  // gives the same bits; a changed one whose F ended above the input's, by rounding or by the annealing
+  // itself, is given back as it was.
   if (o.strategy == Strategy::Anneal && rep.energy_after > rep.energy_before) {
     tin.triangles = input.take();
     build_neighbours(tin);

@@ -1,10 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 #include <cstring>
 #include <numbers>
 
 #include "core/energy.h"
+#include "core/reorder.h"
 #include "mesh_fixtures.h"
 #include "optimize/swap.h"
 
@@ -173,6 +176,45 @@ TEST(EnergyTable, FieldsEqualTotalEnergy) {
     EXPECT_EQ(t.Fa, total_energy(tin, {EnergyKind::Angle, gamma}));
     EXPECT_GT(t.Fc, 0.0);
   }
+}
+
+void expect_same_table(const EnergyTable& got, const EnergyTable& want) {
+  EXPECT_EQ(got.Fc_g1, want.Fc_g1);
+  EXPECT_EQ(got.Fc, want.Fc);
+  EXPECT_EQ(got.Fa_g1, want.Fa_g1);
+  EXPECT_EQ(got.Fa, want.Fa);
+}
+
+TEST(EnergyTable, SameBitsInAnyTriangleOrderAndInTheOptimisersNumbering) {
+  // 120 k triangles: above the size that sums in two halves on two threads.
+  const Tin tin = test::random_terrain(60000, 41);
+  const EnergyTable want = energy_table(tin, 4.0);
+  EXPECT_EQ(want.Fc, total_energy(tin, {EnergyKind::Cosine, 4.0}));
+
+  // The triangles shuffled and each rotated: the same triangles, so the same bits.
+  Tin shuffled = tin;
+  std::mt19937_64 rng(3);
+  std::shuffle(shuffled.triangles.begin(), shuffled.triangles.end(), rng);
+  for (Triangle& t : shuffled.triangles) std::rotate(t.begin(), t.begin() + rng() % 3, t.end());
+  build_neighbours(shuffled);
+  expect_same_table(energy_table(shuffled, 4.0), want);
+  EXPECT_EQ(total_energy(shuffled, {EnergyKind::Cosine, 4.0}), want.Fc);
+
+  // The optimiser's Hilbert order renumbers the vertices too: with the old numbers the same bits.
+  Tin hilbert = tin;
+  const Reordering order = reorder_for_locality(hilbert);
+  expect_same_table(energy_table(hilbert, 4.0, &order.old_vertex), want);
+  // Each term has the old bits: without the old numbers many normals take another rotation and move in
+  // their last bits (the exact sum usually hides that, but not always).
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < hilbert.triangles.size(); ++i) {
+    const Triangle& h = hilbert.triangles[i];
+    const Triangle& t = tin.triangles[order.old_triangle[i]];
+    ASSERT_TRUE(same_bits(triangle_normal(hilbert, h[0], h[1], h[2], order.old_vertex), triangle_normal(tin, t[0], t[1], t[2])))
+        << "triangle " << i;
+    moved += !same_bits(triangle_normal(hilbert, h[0], h[1], h[2]), triangle_normal(tin, t[0], t[1], t[2]));
+  }
+  EXPECT_GT(moved, hilbert.triangles.size() / 100) << "the test would not notice normals that ignore the numbering";
 }
 
 TEST(EnergyCurvature, SignedDihedralIsPositiveOnRidgeNegativeInValley) {

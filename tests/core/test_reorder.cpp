@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <random>
 #include <tuple>
 
 #include "mesh_fixtures.h"
@@ -47,6 +48,47 @@ void check_order(const Tin& in, std::size_t n_random_for_message) {
   EXPECT_TRUE(tin.vertices == in.vertices);
   EXPECT_TRUE(tin.triangles == in.triangles);
   EXPECT_TRUE(tin.neighbours == in.neighbours);
+}
+
+// The curve as it was computed before the table-driven walk (one rotate-and-flip step per level): the
+// keys, and so the optimiser's visiting order and results, must not change.
+std::uint32_t reference_hilbert_key(double x, double y, double x_lo, double y_lo, double x_hi, double y_hi) {
+  constexpr std::uint32_t side = 1u << 16;
+  auto cell = [](double v, double lo, double hi) {
+    const double f = hi > lo ? (v - lo) / (hi - lo) : 0.0;
+    return static_cast<std::uint32_t>(std::clamp(f, 0.0, 1.0) * (side - 1));
+  };
+  std::uint32_t cx = cell(x, x_lo, x_hi), cy = cell(y, y_lo, y_hi), key = 0;
+  for (std::uint32_t s = side / 2; s > 0; s /= 2) {
+    const std::uint32_t rx = (cx & s) ? 1 : 0, ry = (cy & s) ? 1 : 0;
+    key += s * s * ((3 * rx) ^ ry);
+    if (ry == 0) {
+      if (rx == 1) cx = side - 1 - cx, cy = side - 1 - cy;
+      std::swap(cx, cy);
+    }
+  }
+  return key;
+}
+
+TEST(Reorder, HilbertKeyIsTheRotateAndFlipWalk) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-10.0, 1010.0);  // beyond the box on both sides: clamped
+  for (int i = 0; i < 1000000; ++i) {
+    const double x = u(rng), y = u(rng);
+    ASSERT_EQ(hilbert_key(x, y, 0, 0, 1000, 1000), reference_hilbert_key(x, y, 0, 0, 1000, 1000)) << x << " " << y;
+  }
+  for (double x : {0.0, 1.0, 999.0, 1000.0})
+    for (double y : {0.0, 1.0, 999.0, 1000.0}) EXPECT_EQ(hilbert_key(x, y, 0, 0, 1000, 1000), reference_hilbert_key(x, y, 0, 0, 1000, 1000));
+  EXPECT_EQ(hilbert_key(5, 5, 5, 5, 5, 5), 0u);  // an empty box
+  // The curve visits every cell once: a 2^16 x 2^16 grid's corner 256 x 256 block gets 65 536 keys below 2^16.
+  std::vector<bool> seen(1 << 16);
+  for (int cx = 0; cx < 256; ++cx)
+    for (int cy = 0; cy < 256; ++cy) {
+      const std::uint32_t k = hilbert_key(cx, cy, 0, 0, 65535, 65535);
+      ASSERT_LT(k, 1u << 16);
+      ASSERT_FALSE(seen[k]);
+      seen[k] = true;
+    }
 }
 
 TEST(Reorder, SmallTinIsInHilbertOrderAndComesBack) { check_order(test::random_terrain(2000, 5), 2000); }
