@@ -2,7 +2,8 @@
 // terrains, for several strategies and schedules. Prints a Markdown table (docs/optimizer.md quotes it).
 // Annealing is a random search: its rows give the run with the median near-crease RMSE of seeds 1-3.
 //   build/bench/tinopt_quality [CONFIG [TERRAIN [DIR]]]   substrings of the configuration and terrain names
-//   to run; with DIR, the TIN of each run is also written there as PLY (to look at with `tinopt render`)
+//   to run; with DIR, the TIN of each run is also written there as PLY (to look at with `tinopt render`).
+//   The large lidar-like sets (one annealing chain each) run only when TERRAIN contains "large".
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -93,11 +94,14 @@ Case roof_case(const std::string& name, std::size_t n_random, const terrains::Ro
 }
 
 // A lidar-like sampling (no crease points, see terrains.h) of a terrain with creases.
+// `points` 0: kLidarDensity.
 template <class Params, class Height>
-Case lidar_case(const std::string& name, const Params& p, Height height, terrains::LidarPattern pattern) {
+Case lidar_case(const std::string& name, const Params& p, Height height, terrains::LidarPattern pattern,
+                std::size_t points = 0) {
   const auto truth = [p, height](double x, double y) { return height(p, x, y); };
   const terrains::Extent e = terrains::extent(p);
-  return {name, terrains::sample_lidar(e, static_cast<std::size_t>(kLidarDensity * (e.x1 - e.x0) * (e.y1 - e.y0)), pattern, 11, truth), truth,
+  if (points == 0) points = static_cast<std::size_t>(kLidarDensity * (e.x1 - e.x0) * (e.y1 - e.y0));
+  return {name, terrains::sample_lidar(e, points, pattern, 11, truth), truth,
           [p](double x, double y) { return terrains::distance_to_crease(p, x, y); }, terrains::extent(p)};
 }
 
@@ -119,6 +123,23 @@ std::vector<Case> lidar_cases() {
     out.push_back(lidar_case("pyramid" + how, pyramid(), roof, pattern));
   }
   return out;
+}
+
+// The same terrains sampled ten times as densely or more: 220 k points, 440 k triangles, which the default
+// anneals as one chain (as it does every large TIN). They take minutes, so they run only when TERRAIN
+// asks for them ("large").
+std::vector<Case> large_lidar_cases() {
+  constexpr std::size_t kPoints = 220'000;
+  const auto road = [](const terrains::RoadParams& p, double x, double y) { return terrains::road_height(p, x, y); };
+  const auto terrace = [](const terrains::TerraceParams& p, double x, double y) {
+    return terrains::terrace_height(p, x, y);
+  };
+  const auto roof = [](const terrains::RoofParams& p, double x, double y) { return terrains::roof_height(p, x, y); };
+  const auto random = terrains::LidarPattern::Random, jittered = terrains::LidarPattern::Jittered;
+  return {lidar_case("road, lidar random, large", terrains::RoadParams{}, road, random, kPoints),
+          lidar_case("road, lidar jittered, large", terrains::RoadParams{}, road, jittered, kPoints),
+          lidar_case("terraces, lidar random, large", terrains::TerraceParams{}, terrace, random, kPoints),
+          lidar_case("pyramid, lidar random, large", pyramid(), roof, random, kPoints)};
 }
 
 // The hillside without the road: a smooth surface, sampled at random or on a DEM-like grid.
@@ -155,6 +176,8 @@ int main(int argc, char** argv) {
   };
   cases.push_back(roof_case("pyramid (crease points)", terrains::kRoofSampling.n_random, pyramid()));
   for (Case& c : lidar_cases()) cases.push_back(std::move(c));
+  if (std::strstr(terrain_filter, "large"))
+    for (Case& c : large_lidar_cases()) cases.push_back(std::move(c));
   const EnergyParams c4{EnergyKind::Cosine, 4}, c1{EnergyKind::Cosine, 1}, curv{EnergyKind::Curvature, 1};
   std::vector<Config> configs = {
       {"delaunay", Strategy::None, c4},

@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 #include "triangulate/delaunay.h"
 #include "core/energy.h"
 #include "test_util.h"
@@ -180,6 +182,15 @@ inline double ref_energy(const Tin& tin, EnergyKind kind, double gamma) {
   }
   for (double v : h) f += std::fabs(v);
   return f;
+}
+
+
+// Table 1 of two TINs, to the bit.
+inline void expect_same_table(const EnergyTable& got, const EnergyTable& want) {
+  EXPECT_EQ(got.Fc_g1, want.Fc_g1);
+  EXPECT_EQ(got.Fc, want.Fc);
+  EXPECT_EQ(got.Fa_g1, want.Fa_g1);
+  EXPECT_EQ(got.Fa, want.Fa);
 }
 
 }  // namespace tinopt::test

@@ -178,13 +178,6 @@ TEST(EnergyTable, FieldsEqualTotalEnergy) {
   }
 }
 
-void expect_same_table(const EnergyTable& got, const EnergyTable& want) {
-  EXPECT_EQ(got.Fc_g1, want.Fc_g1);
-  EXPECT_EQ(got.Fc, want.Fc);
-  EXPECT_EQ(got.Fa_g1, want.Fa_g1);
-  EXPECT_EQ(got.Fa, want.Fa);
-}
-
 TEST(EnergyTable, SameBitsInAnyTriangleOrderAndInTheOptimisersNumbering) {
   // 120 k triangles: above the size that sums in two halves on two threads.
   const Tin tin = test::random_terrain(60000, 41);
@@ -197,13 +190,13 @@ TEST(EnergyTable, SameBitsInAnyTriangleOrderAndInTheOptimisersNumbering) {
   std::shuffle(shuffled.triangles.begin(), shuffled.triangles.end(), rng);
   for (Triangle& t : shuffled.triangles) std::rotate(t.begin(), t.begin() + rng() % 3, t.end());
   build_neighbours(shuffled);
-  expect_same_table(energy_table(shuffled, 4.0), want);
+  test::expect_same_table(energy_table(shuffled, 4.0), want);
   EXPECT_EQ(total_energy(shuffled, {EnergyKind::Cosine, 4.0}), want.Fc);
 
   // The optimiser's Hilbert order renumbers the vertices too: with the old numbers the same bits.
   Tin hilbert = tin;
   const Reordering order = reorder_for_locality(hilbert);
-  expect_same_table(energy_table(hilbert, 4.0, &order.old_vertex), want);
+  test::expect_same_table(energy_table(hilbert, 4.0, &order.old_vertex), want);
   // Each term has the old bits: without the old numbers many normals take another rotation and move in
   // their last bits (the exact sum usually hides that, but not always).
   std::size_t moved = 0;

@@ -46,13 +46,6 @@ std::vector<Triangle> triangle_set(const Tin& tin) {
 // Same vertices and same triangles, whatever order the triangles are stored in.
 bool same_mesh(const Tin& a, const Tin& b) { return same_vertices(a, b) && triangle_set(a) == triangle_set(b); }
 
-void expect_same_table(const EnergyTable& got, const EnergyTable& want) {
-  EXPECT_EQ(got.Fc_g1, want.Fc_g1);
-  EXPECT_EQ(got.Fc, want.Fc);
-  EXPECT_EQ(got.Fa_g1, want.Fa_g1);
-  EXPECT_EQ(got.Fa, want.Fa);
-}
-
 // What every optimisation must guarantee, whatever the strategy: see optimize.h and section 3.3.
 void check_result(const Tin& in, const Tin& out, const OptimizeOptions& o, const OptimizeReport& rep) {
   const Validation v = validate(out);
@@ -88,8 +81,8 @@ void check_result(const Tin& in, const Tin& out, const OptimizeOptions& o, const
   EXPECT_LE(std::accumulate(rep.rejected.begin(), rep.rejected.end(), std::size_t{0}), rep.attempts);
   EXPECT_EQ(rep.energy_before, total_energy(in, o.energy));
   EXPECT_EQ(rep.energy_after, total_energy(out, o.energy));
-  expect_same_table(rep.before, energy_table(in, o.energy.gamma));
-  expect_same_table(rep.after, energy_table(out, o.energy.gamma));
+  test::expect_same_table(rep.before, energy_table(in, o.energy.gamma));
+  test::expect_same_table(rep.after, energy_table(out, o.energy.gamma));
   if (o.strategy != Strategy::Randomize) {
     EXPECT_LE(rep.energy_after, rep.energy_before) << std::setprecision(17) << rep.energy_after << " > "
                                                     << rep.energy_before;
