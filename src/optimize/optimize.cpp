@@ -182,12 +182,12 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
   // triangle that the optimiser's arrays can use).
   static const std::vector<Triangle> nothing;  // both branches lvalues: no copy of the triangles on the way
   Parked<Triangle> input(o.strategy == Strategy::Anneal ? tin.triangles : nothing);
-  // Work in Hilbert order (cache-friendly sweeps); the caller gets its vertex order back at the end.
   const bool curvature = o.energy.kind == EnergyKind::Curvature;  // not a column of the table: caller's order
   if (curvature) rep.energy_before = total_energy(tin, o.energy);
+  // Work in Hilbert order (cache-friendly sweeps); the caller gets its vertex order back at the end.
   Reordering order = reorder_for_locality(tin);
-  // Table 1 before and after in Hilbert order, which reads memory in sequence; with the caller's numbering
-  // and exact sums it has the bits energy_table gives the caller's TIN (checked after every optimisation in tests/optimize).
+  // Table 1, before and after, in Hilbert order too, where its reads are in sequence. With the caller's
+  // numbering and exact sums it has the bits energy_table gives the caller's TIN (check_result in tests).
   rep.before = energy_table(tin, o.energy.gamma, &order.old_vertex);
   if (!curvature) rep.energy_before = functional(rep.before, tin, o.energy);
   OptMesh m = make_opt_mesh(tin, o.energy, o.rules);
