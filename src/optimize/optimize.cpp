@@ -220,7 +220,7 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
   order = {old_vertex.take(), old_triangle.take()};
   rep.after = energy_table(tin, o.energy.gamma, &order.old_vertex);
   restore_order(tin, order);
-  rep.energy_after = curvature ? total_energy(tin, o.energy) : functional(rep.after, tin, o.energy);
+  rep.energy_after = functional(rep.after, tin, o.energy);  // the TIN is back in the caller's order
   // Both tables add the terms a fresh energy_table of the caller's TIN would, exactly, so an unchanged TIN
   // gives the same bits; a changed one whose F ended above the input's, by rounding or by the annealing
   // itself, is given back as it was.
