@@ -109,18 +109,13 @@ Case lidar_case(const std::string& name, const Params& p, Height height, terrain
 std::vector<Case> lidar_cases() {
   terrains::RoadParams gentle;
   gentle.z_scale = 0.1;
-  const auto road = [](const terrains::RoadParams& p, double x, double y) { return terrains::road_height(p, x, y); };
-  const auto terrace = [](const terrains::TerraceParams& p, double x, double y) {
-    return terrains::terrace_height(p, x, y);
-  };
-  const auto roof = [](const terrains::RoofParams& p, double x, double y) { return terrains::roof_height(p, x, y); };
   std::vector<Case> out;
   for (const auto pattern : {terrains::LidarPattern::Random, terrains::LidarPattern::Jittered}) {
     const std::string how = pattern == terrains::LidarPattern::Random ? ", lidar random" : ", lidar jittered";
-    out.push_back(lidar_case("road" + how, terrains::RoadParams{}, road, pattern));
-    out.push_back(lidar_case("gentle road" + how, gentle, road, pattern));
-    out.push_back(lidar_case("terraces" + how, terrains::TerraceParams{}, terrace, pattern));
-    out.push_back(lidar_case("pyramid" + how, pyramid(), roof, pattern));
+    out.push_back(lidar_case("road" + how, terrains::RoadParams{}, terrains::road_height, pattern));
+    out.push_back(lidar_case("gentle road" + how, gentle, terrains::road_height, pattern));
+    out.push_back(lidar_case("terraces" + how, terrains::TerraceParams{}, terrains::terrace_height, pattern));
+    out.push_back(lidar_case("pyramid" + how, pyramid(), terrains::roof_height, pattern));
   }
   return out;
 }
@@ -130,16 +125,11 @@ std::vector<Case> lidar_cases() {
 // asks for them ("large").
 std::vector<Case> large_lidar_cases() {
   constexpr std::size_t kPoints = 220'000;
-  const auto road = [](const terrains::RoadParams& p, double x, double y) { return terrains::road_height(p, x, y); };
-  const auto terrace = [](const terrains::TerraceParams& p, double x, double y) {
-    return terrains::terrace_height(p, x, y);
-  };
-  const auto roof = [](const terrains::RoofParams& p, double x, double y) { return terrains::roof_height(p, x, y); };
   const auto random = terrains::LidarPattern::Random, jittered = terrains::LidarPattern::Jittered;
-  return {lidar_case("road, lidar random, large", terrains::RoadParams{}, road, random, kPoints),
-          lidar_case("road, lidar jittered, large", terrains::RoadParams{}, road, jittered, kPoints),
-          lidar_case("terraces, lidar random, large", terrains::TerraceParams{}, terrace, random, kPoints),
-          lidar_case("pyramid, lidar random, large", pyramid(), roof, random, kPoints)};
+  return {lidar_case("road, lidar random, large", terrains::RoadParams{}, terrains::road_height, random, kPoints),
+          lidar_case("road, lidar jittered, large", terrains::RoadParams{}, terrains::road_height, jittered, kPoints),
+          lidar_case("terraces, lidar random, large", terrains::TerraceParams{}, terrains::terrace_height, random, kPoints),
+          lidar_case("pyramid, lidar random, large", pyramid(), terrains::roof_height, random, kPoints)};
 }
 
 // The hillside without the road: a smooth surface, sampled at random or on a DEM-like grid.
