@@ -114,7 +114,8 @@ void add_optimize_options(CLI::App* cmd, OptimizeArgs& a, bool allow_general) {
   cmd->add_option("--t0-factor", o.t0_factor,
                   "First temperature scale; paper: T0 = -factor * min dF (default " + num(effective_t0_factor(paper)) +
                       "), adaptive: a multiple of the calibrated T0 (default: chains alternate " + num(kHotStart) +
-                      " and " + num(kColdStart) + ", the lowest F is kept; one chain: " + num(kColdStart) + ")");
+                      " and " + num(kColdStart) + ", the lowest F is kept; one chain: the start a pilot on a few windows "
+                      "finds better)");
   cmd->add_option("--sweeps-per-level", o.sweeps_per_level,
                   "Visits of every edge per temperature (default: paper " + num(effective_sweeps_per_level(paper)) +
                       ", adaptive " + num(effective_sweeps_per_level(adaptive)) + ")");
@@ -128,7 +129,7 @@ void add_optimize_options(CLI::App* cmd, OptimizeArgs& a, bool allow_general) {
       ->capture_default_str();
   cmd->add_option("--chains", o.chains,
                   "Independent annealing runs; the lowest F is kept (default: 4 up to 100 k triangles, fewer "
-                  "above, 1 from 400 k)")
+                  "above, 1 above 200 k)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--swaps", a.swaps, "randomize: number of random allowed swaps")->capture_default_str();
 }
@@ -242,6 +243,9 @@ void print_run_summary(const RunResult& r, const std::string& outdir, bool level
                    ? 100 * (opt["F_after"].get<double>() / opt["F_before"].get<double>() - 1)
                    : 0.0,
                opt["seconds"].get<double>());
+  if (opt.contains("pilot") && opt["pilot"].is_object())
+    std::fprintf(stderr, "tinopt: one annealing chain, %s start (a pilot on %d windows chose it)\n",
+                 opt["pilot"]["start"].get<std::string>().c_str(), opt["pilot"]["windows"].get<int>());
   std::fprintf(stderr, "tinopt: %zu contour levels; %zu lines (Delaunay), %zu lines (optimised)\n",
                c["levels"].get<std::size_t>(), c["delaunay"]["features"].get<std::size_t>(),
                c["optimized"]["features"].get<std::size_t>());

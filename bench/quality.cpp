@@ -93,6 +93,16 @@ Case roof_case(const std::string& name, std::size_t n_random, const terrains::Ro
           [p](double x, double y) { return terrains::distance_to_crease(p, x, y); }, terrains::extent(p)};
 }
 
+// A town of n x n testdata roofs (terrains::sample_town): broad planar facets sampled sparsely, in a TIN
+// large enough (n = 10: 260 k triangles) to anneal one chain.
+Case town_case(const std::string& name, int n) {
+  const terrains::RoofParams p;
+  return {name, terrains::sample_town(p, n),
+          [p, n](double x, double y) { return terrains::roof_height(terrains::town_cell(p, n, x, y), x, y); },
+          [p, n](double x, double y) { return terrains::distance_to_crease(terrains::town_cell(p, n, x, y), x, y); },
+          terrains::town_extent(p, n)};
+}
+
 // A lidar-like sampling (no crease points, see terrains.h) of a terrain with creases.
 // `points` 0: kLidarDensity.
 template <class Params, class Height>
@@ -129,7 +139,8 @@ std::vector<Case> large_lidar_cases() {
   return {lidar_case("road, lidar random, large", terrains::RoadParams{}, terrains::road_height, random, kPoints),
           lidar_case("road, lidar jittered, large", terrains::RoadParams{}, terrains::road_height, jittered, kPoints),
           lidar_case("terraces, lidar random, large", terrains::TerraceParams{}, terrains::terrace_height, random, kPoints),
-          lidar_case("pyramid, lidar random, large", pyramid(), terrains::roof_height, random, kPoints)};
+          lidar_case("pyramid, lidar random, large", pyramid(), terrains::roof_height, random, kPoints),
+          town_case("town of 10 x 10 testdata roofs, large", 10)};
 }
 
 // The hillside without the road: a smooth surface, sampled at random or on a DEM-like grid.

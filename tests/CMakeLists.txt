@@ -36,6 +36,7 @@ add_executable(tinopt_tests
   io/test_tin_io.cpp
   io/test_vector_writer.cpp
   optimize/test_optimize.cpp
+  optimize/test_pilot.cpp
   optimize/test_swap.cpp
   optimize/test_truth.cpp
   pipeline/test_outline.cpp

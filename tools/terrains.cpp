@@ -495,6 +495,38 @@ std::vector<Vec3> sample_roof(const RoofParams& p, const SampleParams& s) {
       [&](double x, double y) { return distance_to_crease(p, x, y); });
 }
 
+RoofParams town_cell(const RoofParams& p, int n, double x, double y) {
+  const auto index = [n](double local, double size) {
+    return std::clamp(static_cast<int>(std::floor(local / size)), 0, n - 1);
+  };
+  RoofParams c = p;
+  c.origin_x += p.size_x * index(x - p.origin_x, p.size_x);
+  c.origin_y += p.size_y * index(y - p.origin_y, p.size_y);
+  return c;
+}
+
+Extent town_extent(const RoofParams& p, int n) {
+  return make_extent(p.origin_x, p.origin_y, n * p.size_x, n * p.size_y);
+}
+
+std::vector<Vec3> sample_town(const RoofParams& p, int n, const SampleParams& s) {
+  require(n >= 1, "a town has at least one roof");
+  std::vector<Vec3> out;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      RoofParams c = p;
+      c.origin_x += i * p.size_x;
+      c.origin_y += j * p.size_y;
+      SampleParams cs = s;
+      cs.seed += static_cast<std::uint64_t>(i * n + j);
+      for (const Vec3& v : sample_roof(c, cs)) {
+        const double x = v.x - c.origin_x, y = v.y - c.origin_y;
+        if (std::min({x, y, c.size_x - x, c.size_y - y}) > 1e-6) out.push_back(v);
+      }
+    }
+  return out;
+}
+
 // ---------------------------------------------------------------------------------------------------
 // Terraces
 

@@ -143,6 +143,14 @@ double distance_to_crease(const RoofParams& p, double x, double y);  // exact XY
 // Extent corners, roof corners, crease points, boundary points, random points (as sample_road).
 std::vector<Vec3> sample_roof(const RoofParams& p, const SampleParams& s = kRoofSampling);
 
+// A town: n x n roofs like `p` on adjacent size_x x size_y cells, the first at p's origin. Broad planar
+// facets sampled sparsely, as large as wanted. town_cell is the roof whose cell holds (x, y) (the nearest
+// cell outside the town); sample_town samples each cell as sample_roof does, cell k with seed s.seed + k,
+// leaving out the points on the cells' borders, which neighbours would share.
+RoofParams town_cell(const RoofParams& p, int n, double x, double y);
+Extent town_extent(const RoofParams& p, int n);
+std::vector<Vec3> sample_town(const RoofParams& p, int n, const SampleParams& s = kRoofSampling);
+
 // ---------------------------------------------------------------------------------------------------
 // Terraces: a hillside cut into flat treads and steep risers (rice terraces, vineyards, open-pit benches).
 //

@@ -1,4 +1,4 @@
 # The paper's edge-swap optimiser: swap rules, greedy, annealing. Core only.
 tinopt_layer(optimize
-  FILES anneal.cpp greedy.cpp optimize.cpp regions.cpp swap.cpp
+  FILES anneal.cpp greedy.cpp optimize.cpp pilot.cpp regions.cpp swap.cpp
   PUBLIC tinopt_core)

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "optimize/anneal.h"
+#include "optimize/pilot.h"
 #include "core/error.h"
 #include "core/fork_join.h"
 #include "optimize/regions.h"
@@ -55,10 +56,10 @@ void lock_edges(OptMesh& m, const std::vector<Index>& old_of_new, const std::vec
 
 }  // namespace
 
-ChainStart chain_start(const OptimizeOptions& o, int chain, int chains) {
+ChainStart chain_start(const OptimizeOptions& o, int chain, int chains, bool pilot_hot) {
   if (o.t0_factor > 0) return {o.t0_factor, false};
   if (o.schedule == Schedule::Paper) return {2.0, false};
-  if (chains > 1 && chain % 2 == 0) return {kHotStart, true};
+  if (chains > 1 ? chain % 2 == 0 : pilot_hot) return {kHotStart, true};
   return {kColdStart, false};
 }
 double effective_t0_factor(const OptimizeOptions& o) { return chain_start(o, 0, 1).t0_factor; }
@@ -82,7 +83,8 @@ struct ChainResult {
 };
 
 // Anneals and then settles (greedy) one chain; chain 0 uses the seed itself, so one chain is the plain run.
-ChainResult run_chain(OptMesh& m, const OptimizeOptions& o, int k, int chains, double floor, const LevelFn& on_level) {
+ChainResult run_chain(OptMesh& m, const OptimizeOptions& o, int k, int chains, bool pilot_hot, double floor,
+                      const LevelFn& on_level) {
   OptimizeOptions ok = o;
   if (k > 0) {
     // Not seed + k: then chain k of seed s would be chain k - 1 of seed s + 1, and near seeds would share chains.
@@ -90,7 +92,7 @@ ChainResult run_chain(OptMesh& m, const OptimizeOptions& o, int k, int chains, d
     ok.seed = Rng::splitmix64(x);
   }
   ChainResult c;
-  c.anneal = anneal(m, ok, chain_start(o, k, chains), floor, c.counters, c.log, on_level);
+  c.anneal = anneal(m, ok, chain_start(o, k, chains, pilot_hot), floor, c.counters, c.log, on_level);
   greedy(m, floor, c.counters, o.threads);  // settle into the local minimum the cooling left us near
   c.energy = cached_energy(m);
   return c;
@@ -110,7 +112,7 @@ int anneal_chains(OptMesh& m, const OptimizeOptions& o, int chains, double floor
   // In parallel, this thread runs the even chains and the other the odd ones; only chain 0 reports levels.
   in_halves(parallel, [&](int first) {
     for (int k = first; k < chains; k += parallel ? 2 : 1)
-      runs[k] = run_chain(mesh(k), o, k, chains, floor, k == 0 ? on_level : LevelFn{});
+      runs[k] = run_chain(mesh(k), o, k, chains, rep.pilot.hot, floor, k == 0 ? on_level : LevelFn{});
   });
   int best = 0;
   for (int k = 0; k < chains; ++k) {
@@ -190,6 +192,7 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
   // numbering and exact sums it has the bits energy_table gives the caller's TIN (check_result in tests).
   rep.before = energy_table(tin, o.energy.gamma, &order.old_vertex);
   if (!curvature) rep.energy_before = functional(rep.before, tin, o.energy);
+  if (wants_pilot(o, tin.triangles.size())) rep.pilot = run_pilot(tin, order.old_vertex, o);
   OptMesh m = make_opt_mesh(tin, o.energy, o.rules);
   lock_edges(m, order.old_vertex, o.locked_edges);
   // The way back to the caller's order waits on disk during the search too (12 bytes a point).
@@ -210,7 +213,7 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
     case Strategy::Anneal:
       rep.chains = effective_chains(o, tin.triangles.size());
       rep.chain = anneal_chains(m, o, rep.chains, floor, rep, counters, on_level);
-      rep.t0_factor = chain_start(o, rep.chain, rep.chains).t0_factor;
+      rep.t0_factor = chain_start(o, rep.chain, rep.chains, rep.pilot.hot).t0_factor;
       rep.sweeps_per_level = effective_sweeps_per_level(o);
       rep.cooling = o.cooling;
       break;

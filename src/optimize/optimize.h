@@ -47,7 +47,8 @@ struct OptimizeOptions {
   // this setting, never on the machine or the timing: 1 anneals the whole TIN as one region.
   int threads = 2;
   // Annealing: independent runs ("chains") from the input with different random streams; the one with
-  // the lowest F is kept. 0 = automatic: 4 up to 100 k triangles, fewer above, 1 from 400 k.
+  // the lowest F is kept. 0 = automatic: 4 up to 100 k triangles, fewer above, 1 above 200 k (whose start
+  // a pilot chooses, optimize/pilot.h).
   int chains = 0;
   std::vector<std::array<Index, 2>> locked_edges;  // vertex pairs never swapped (breaklines)
 };
@@ -60,6 +61,15 @@ struct LevelLog {
   double energy = 0;
 };
 
+// What the pilot of a single chain found (optimize/pilot.h); windows = 0 when none ran.
+struct PilotReport {
+  int windows = 0;
+  std::size_t triangles = 0;               // in all windows
+  double energy_hot = 0, energy_cold = 0;  // F over the windows at the end of the hot and the cold chain
+  bool hot = false;                        // the start chosen
+  double seconds = 0;
+};
+
 struct OptimizeReport {
   std::size_t faces = 0;
   std::string strategy, energy, schedule;
@@ -69,6 +79,7 @@ struct OptimizeReport {
   int regions = 1;
   int chains = 1, chain = 0;        // annealing chains run, and the one kept (lowest F)
   std::vector<double> chain_energy;  // F at the end of each chain
+  PilotReport pilot;                 // how a single chain's start was chosen
   bool max_levels_hit = false;
   bool restored_input = false;  // annealing ended above the input's F and went back to the input
   std::size_t attempts = 0, swaps = 0;
@@ -89,8 +100,8 @@ using LevelFn = std::function<void(const LevelLog&)>;
 //
 // How an annealing chain sets its first temperature. Adaptive schedule without a t0_factor of its own:
 // with several chains they alternate a hot start (chain 0 and every even chain) and a cold one (odd
-// chains), and the lowest F is kept; a single chain (400 k triangles and more) starts cold, since a hot
-// start costs it 2-4x the time. Cold is the calibration of "Schedules" in docs/optimizer.md over every
+// chains), and the lowest F is kept; a single chain starts as the pilot decided (`pilot_hot`,
+// optimize/pilot.h), or cold. Cold is the calibration of "Schedules" in docs/optimizer.md over every
 // uphill swap; hot is kHotStart times it over the uphill swaps that are not rounding noise. Hot wins on
 // dense data without points on the creases and on planar facets, cold where broad planar areas are
 // sparsely sampled.
@@ -99,7 +110,7 @@ struct ChainStart {
   double t0_factor = kColdStart;
   bool hot = false;  // calibrate on the uphill swaps above the noise only
 };
-ChainStart chain_start(const OptimizeOptions& o, int chain, int chains);
+ChainStart chain_start(const OptimizeOptions& o, int chain, int chains, bool pilot_hot = false);
 double effective_t0_factor(const OptimizeOptions& o);  // that of a single chain
 int effective_sweeps_per_level(const OptimizeOptions& o);
 int effective_chains(const OptimizeOptions& o, std::size_t triangles);

@@ -99,10 +99,20 @@ std::string energy_table(const json& r) {
   return s + "</table>\n";
 }
 
+// How annealing started: one chain's start as its pilot chose it, or the best of several chains.
+std::string start_cell(const json& r) {
+  const json& pilot = at(r, "/optimize/pilot/start");
+  if (pilot.is_string()) return escape(pilot.get<std::string>()) + " (pilot)";
+  const json& chains = at(r, "/optimize/chains");
+  if (at(r, "/optimize/strategy") == "anneal" && chains.is_number() && chains.get<int>() > 1)
+    return "best of " + count(chains) + " chains";
+  return "-";
+}
+
 std::string run_table(const json& r) {
-  std::string s = "<table>\n" + row({"faces", "strategy", "levels", "attempts", "swaps", "seconds"}, true);
-  s += row({count(at(r, "/optimize/faces")), num(at(r, "/optimize/strategy")), count(at(r, "/optimize/levels")),
-            count(at(r, "/optimize/attempts")), count(at(r, "/optimize/swaps")),
+  std::string s = "<table>\n" + row({"faces", "strategy", "start", "levels", "attempts", "swaps", "seconds"}, true);
+  s += row({count(at(r, "/optimize/faces")), num(at(r, "/optimize/strategy")), start_cell(r),
+            count(at(r, "/optimize/levels")), count(at(r, "/optimize/attempts")), count(at(r, "/optimize/swaps")),
             num(at(r, "/optimize/seconds"), "%.2f")});
   return s + "</table>\n";
 }

@@ -69,6 +69,13 @@ nlohmann::json to_json(const OptimizeReport& r) {
       {"chains", r.chains},
       {"chain", r.chain},
       {"chain_F", r.chain_energy},
+      {"pilot", r.pilot.windows == 0 ? nlohmann::json(nullptr)
+                                     : nlohmann::json{{"windows", r.pilot.windows},
+                                                      {"triangles", r.pilot.triangles},
+                                                      {"F_hot", r.pilot.energy_hot},
+                                                      {"F_cold", r.pilot.energy_cold},
+                                                      {"start", r.pilot.hot ? "hot" : "cold"},
+                                                      {"seconds", r.pilot.seconds}}},
       {"max_levels_hit", r.max_levels_hit},
       {"restored_input", r.restored_input},
       {"attempts", r.attempts},

@@ -10,6 +10,7 @@
 
 #include "triangulate/delaunay.h"
 #include "optimize/optimize.h"
+#include "optimize/pilot.h"
 #include "terrains.h"
 #include "io/text_reader.h"
 #include "core/tin_sample.h"
@@ -159,6 +160,59 @@ TEST(TruthLidar, HotAndColdChainsBeatColdStartsOnARoadWithoutCreasePoints) {
   const double d = rmse(delaunay, e, truth, crease, false).near, cold = run(kColdStart), def = run(0);
   EXPECT_LT(def, 0.8 * d);
   EXPECT_LT(def, 0.97 * cold) << "default " << def << ", cold starts only " << cold << ", Delaunay " << d;
+}
+
+// A TIN of more than 200 k triangles anneals one chain, whose start a pilot chooses (optimize/pilot.h). On
+// dense lidar of the road it must start hot: bench/quality.cpp "road, lidar random, large" gives 4.85 mm
+// near the creases against 7.59 for the cold start (measured here on half the density: 7.3 mm against 13.3).
+TEST(TruthLidar, OneChainOnALargeRoadStartsHotAsItsPilotFinds) {
+  const terrains::RoadParams p;
+  const terrains::Extent e = terrains::extent(p);
+  const auto truth = [&](double x, double y) { return terrains::road_height(p, x, y); };
+  const auto crease = [&](double x, double y) { return terrains::distance_to_crease(p, x, y); };
+  const Tin delaunay =
+      triangulate(terrains::sample_lidar(e, 101000, terrains::LidarPattern::Random, 11, truth)).tin;
+  ASSERT_GT(delaunay.triangles.size(), 200'000u);
+  auto run = [&](double t0_factor, OptimizeReport& r) {
+    Tin tin = delaunay;
+    OptimizeOptions o;
+    o.t0_factor = t0_factor;
+    r = optimize(tin, o);
+    EXPECT_TRUE(validate(tin).ok);
+    return rmse(tin, e, truth, crease, false).near;
+  };
+  OptimizeReport def, cold;
+  const double near = run(0, def), near_cold = run(kColdStart, cold);
+  EXPECT_EQ(def.chains, 1);
+  EXPECT_EQ(def.pilot.windows, kPilotWindows);
+  EXPECT_TRUE(def.pilot.hot);
+  EXPECT_EQ(def.t0_factor, kHotStart);
+  EXPECT_GT(def.t0, 5 * cold.t0);  // the chain itself started hot (measured 10.04x)
+  EXPECT_EQ(cold.pilot.windows, 0);  // a start of the user's own: no pilot
+  EXPECT_LT(near, 0.8 * near_cold) << "default " << near << ", cold start " << near_cold;
+}
+
+// The counterpart: a town of 100 testdata roofs (260 k triangles), broad planar facets sampled sparsely,
+// where a hot start scrambles the facets (bench/quality.cpp: 18.6 mm near the creases hot, 8.4 cold,
+// Delaunay 25.6; measured here 9.0 mm).
+TEST(TruthTown, OneChainOnATownOfSparseRoofsStartsColdAsItsPilotFinds) {
+  const terrains::RoofParams p;
+  constexpr int kRoofs = 10;
+  const terrains::Extent e = terrains::town_extent(p, kRoofs);
+  const auto truth = [&](double x, double y) { return terrains::roof_height(terrains::town_cell(p, kRoofs, x, y), x, y); };
+  const auto crease = [&](double x, double y) {
+    return terrains::distance_to_crease(terrains::town_cell(p, kRoofs, x, y), x, y);
+  };
+  const Tin delaunay = triangulate(terrains::sample_town(p, kRoofs)).tin;
+  ASSERT_GT(delaunay.triangles.size(), 200'000u);
+  Tin tin = delaunay;
+  const OptimizeReport r = optimize(tin, OptimizeOptions{});
+  EXPECT_TRUE(validate(tin).ok);
+  EXPECT_EQ(r.pilot.windows, kPilotWindows);
+  EXPECT_FALSE(r.pilot.hot) << "hot " << r.pilot.energy_hot << ", cold " << r.pilot.energy_cold;
+  EXPECT_EQ(r.t0_factor, kColdStart);
+  const double near = rmse(tin, e, truth, crease, false).near, d = rmse(delaunay, e, truth, crease, false).near;
+  EXPECT_LT(near, 0.5 * d) << "default " << near << ", Delaunay " << d;
 }
 
 TEST(TruthRoof, PiecewisePlanarRoofIsRecoveredExactly) {

@@ -546,6 +546,34 @@ TEST(TerrainsTerraces, FlatTreadsSteepRisersAndCreasesBetween) {
   }
 }
 
+TEST(TerrainsTown, EachCellIsItsOwnRoofWithoutTheBorderPoints) {
+  const tt::RoofParams p;
+  const auto town = tt::sample_town(p, 3);
+  const tt::Extent e = tt::town_extent(p, 3);
+  EXPECT_EQ(e.x1 - e.x0, 3 * p.size_x);
+  // Nine roofs of the testdata sampling, each without the points on its cell's border (of which the
+  // single roof has 4 corners and a ring every 10 m).
+  const std::size_t one = tt::sample_roof(p).size();
+  EXPECT_GT(town.size(), 9 * (one - 60));
+  EXPECT_LT(town.size(), 9 * one);
+  std::vector<std::vector<std::pair<double, double>>> local(9);  // each cell's points, in cell coordinates
+  for (const Vec3& q : town) {
+    const tt::RoofParams c = tt::town_cell(p, 3, q.x, q.y);
+    const double x = q.x - c.origin_x, y = q.y - c.origin_y;
+    ASSERT_GT(std::min({x, y, c.size_x - x, c.size_y - y}), 1e-6);
+    ASSERT_EQ(q.z, tt::roof_height(c, q.x, q.y));
+    local[static_cast<std::size_t>(std::lround((c.origin_x - p.origin_x) / p.size_x) * 3 +
+                                   std::lround((c.origin_y - p.origin_y) / p.size_y))]
+        .push_back({std::round(x * 1e6), std::round(y * 1e6)});
+  }
+  for (auto& cell : local) {
+    EXPECT_GT(cell.size(), one - 60);
+    std::sort(cell.begin(), cell.end());
+  }
+  EXPECT_NE(local[0], local[1]);  // each cell has its own seed: not the first cell shifted
+  EXPECT_EQ(tt::town_cell(p, 3, p.origin_x - 50, p.origin_y + 1e6).origin_y, p.origin_y + 2 * p.size_y);  // clamped
+}
+
 // ---------------------------------------------------------------------------------------------------
 // Lidar-like samplings
 

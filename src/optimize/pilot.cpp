@@ -1,0 +1,118 @@
+#include "optimize/pilot.h"
+
+#include <algorithm>
+#include <chrono>
+#include <numeric>
+
+#include "core/energy.h"
+#include "core/fork_join.h"
+#include "core/rng.h"
+
+namespace tinopt {
+
+namespace {
+
+std::uint64_t pair_key(Index a, Index b) {
+  return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b));
+}
+
+// F^c at gamma of the edges inside triangles [lo, hi), for ranking the runs only.
+double run_energy(const Tin& tin, std::size_t lo, std::size_t hi, double gamma, std::vector<Vec3>& normals) {
+  normals.resize(hi - lo);
+  for (std::size_t t = lo; t < hi; ++t) {
+    const Triangle& c = tin.triangles[t];
+    normals[t - lo] = triangle_normal(tin, c[0], c[1], c[2]);
+  }
+  double f = 0;
+  for (std::size_t t = lo; t < hi; ++t)
+    for (Index i = 0; i < 3; ++i) {
+      const Index n = tin.neighbours[t][i];
+      if (n == kNone || static_cast<std::size_t>(n) <= t || static_cast<std::size_t>(n) >= hi) continue;
+      const Triangle& c = tin.triangles[t];
+      f += edge_energy(EnergyKind::Cosine, gamma, edge_length(tin, c[next3(i)], c[prev3(i)]), normals[t - lo],
+                       normals[n - lo]);
+    }
+  return f;
+}
+
+// Triangles [lo, hi) as a TIN of their own: the vertices they use, in order, and the neighbours among them.
+// `used` returns the window's vertices by their index in `tin`.
+Tin window_tin(const Tin& tin, std::size_t lo, std::size_t hi, std::vector<Index>& used) {
+  used.clear();
+  for (std::size_t t = lo; t < hi; ++t) used.insert(used.end(), tin.triangles[t].begin(), tin.triangles[t].end());
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  Tin w;
+  w.vertices.reserve(used.size());
+  for (Index v : used) w.vertices.push_back(tin.vertices[v]);
+  auto local = [&](Index v) { return static_cast<Index>(std::lower_bound(used.begin(), used.end(), v) - used.begin()); };
+  w.triangles.reserve(hi - lo);
+  w.neighbours.reserve(hi - lo);
+  for (std::size_t t = lo; t < hi; ++t) {
+    Triangle c = tin.triangles[t], n = tin.neighbours[t];
+    for (Index i = 0; i < 3; ++i) {
+      c[i] = local(c[i]);
+      const bool inside = n[i] != kNone && static_cast<std::size_t>(n[i]) >= lo && static_cast<std::size_t>(n[i]) < hi;
+      n[i] = inside ? static_cast<Index>(n[i] - lo) : kNone;
+    }
+    w.triangles.push_back(c);
+    w.neighbours.push_back(n);
+  }
+  return w;
+}
+
+}  // namespace
+
+bool wants_pilot(const OptimizeOptions& o, std::size_t triangles) {
+  return o.strategy == Strategy::Anneal && o.schedule == Schedule::Adaptive && o.t0_factor == 0 &&
+         triangles >= kPilotMinTriangles && effective_chains(o, triangles) == 1;
+}
+
+PilotReport run_pilot(const Tin& tin, const std::vector<Index>& old_vertex, const OptimizeOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t triangles = tin.triangles.size();
+  const std::size_t width = std::clamp(triangles / kPilotRuns, kPilotWindowMin, kPilotWindowMax);
+  const std::size_t runs = triangles / width;
+  // Rank the runs by their energy, two threads over the runs; the highest first, ties by position.
+  std::vector<double> energy(runs);
+  for_halves(runs, [&](std::size_t a, std::size_t b) {
+    std::vector<Vec3> normals;
+    for (std::size_t r = a; r < b; ++r) energy[r] = run_energy(tin, r * width, (r + 1) * width, o.energy.gamma, normals);
+  }, o.threads);
+  std::vector<std::size_t> order(runs);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  const std::size_t windows = std::min<std::size_t>(kPilotWindows, runs);
+  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(windows), order.end(),
+                    [&](std::size_t a, std::size_t b) { return energy[a] != energy[b] ? energy[a] > energy[b] : a < b; });
+  std::vector<std::uint64_t> locked;
+  for (const auto& [a, b] : o.locked_edges) locked.push_back(pair_key(a, b));
+  std::sort(locked.begin(), locked.end());
+
+  PilotReport p;
+  p.windows = static_cast<int>(windows);
+  std::vector<Index> used;
+  for (std::size_t k = 0; k < windows; ++k) {
+    const std::size_t lo = order[k] * width;
+    Tin w = window_tin(tin, lo, lo + width, used);
+    OptimizeOptions po = o;
+    po.chains = 2;  // chain 0 starts hot, chain 1 cold (chain_start)
+    std::uint64_t x = o.seed ^ (0x9e3779b97f4a7c15ull * (k + 1));
+    po.seed = Rng::splitmix64(x);
+    po.locked_edges.clear();
+    for (std::size_t t = 0; t < w.triangles.size() && !locked.empty(); ++t)
+      for (Index i = 0; i < 3; ++i) {
+        const Index a = w.triangles[t][next3(i)], b = w.triangles[t][prev3(i)];
+        if (a < b && std::binary_search(locked.begin(), locked.end(), pair_key(old_vertex[used[a]], old_vertex[used[b]])))
+          po.locked_edges.push_back({a, b});
+      }
+    const OptimizeReport r = optimize(w, po);
+    p.triangles += w.triangles.size();
+    p.energy_hot += r.chain_energy.at(0);
+    p.energy_cold += r.chain_energy.at(1);
+  }
+  p.hot = p.energy_hot < (1 - kPilotMargin) * p.energy_cold;
+  p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return p;
+}
+
+}  // namespace tinopt
