@@ -104,6 +104,12 @@ TEST(ReportHtml, TablesFromTheJsonAndImagesEmbedded) {
   EXPECT_NE(html.find("UTM &lt;32N&gt;"), std::string::npos);  // escaped
   EXPECT_EQ(html.find("<32N>"), std::string::npos);
   EXPECT_EQ(html.rfind("</html>\n"), html.size() - 8);
+  // How annealing started: a pilot's choice, or the best of several chains.
+  r["optimize"]["pilot"] = {{"start", "hot"}, {"windows", 4}};
+  EXPECT_NE(report_html(r, im).find("hot (pilot)"), std::string::npos);
+  r["optimize"]["pilot"] = nullptr;
+  r["optimize"]["chains"] = 3;
+  EXPECT_NE(report_html(r, im).find("best of 3 chains"), std::string::npos);
 }
 
 }  // namespace
