@@ -22,6 +22,11 @@ inline constexpr Index kNone = -1;
 
 using Triangle = std::array<Index, 3>;
 
+// A key for the undirected edge {a, b} of vertices a, b >= 0: the same for (a, b) and (b, a).
+inline std::uint64_t undirected_edge_key(Index a, Index b) {
+  return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b));
+}
+
 struct Tin {
   std::vector<Vec3> vertices;
   std::vector<Triangle> triangles;

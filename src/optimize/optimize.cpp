@@ -38,19 +38,16 @@ void lock_edges(OptMesh& m, const std::vector<Index>& old_of_new, const std::vec
   if (pairs.empty()) return;
   std::vector<Index> new_of_old(old_of_new.size());
   for (std::size_t i = 0; i < old_of_new.size(); ++i) new_of_old[old_of_new[i]] = static_cast<Index>(i);
-  auto key = [](Index a, Index b) {
-    return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b));
-  };
   std::vector<std::uint64_t> wanted;
   for (const auto& [a, b] : pairs) {
     if (a < 0 || b < 0 || static_cast<std::size_t>(std::max(a, b)) >= new_of_old.size())
       throw Error("locked edge (" + std::to_string(a) + ", " + std::to_string(b) + ") names a missing vertex");
-    wanted.push_back(key(new_of_old[a], new_of_old[b]));
+    wanted.push_back(undirected_edge_key(new_of_old[a], new_of_old[b]));
   }
   std::sort(wanted.begin(), wanted.end());
   for (Index e = 0; e < static_cast<Index>(m.edges()); ++e) {
     const Quad q = quad_of(m, e);
-    m.locked[e] = std::binary_search(wanted.begin(), wanted.end(), key(q.p, q.q));
+    m.locked[e] = std::binary_search(wanted.begin(), wanted.end(), undirected_edge_key(q.p, q.q));
   }
 }
 

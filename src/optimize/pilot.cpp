@@ -12,10 +12,6 @@ namespace tinopt {
 
 namespace {
 
-std::uint64_t pair_key(Index a, Index b) {
-  return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b));
-}
-
 // F^c at gamma of the edges inside triangles [lo, hi), for ranking the runs only.
 double run_energy(const Tin& tin, std::size_t lo, std::size_t hi, double gamma, std::vector<Vec3>& normals) {
   normals.resize(hi - lo);
@@ -85,7 +81,7 @@ PilotReport run_pilot(const Tin& tin, const std::vector<Index>& old_vertex, cons
   std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(windows), order.end(),
                     [&](std::size_t a, std::size_t b) { return energy[a] != energy[b] ? energy[a] > energy[b] : a < b; });
   std::vector<std::uint64_t> locked;
-  for (const auto& [a, b] : o.locked_edges) locked.push_back(pair_key(a, b));
+  for (const auto& [a, b] : o.locked_edges) locked.push_back(undirected_edge_key(a, b));
   std::sort(locked.begin(), locked.end());
 
   PilotReport p;
@@ -102,7 +98,7 @@ PilotReport run_pilot(const Tin& tin, const std::vector<Index>& old_vertex, cons
     for (std::size_t t = 0; t < w.triangles.size() && !locked.empty(); ++t)
       for (Index i = 0; i < 3; ++i) {
         const Index a = w.triangles[t][next3(i)], b = w.triangles[t][prev3(i)];
-        if (a < b && std::binary_search(locked.begin(), locked.end(), pair_key(old_vertex[used[a]], old_vertex[used[b]])))
+        if (a < b && std::binary_search(locked.begin(), locked.end(), undirected_edge_key(old_vertex[used[a]], old_vertex[used[b]])))
           po.locked_edges.push_back({a, b});
       }
     const OptimizeReport r = optimize(w, po);
