@@ -84,27 +84,40 @@ PilotReport run_pilot(const Tin& tin, const std::vector<Index>& old_vertex, cons
   for (const auto& [a, b] : o.locked_edges) locked.push_back(undirected_edge_key(a, b));
   std::sort(locked.begin(), locked.end());
 
+  // Each window's hot and cold chains run one after the other, and the windows are shared out over the
+  // threads. A hot chain takes about twice a cold one's time, so one window's two chains side by side
+  // would leave a thread idle for much of it. A window's chains do not depend on the thread count.
+  std::vector<OptimizeReport> reports(windows);
+  std::vector<std::size_t> sizes(windows);
+  const bool split = o.threads >= 2 && windows > 1;
+  in_halves(split, [&](int half) {
+    std::vector<Index> used;
+    for (std::size_t k = split ? static_cast<std::size_t>(half) : 0; k < windows; k += split ? 2 : 1) {
+      const std::size_t lo = order[k] * width;
+      Tin w = window_tin(tin, lo, lo + width, used);
+      OptimizeOptions po = o;
+      po.chains = 2;  // chain 0 starts hot, chain 1 cold (chain_start)
+      po.threads = 1;
+      std::uint64_t x = o.seed ^ (0x9e3779b97f4a7c15ull * (k + 1));
+      po.seed = Rng::splitmix64(x);
+      po.locked_edges.clear();
+      for (std::size_t t = 0; t < w.triangles.size() && !locked.empty(); ++t)
+        for (Index i = 0; i < 3; ++i) {
+          const Index a = w.triangles[t][next3(i)], b = w.triangles[t][prev3(i)];
+          if (a < b && std::binary_search(locked.begin(), locked.end(),
+                                          undirected_edge_key(old_vertex[used[a]], old_vertex[used[b]])))
+            po.locked_edges.push_back({a, b});
+        }
+      reports[k] = optimize(w, po);
+      sizes[k] = w.triangles.size();
+    }
+  });
   PilotReport p;
   p.windows = static_cast<int>(windows);
-  std::vector<Index> used;
   for (std::size_t k = 0; k < windows; ++k) {
-    const std::size_t lo = order[k] * width;
-    Tin w = window_tin(tin, lo, lo + width, used);
-    OptimizeOptions po = o;
-    po.chains = 2;  // chain 0 starts hot, chain 1 cold (chain_start)
-    std::uint64_t x = o.seed ^ (0x9e3779b97f4a7c15ull * (k + 1));
-    po.seed = Rng::splitmix64(x);
-    po.locked_edges.clear();
-    for (std::size_t t = 0; t < w.triangles.size() && !locked.empty(); ++t)
-      for (Index i = 0; i < 3; ++i) {
-        const Index a = w.triangles[t][next3(i)], b = w.triangles[t][prev3(i)];
-        if (a < b && std::binary_search(locked.begin(), locked.end(), undirected_edge_key(old_vertex[used[a]], old_vertex[used[b]])))
-          po.locked_edges.push_back({a, b});
-      }
-    const OptimizeReport r = optimize(w, po);
-    p.triangles += w.triangles.size();
-    p.energy_hot += r.chain_energy.at(0);
-    p.energy_cold += r.chain_energy.at(1);
+    p.triangles += sizes[k];
+    p.energy_hot += reports[k].chain_energy.at(0);
+    p.energy_cold += reports[k].chain_energy.at(1);
   }
   p.hot = p.energy_hot < (1 - kPilotMargin) * p.energy_cold;
   p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
