@@ -94,7 +94,7 @@ Case roof_case(const std::string& name, std::size_t n_random, const terrains::Ro
 }
 
 // A town of n x n testdata roofs (terrains::sample_town): broad planar facets sampled sparsely, in a TIN
-// large enough (n = 10: 260 k triangles) to anneal one chain.
+// large enough (n = 10: 265 k triangles) to anneal one chain.
 Case town_case(const std::string& name, int n) {
   const terrains::RoofParams p;
   return {name, terrains::sample_town(p, n),

@@ -1,5 +1,5 @@
 // The start of a single annealing chain, chosen from the data by a pilot (docs/optimizer.md, "Large TINs:
-// the pilot").
+// one chain and its pilot").
 //
 // Up to 200 k triangles the default anneals hot and cold chains and keeps the lower F. A larger TIN anneals
 // one chain (a second would double the optimiser's memory), and neither start wins on every terrain: hot

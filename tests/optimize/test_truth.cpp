@@ -192,7 +192,7 @@ TEST(TruthLidar, OneChainOnALargeRoadStartsHotAsItsPilotFinds) {
   EXPECT_LT(near, 0.8 * near_cold) << "default " << near << ", cold start " << near_cold;
 }
 
-// The counterpart: a town of 100 testdata roofs (260 k triangles), broad planar facets sampled sparsely,
+// The counterpart: a town of 100 testdata roofs (265 k triangles), broad planar facets sampled sparsely,
 // where a hot start scrambles the facets (bench/quality.cpp: 18.6 mm near the creases hot, 8.4 cold,
 // Delaunay 25.6; measured here 9.0 mm).
 TEST(TruthTown, OneChainOnATownOfSparseRoofsStartsColdAsItsPilotFinds) {
