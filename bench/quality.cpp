@@ -3,7 +3,8 @@
 // Annealing is a random search: its rows give the run with the median near-crease RMSE of seeds 1-3.
 //   build/bench/tinopt_quality [CONFIG [TERRAIN [DIR]]]   substrings of the configuration and terrain names
 //   to run; with DIR, the TIN of each run is also written there as PLY (to look at with `tinopt render`).
-//   The large lidar-like sets (one annealing chain each) run only when TERRAIN contains "large".
+//   The large sets (lidar-like, and a town of roofs; one annealing chain each) run only when TERRAIN
+//   contains "large".
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -130,10 +131,10 @@ std::vector<Case> lidar_cases() {
   return out;
 }
 
-// The same terrains sampled ten times as densely or more: 220 k points, 440 k triangles, which the default
-// anneals as one chain (as it does every large TIN). They take minutes, so they run only when TERRAIN
-// asks for them ("large").
-std::vector<Case> large_lidar_cases() {
+// Four of the same terrains sampled ten times as densely or more (220 k points, 440 k triangles), and the
+// town of roofs: TINs the default anneals as one chain, whose start the pilot chooses. They take minutes,
+// so they run only when TERRAIN asks for them ("large").
+std::vector<Case> large_cases() {
   constexpr std::size_t kPoints = 220'000;
   const auto random = terrains::LidarPattern::Random, jittered = terrains::LidarPattern::Jittered;
   return {lidar_case("road, lidar random, large", terrains::RoadParams{}, terrains::road_height, random, kPoints),
@@ -178,7 +179,7 @@ int main(int argc, char** argv) {
   cases.push_back(roof_case("pyramid (crease points)", terrains::kRoofSampling.n_random, pyramid()));
   for (Case& c : lidar_cases()) cases.push_back(std::move(c));
   if (std::strstr(terrain_filter, "large"))
-    for (Case& c : large_lidar_cases()) cases.push_back(std::move(c));
+    for (Case& c : large_cases()) cases.push_back(std::move(c));
   const EnergyParams c4{EnergyKind::Cosine, 4}, c1{EnergyKind::Cosine, 1}, curv{EnergyKind::Curvature, 1};
   std::vector<Config> configs = {
       {"delaunay", Strategy::None, c4},
