@@ -88,7 +88,6 @@ PilotReport run_pilot(const Tin& tin, const std::vector<Index>& old_vertex, cons
   // threads. A hot chain takes about twice a cold one's time, so one window's two chains side by side
   // would leave a thread idle for much of it. A window's chains do not depend on the thread count.
   std::vector<OptimizeReport> reports(windows);
-  std::vector<std::size_t> sizes(windows);
   const bool split = o.threads >= 2 && windows > 1;
   in_halves(split, [&](int half) {
     std::vector<Index> used;
@@ -109,13 +108,12 @@ PilotReport run_pilot(const Tin& tin, const std::vector<Index>& old_vertex, cons
             po.locked_edges.push_back({a, b});
         }
       reports[k] = optimize(w, po);
-      sizes[k] = w.triangles.size();
     }
   });
   PilotReport p;
   p.windows = static_cast<int>(windows);
+  p.triangles = windows * width;
   for (std::size_t k = 0; k < windows; ++k) {
-    p.triangles += sizes[k];
     p.energy_hot += reports[k].chain_energy.at(0);
     p.energy_cold += reports[k].chain_energy.at(1);
   }
