@@ -87,6 +87,11 @@ PilotReport run_pilot(const Tin& tin, const std::vector<Index>& old_vertex, cons
   // Each window's hot and cold chains run one after the other, and the windows are shared out over the
   // threads. A hot chain takes about twice a cold one's time, so one window's two chains side by side
   // would leave a thread idle for much of it. A window's chains do not depend on the thread count.
+  // The windows' options: the run's, without its locked edges (each window gets its own below).
+  OptimizeOptions base = o;
+  base.locked_edges = {};
+  base.chains = 2;  // chain 0 starts hot, chain 1 cold (chain_start)
+  base.threads = 1;
   std::vector<OptimizeReport> reports(windows);
   const bool split = o.threads >= 2 && windows > 1;
   in_halves(split, [&](int half) {
@@ -94,12 +99,9 @@ PilotReport run_pilot(const Tin& tin, const std::vector<Index>& old_vertex, cons
     for (std::size_t k = split ? static_cast<std::size_t>(half) : 0; k < windows; k += split ? 2 : 1) {
       const std::size_t lo = order[k] * width;
       Tin w = window_tin(tin, lo, lo + width, used);
-      OptimizeOptions po = o;
-      po.chains = 2;  // chain 0 starts hot, chain 1 cold (chain_start)
-      po.threads = 1;
+      OptimizeOptions po = base;
       std::uint64_t x = o.seed ^ (0x9e3779b97f4a7c15ull * (k + 1));
       po.seed = Rng::splitmix64(x);
-      po.locked_edges.clear();
       for (std::size_t t = 0; t < w.triangles.size() && !locked.empty(); ++t)
         for (Index i = 0; i < 3; ++i) {
           const Index a = w.triangles[t][next3(i)], b = w.triangles[t][prev3(i)];
