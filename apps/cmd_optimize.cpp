@@ -68,7 +68,8 @@ void run_optimize(const OptimizeCommandArgs& a) {
                  r.strategy.c_str(), r.energy.c_str(), r.gamma, r.energy_before, r.energy_after, change, r.levels,
                  r.swaps, r.seconds);
     if (r.chains > 1) std::fprintf(stderr, " (best of %d chains: #%d)", r.chains, r.chain + 1);
-    if (r.pilot.windows > 0) std::fprintf(stderr, " (%s start, chosen by a pilot)", r.pilot.hot ? "hot" : "cold");
+    if (r.pilot.start == PilotStart::Greedy) std::fprintf(stderr, " (greedy descent instead, chosen by a pilot)");
+    else if (r.pilot.windows > 0) std::fprintf(stderr, " (%s start, chosen by a pilot)", to_string(r.pilot.start));
     if (r.max_levels_hit) std::fprintf(stderr, " (stopped at --max-levels)");
     std::fprintf(stderr, "; wrote %s\n", a.output.c_str());
   }

@@ -115,7 +115,7 @@ void add_optimize_options(CLI::App* cmd, OptimizeArgs& a, bool allow_general) {
                   "First temperature scale; paper: T0 = -factor * min dF (default " + num(effective_t0_factor(paper)) +
                       "), adaptive: a multiple of the calibrated T0 (default: chains alternate " + num(kHotStart) +
                       " and " + num(kColdStart) + ", the lowest F is kept; one chain: the start a pilot on a few windows "
-                      "finds better)");
+                      "finds better, or greedy descent where annealing does no better there)");
   cmd->add_option("--sweeps-per-level", o.sweeps_per_level,
                   "Visits of every edge per temperature (default: paper " + num(effective_sweeps_per_level(paper)) +
                       ", adaptive " + num(effective_sweeps_per_level(adaptive)) + ")");
@@ -243,9 +243,14 @@ void print_run_summary(const RunResult& r, const std::string& outdir, bool level
                    ? 100 * (opt["F_after"].get<double>() / opt["F_before"].get<double>() - 1)
                    : 0.0,
                opt["seconds"].get<double>());
-  if (opt.contains("pilot") && opt["pilot"].is_object())
-    std::fprintf(stderr, "tinopt: one annealing chain, %s start (a pilot on %d windows chose it)\n",
-                 opt["pilot"]["start"].get<std::string>().c_str(), opt["pilot"]["windows"].get<int>());
+  if (opt.contains("pilot") && opt["pilot"].is_object()) {
+    const std::string start = opt["pilot"]["start"].get<std::string>();
+    const int windows = opt["pilot"]["windows"].get<int>();
+    if (start == to_string(PilotStart::Greedy))
+      std::fprintf(stderr, "tinopt: greedy descent instead of annealing, which did no better on %d windows (a pilot chose it)\n", windows);
+    else
+      std::fprintf(stderr, "tinopt: one annealing chain, %s start (a pilot on %d windows chose it)\n", start.c_str(), windows);
+  }
   std::fprintf(stderr, "tinopt: %zu contour levels; %zu lines (Delaunay), %zu lines (optimised)\n",
                c["levels"].get<std::size_t>(), c["delaunay"]["features"].get<std::size_t>(),
                c["optimized"]["features"].get<std::size_t>());

@@ -80,6 +80,15 @@ Case road_case(const std::string& name, double z_scale, std::size_t n_random) {
           [p](double x, double y) { return terrains::distance_to_crease(p, x, y); }, terrains::extent(p)};
 }
 
+// The road of `make_testdata --road N` (bench/run_stages.sh): the testdata road's density and crease
+// points over a larger square.
+Case big_road_case(const std::string& name, std::size_t n) {
+  const terrains::BigRoad big = terrains::big_road(n);
+  const terrains::RoadParams p = big.road;
+  return {name, terrains::sample_road(p, big.sampling), [p](double x, double y) { return terrains::road_height(p, x, y); },
+          [p](double x, double y) { return terrains::distance_to_crease(p, x, y); }, terrains::extent(p)};
+}
+
 // The roof with equal half sides: a square pyramid.
 terrains::RoofParams pyramid() {
   terrains::RoofParams p;
@@ -141,7 +150,8 @@ std::vector<Case> large_cases() {
           lidar_case("road, lidar jittered, large", terrains::RoadParams{}, terrains::road_height, jittered, kPoints),
           lidar_case("terraces, lidar random, large", terrains::TerraceParams{}, terrains::terrace_height, random, kPoints),
           lidar_case("pyramid, lidar random, large", pyramid(), terrains::roof_height, random, kPoints),
-          town_case("town of 10 x 10 testdata roofs, large", 10)};
+          town_case("town of 10 x 10 testdata roofs, large", 10),
+          big_road_case("road (testdata density, crease points), large", kPoints)};
 }
 
 // The hillside without the road: a smooth surface, sampled at random or on a DEM-like grid.

@@ -53,14 +53,9 @@ void write_xyz(const std::string& path, const std::string& comment, const std::v
 int write_big_road(const std::string& count, const std::string& path) {
   const double n = std::stod(count);
   if (!(n >= 1000)) throw std::runtime_error("--road needs a point count of at least 1000");
-  terrains::RoadParams road{};
-  terrains::SampleParams sampling = terrains::kRoadSampling;
-  const double grow = std::sqrt(n / static_cast<double>(sampling.n_random));  // same density, larger extent
-  road.size_x *= grow;
-  road.size_y *= grow;
-  sampling.n_random = static_cast<std::size_t>(n);
-  write_xyz(path, "road terrain, " + count + " random points over " + std::to_string(road.size_x) + " m square",
-            terrains::sample_road(road, sampling));
+  const terrains::BigRoad big = terrains::big_road(static_cast<std::size_t>(n));  // same density, larger extent
+  write_xyz(path, "road terrain, " + count + " random points over " + std::to_string(big.road.size_x) + " m square",
+            terrains::sample_road(big.road, big.sampling));
   return 0;
 }
 

@@ -331,6 +331,15 @@ double distance_to_crease(const RoadParams& p, double x, double y) {
   return std::min(std::abs(ad - 0.5 * p.width), std::abs(ad - embankment_offset(p, c.s, side)));
 }
 
+BigRoad big_road(std::size_t n) {
+  BigRoad b{RoadParams{}, kRoadSampling};
+  const double grow = std::sqrt(static_cast<double>(n) / static_cast<double>(b.sampling.n_random));
+  b.road.size_x *= grow;
+  b.road.size_y *= grow;
+  b.sampling.n_random = n;
+  return b;
+}
+
 std::vector<Vec3> sample_road(const RoadParams& p, const SampleParams& s) {
   check_road(p);
   check_sampling(s);

@@ -105,6 +105,14 @@ double distance_to_crease(const RoadParams& p, double x, double y);
 // crease; all z = road_height at the stored x, y.
 std::vector<Vec3> sample_road(const RoadParams& p, const SampleParams& s = kRoadSampling);
 
+// The benchmarks' large road (make_testdata --road N): testdata/road.xyz's density and crease sampling over
+// a square grown to hold about n random points.
+struct BigRoad {
+  RoadParams road;
+  SampleParams sampling;
+};
+BigRoad big_road(std::size_t n);
+
 // The hillside alone (no road: a smooth surface), as the benchmarks sample it: a ring of 41 points per
 // side on the extent boundary plus 4500 random points (fixed seed), or a DEM-like 4 m grid.
 std::vector<Vec3> sample_hill(const RoadParams& p, bool grid);

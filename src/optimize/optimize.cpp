@@ -109,7 +109,7 @@ int anneal_chains(OptMesh& m, const OptimizeOptions& o, int chains, double floor
   // In parallel, this thread runs the even chains and the other the odd ones; only chain 0 reports levels.
   in_halves(parallel, [&](int first) {
     for (int k = first; k < chains; k += parallel ? 2 : 1)
-      runs[k] = run_chain(mesh(k), o, k, chains, rep.pilot.hot, floor, k == 0 ? on_level : LevelFn{});
+      runs[k] = run_chain(mesh(k), o, k, chains, rep.pilot.start == PilotStart::Hot, floor, k == 0 ? on_level : LevelFn{});
   });
   int best = 0;
   for (int k = 0; k < chains; ++k) {
@@ -208,9 +208,13 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
       randomize(m, o.random_swaps, o.seed, counters);
       break;
     case Strategy::Anneal:
+      if (rep.pilot.windows > 0 && rep.pilot.start == PilotStart::Greedy) {  // annealing did no better there
+        greedy(m, floor, counters, o.threads);
+        break;
+      }
       rep.chains = effective_chains(o, tin.triangles.size());
       rep.chain = anneal_chains(m, o, rep.chains, floor, rep, counters, on_level);
-      rep.t0_factor = chain_start(o, rep.chain, rep.chains, rep.pilot.hot).t0_factor;
+      rep.t0_factor = chain_start(o, rep.chain, rep.chains, rep.pilot.start == PilotStart::Hot).t0_factor;
       rep.sweeps_per_level = effective_sweeps_per_level(o);
       rep.cooling = o.cooling;
       break;

@@ -61,12 +61,22 @@ struct LevelLog {
   double energy = 0;
 };
 
+// What a pilot may choose for a single chain (optimize/pilot.h): its start, or greedy descent instead.
+enum class PilotStart { Cold, Hot, Greedy };
+inline constexpr auto kPilotStarts = name_table<EnumName<PilotStart>>(
+    "pilot start", {{PilotStart::Cold, "cold"}, {PilotStart::Hot, "hot"}, {PilotStart::Greedy, "greedy"}});
+static_assert(kPilotStarts.indexed());
+constexpr const auto& names_of(PilotStart) { return kPilotStarts; }
+
 // What the pilot of a single chain found (optimize/pilot.h); windows = 0 when none ran.
 struct PilotReport {
-  int windows = 0;
-  std::size_t triangles = 0;               // in all windows
-  double energy_hot = 0, energy_cold = 0;  // F over the windows at the end of the hot and the cold chain
-  bool hot = false;                        // the start chosen
+  int windows = 0, spread = 0;  // the roughest windows, and those spread along the TIN
+  std::size_t triangles = 0;    // in all windows
+  // F over the roughest windows at the end of the hot chain, of the cold chain, and of greedy descent;
+  // over the spread windows, of the cold chain and of greedy
+  double energy_hot = 0, energy_cold = 0, energy_greedy = 0;
+  double energy_spread_cold = 0, energy_spread_greedy = 0;
+  PilotStart start = PilotStart::Cold;  // what the whole TIN gets
   double seconds = 0;
 };
 

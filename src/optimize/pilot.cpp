@@ -64,6 +64,14 @@ bool wants_pilot(const OptimizeOptions& o, std::size_t triangles) {
          triangles >= kPilotMinTriangles && effective_chains(o, triangles) == 1;
 }
 
+PilotStart pilot_choice(const PilotReport& p) {
+  const double keep = 1 - kPilotMargin;
+  const bool anneal_pays = std::min(p.energy_hot, p.energy_cold) < keep * p.energy_greedy ||
+                           p.energy_spread_cold < keep * p.energy_spread_greedy;
+  if (!anneal_pays) return PilotStart::Greedy;
+  return p.energy_hot < keep * p.energy_cold ? PilotStart::Hot : PilotStart::Cold;
+}
+
 PilotReport run_pilot(const Tin& tin, const std::vector<Index>& old_vertex, const OptimizeOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const std::size_t triangles = tin.triangles.size();
@@ -80,6 +88,14 @@ PilotReport run_pilot(const Tin& tin, const std::vector<Index>& old_vertex, cons
   const std::size_t windows = std::min<std::size_t>(kPilotWindows, runs);
   std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(windows), order.end(),
                     [&](std::size_t a, std::size_t b) { return energy[a] != energy[b] ? energy[a] > energy[b] : a < b; });
+  // Then as many runs spread evenly along the curve, away from the roughest: what the rest of the TIN is like
+  // (only where there are runs enough to keep the two kinds apart; always above kPilotMinTriangles).
+  std::vector<std::size_t> window_run(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(windows));
+  for (std::size_t k = 0; k < windows && runs >= 4 * windows; ++k) {
+    std::size_t r = (2 * k + 1) * runs / (2 * windows);
+    while (std::find(window_run.begin(), window_run.end(), r) != window_run.end()) r = (r + 1) % runs;
+    window_run.push_back(r);
+  }
   std::vector<std::uint64_t> locked;
   for (const auto& [a, b] : o.locked_edges) locked.push_back(undirected_edge_key(a, b));
   std::sort(locked.begin(), locked.end());
@@ -92,14 +108,17 @@ PilotReport run_pilot(const Tin& tin, const std::vector<Index>& old_vertex, cons
   base.locked_edges = {};
   base.chains = 2;  // chain 0 starts hot, chain 1 cold (chain_start)
   base.threads = 1;
-  std::vector<OptimizeReport> reports(windows);
-  const bool split = o.threads >= 2 && windows > 1;
+  const std::size_t all = window_run.size();
+  std::vector<OptimizeReport> reports(all);
+  std::vector<double> greedy_energy(all);
+  const bool split = o.threads >= 2 && all > 1;
   in_halves(split, [&](int half) {
     std::vector<Index> used;
-    for (std::size_t k = split ? static_cast<std::size_t>(half) : 0; k < windows; k += split ? 2 : 1) {
-      const std::size_t lo = order[k] * width;
+    for (std::size_t k = split ? static_cast<std::size_t>(half) : 0; k < all; k += split ? 2 : 1) {
+      const std::size_t lo = window_run[k] * width;
       Tin w = window_tin(tin, lo, lo + width, used);
       OptimizeOptions po = base;
+      if (k >= windows) po.chains = 1;  // a spread window: the cold chain only (chain_start)
       std::uint64_t x = o.seed ^ (0x9e3779b97f4a7c15ull * (k + 1));
       po.seed = Rng::splitmix64(x);
       for (std::size_t t = 0; t < w.triangles.size() && !locked.empty(); ++t)
@@ -109,17 +128,26 @@ PilotReport run_pilot(const Tin& tin, const std::vector<Index>& old_vertex, cons
                                           undirected_edge_key(old_vertex[used[a]], old_vertex[used[b]])))
             po.locked_edges.push_back({a, b});
         }
+      Tin settled = w;  // greedy descent from the same window
       reports[k] = optimize(w, po);
+      po.strategy = Strategy::Greedy;  // with the same locked edges
+      greedy_energy[k] = optimize(settled, po).energy_after;
     }
   });
   PilotReport p;
   p.windows = static_cast<int>(windows);
-  p.triangles = windows * width;
+  p.spread = static_cast<int>(all - windows);
+  p.triangles = all * width;
   for (std::size_t k = 0; k < windows; ++k) {
     p.energy_hot += reports[k].chain_energy.at(0);
     p.energy_cold += reports[k].chain_energy.at(1);
+    p.energy_greedy += greedy_energy[k];
   }
-  p.hot = p.energy_hot < (1 - kPilotMargin) * p.energy_cold;
+  for (std::size_t k = windows; k < all; ++k) {
+    p.energy_spread_cold += reports[k].chain_energy.at(0);
+    p.energy_spread_greedy += greedy_energy[k];
+  }
+  p.start = pilot_choice(p);
   p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return p;
 }

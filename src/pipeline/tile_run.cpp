@@ -375,7 +375,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
                                {"swaps", rep.swaps},
                                {"levels", rep.levels},
                                {"chains", rep.chains},
-                               {"pilot_start", rep.pilot.windows == 0 ? "none" : rep.pilot.hot ? "hot" : "cold"},
+                               {"pilot_start", rep.pilot.windows == 0 ? "none" : to_string(rep.pilot.start)},
                                {"restored_input", rep.restored_input},
                                {"F_before", rep.energy_before},
                                {"F_after", rep.energy_after}}}};

@@ -60,14 +60,35 @@ TEST(Pilot, PrefersTheHotStartOnLidarRoadsAndGivesTheSameOnOneThreadAndTwo) {
   EXPECT_EQ(p.windows, kPilotWindows);
   // 24 k triangles: the shortest window, a whole number of them.
   EXPECT_EQ(p.triangles, kPilotWindows * kPilotWindowMin);
-  EXPECT_TRUE(p.hot) << "hot " << p.energy_hot << ", cold " << p.energy_cold;
+  EXPECT_EQ(p.start, PilotStart::Hot) << "hot " << p.energy_hot << ", cold " << p.energy_cold << ", greedy "
+                                      << p.energy_greedy;
   EXPECT_LT(p.energy_hot, (1 - kPilotMargin) * p.energy_cold);
+  EXPECT_LT(p.energy_hot, (1 - kPilotMargin) * p.energy_greedy);  // annealing pays here
   o.threads = 1;
   const PilotReport one = run_pilot(r.tin, r.order.old_vertex, o);
   EXPECT_EQ(one.energy_hot, p.energy_hot);
   EXPECT_EQ(one.energy_cold, p.energy_cold);
+  EXPECT_EQ(one.energy_greedy, p.energy_greedy);
   o.seed = 2;
   EXPECT_NE(run_pilot(r.tin, r.order.old_vertex, o).energy_cold, p.energy_cold);  // the seed reaches the windows
+}
+
+TEST(Pilot, AnnealsWhereItBeatsGreedyOnTheRoughestWindowsOrOnTheSpreadOnes) {
+  PilotReport p;
+  p.energy_hot = 100, p.energy_cold = 100, p.energy_greedy = 100;  // rough windows: annealing does no better
+  p.energy_spread_cold = 50, p.energy_spread_greedy = 50;           // nor elsewhere
+  EXPECT_EQ(pilot_choice(p), PilotStart::Greedy);
+  p.energy_spread_cold = 49;  // 2 % below greedy elsewhere: anneal, cold as the rough windows say
+  EXPECT_EQ(pilot_choice(p), PilotStart::Cold);
+  p.energy_spread_cold = 49.8;  // 0.4 %: within the margin
+  EXPECT_EQ(pilot_choice(p), PilotStart::Greedy);
+  p.energy_hot = 98;  // 2 % below both on the rough windows: hot
+  EXPECT_EQ(pilot_choice(p), PilotStart::Hot);
+  p.energy_hot = 100, p.energy_cold = 98;
+  EXPECT_EQ(pilot_choice(p), PilotStart::Cold);
+  p.energy_spread_cold = p.energy_spread_greedy = 0;  // no spread windows (a small TIN), or flat ones
+  p.energy_cold = 99.5;
+  EXPECT_EQ(pilot_choice(p), PilotStart::Greedy);
 }
 
 TEST(Pilot, KeepsTheLockedEdgesOfTheCallersNumbering) {
@@ -78,7 +99,8 @@ TEST(Pilot, KeepsTheLockedEdgesOfTheCallersNumbering) {
   const PilotReport p = run_pilot(r.tin, r.order.old_vertex, o);
   EXPECT_GT(p.energy_cold, 0);
   EXPECT_EQ(p.energy_hot, p.energy_cold);  // nothing could move in either chain
-  EXPECT_FALSE(p.hot);
+  EXPECT_NEAR(p.energy_greedy, p.energy_cold, 1e-12 * p.energy_cold);  // a table's exact sum against a plain one
+  EXPECT_EQ(p.start, PilotStart::Greedy);  // annealing cannot do better than greedy there
 }
 
 }  // namespace

@@ -185,7 +185,8 @@ TEST(TruthLidar, OneChainOnALargeRoadStartsHotAsItsPilotFinds) {
   const double near = run(0, def), near_cold = run(kColdStart, cold);
   EXPECT_EQ(def.chains, 1);
   EXPECT_EQ(def.pilot.windows, kPilotWindows);
-  EXPECT_TRUE(def.pilot.hot);
+  EXPECT_EQ(def.pilot.start, PilotStart::Hot);
+  EXPECT_EQ(def.pilot.spread, kPilotWindows);
   EXPECT_EQ(def.t0_factor, kHotStart);
   EXPECT_GT(def.t0, 5 * cold.t0);  // the chain itself started hot (measured 10.04x)
   EXPECT_EQ(cold.pilot.windows, 0);  // a start of the user's own: no pilot
@@ -193,9 +194,11 @@ TEST(TruthLidar, OneChainOnALargeRoadStartsHotAsItsPilotFinds) {
 }
 
 // The counterpart: a town of 100 testdata roofs (265 k triangles), broad planar facets sampled sparsely,
-// where a hot start scrambles the facets (bench/quality.cpp: 18.6 mm near the creases hot, 8.4 cold,
-// Delaunay 25.6; measured here 9.0 mm).
-TEST(TruthTown, OneChainOnATownOfSparseRoofsStartsColdAsItsPilotFinds) {
+// where a hot start scrambles the facets and one cold chain, nearly frozen there, cuts a crease on some
+// roofs (bench/quality.cpp: 18.6 mm near the creases hot, 8.4 cold, 3.99 greedy, Delaunay 25.6). The
+// pilot's windows show that annealing does no better than greedy descent, which the TIN then gets
+// (measured here: 4.3 mm, against 9.0 for one cold chain).
+TEST(TruthTown, ATownOfSparseRoofsGetsGreedyDescentAsItsPilotFinds) {
   const terrains::RoofParams p;
   constexpr int kRoofs = 10;
   const terrains::Extent e = terrains::town_extent(p, kRoofs);
@@ -205,14 +208,23 @@ TEST(TruthTown, OneChainOnATownOfSparseRoofsStartsColdAsItsPilotFinds) {
   };
   const Tin delaunay = triangulate(terrains::sample_town(p, kRoofs)).tin;
   ASSERT_GT(delaunay.triangles.size(), 200'000u);
-  Tin tin = delaunay;
+  Tin tin = delaunay, cold = delaunay;
   const OptimizeReport r = optimize(tin, OptimizeOptions{});
   EXPECT_TRUE(validate(tin).ok);
   EXPECT_EQ(r.pilot.windows, kPilotWindows);
-  EXPECT_FALSE(r.pilot.hot) << "hot " << r.pilot.energy_hot << ", cold " << r.pilot.energy_cold;
-  EXPECT_EQ(r.t0_factor, kColdStart);
+  EXPECT_EQ(r.pilot.start, PilotStart::Greedy)
+      << "hot " << r.pilot.energy_hot << ", cold " << r.pilot.energy_cold << ", greedy " << r.pilot.energy_greedy;
+  EXPECT_EQ(r.pilot.spread, kPilotWindows);
+  EXPECT_GT(r.pilot.energy_spread_greedy, 0);
+  EXPECT_EQ(r.levels, 0);
+  EXPECT_GT(r.swaps, 0u);
+  OptimizeOptions o;
+  o.t0_factor = kColdStart;
+  optimize(cold, o);
   const double near = rmse(tin, e, truth, crease, false).near, d = rmse(delaunay, e, truth, crease, false).near;
-  EXPECT_LT(near, 0.5 * d) << "default " << near << ", Delaunay " << d;
+  const double near_cold = rmse(cold, e, truth, crease, false).near;
+  EXPECT_LT(near, 0.25 * d) << "default " << near << ", Delaunay " << d;
+  EXPECT_LT(near, 0.7 * near_cold) << "default " << near << ", one cold chain " << near_cold;
 }
 
 TEST(TruthRoof, PiecewisePlanarRoofIsRecoveredExactly) {

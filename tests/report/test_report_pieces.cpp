@@ -7,6 +7,7 @@
 #include "contour/contour_interval.h"
 #include "mesh_fixtures.h"
 #include "report/report_html.h"
+#include "report/stats_json.h"
 #include "core/tin_diff.h"
 
 namespace tinopt {
@@ -110,6 +111,21 @@ TEST(ReportHtml, TablesFromTheJsonAndImagesEmbedded) {
   r["optimize"]["pilot"] = nullptr;
   r["optimize"]["chains"] = 3;
   EXPECT_NE(report_html(r, im).find("best of 3 chains"), std::string::npos);
+}
+
+// The optimiser's report names the pilot's choice, and gives null where no pilot ran.
+TEST(StatsJson, PilotObjectNamesTheChoice) {
+  OptimizeReport r;
+  EXPECT_TRUE(to_json(r)["pilot"].is_null());
+  r.pilot.windows = 4;
+  r.pilot.energy_hot = 3, r.pilot.energy_cold = 2, r.pilot.energy_greedy = 1.5;
+  r.pilot.start = PilotStart::Greedy;
+  const nlohmann::json j = to_json(r)["pilot"];
+  EXPECT_EQ(j["start"], "greedy");
+  EXPECT_EQ(j["F_greedy"], 1.5);
+  EXPECT_EQ(j["F_cold"], 2);
+  r.pilot.start = PilotStart::Hot;
+  EXPECT_EQ(to_json(r)["pilot"]["start"], "hot");
 }
 
 }  // namespace
