@@ -67,7 +67,8 @@ void run_optimize(const OptimizeCommandArgs& a) {
     std::fprintf(stderr, "tinopt: %s, F^%s (gamma %g) %.6g -> %.6g (%+.1f %%), %d levels, %zu swaps in %.2f s",
                  r.strategy.c_str(), r.energy.c_str(), r.gamma, r.energy_before, r.energy_after, change, r.levels,
                  r.swaps, r.seconds);
-    if (r.chains > 1) std::fprintf(stderr, " (best of %d chains: #%d)", r.chains, r.chain + 1);
+    if (r.greedy_kept) std::fprintf(stderr, " (greedy descent: lower F than the %d chains)", r.chains);
+    else if (r.chains > 1) std::fprintf(stderr, " (best of %d chains: #%d)", r.chains, r.chain + 1);
     if (r.pilot.start == PilotStart::Greedy) std::fprintf(stderr, " (greedy descent instead, chosen by a pilot)");
     else if (r.pilot.windows > 0) std::fprintf(stderr, " (%s start, chosen by a pilot)", to_string(r.pilot.start));
     if (r.max_levels_hit) std::fprintf(stderr, " (stopped at --max-levels)");

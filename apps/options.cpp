@@ -251,6 +251,9 @@ void print_run_summary(const RunResult& r, const std::string& outdir, bool level
     else
       std::fprintf(stderr, "tinopt: one annealing chain, %s start (a pilot on %d windows chose it)\n", start.c_str(), windows);
   }
+  if (opt.contains("greedy_candidate") && opt["greedy_candidate"].is_object() && opt["greedy_candidate"]["kept"] == true)
+    std::fprintf(stderr, "tinopt: greedy descent kept: its F was lower than that of all %d annealing chains\n",
+                 opt["chains"].get<int>());
   std::fprintf(stderr, "tinopt: %zu contour levels; %zu lines (Delaunay), %zu lines (optimised)\n",
                c["levels"].get<std::size_t>(), c["delaunay"]["features"].get<std::size_t>(),
                c["optimized"]["features"].get<std::size_t>());

@@ -187,6 +187,8 @@ int main(int argc, char** argv) {
       hill_case("smooth hill, random", false),   hill_case("smooth hill, 4 m grid", true),
   };
   cases.push_back(roof_case("pyramid (crease points)", terrains::kRoofSampling.n_random, pyramid()));
+  cases.push_back(town_case("town of 3 x 3 testdata roofs", 3));
+  cases.push_back(town_case("town of 5 x 5 testdata roofs", 5));
   for (Case& c : lidar_cases()) cases.push_back(std::move(c));
   if (std::strstr(terrain_filter, "large"))
     for (Case& c : large_cases()) cases.push_back(std::move(c));

@@ -96,11 +96,14 @@ ChainResult run_chain(OptMesh& m, const OptimizeOptions& o, int k, int chains, b
 }
 
 // Runs the chains (two at a time on two threads when each is small enough to run on one) and leaves the
-// one with the lowest F (the first of equals) in `m` and its TIN. Returns the index kept.
+// one with the lowest F (the first of equals) in `m` and its TIN. The automatic chains of a small TIN also
+// compete with greedy descent from the input, which is kept only when its F is lower still (a town of
+// roofs: every chain cuts a crease somewhere, best-first none). Returns the index of the best chain.
 int anneal_chains(OptMesh& m, const OptimizeOptions& o, int chains, double floor, OptimizeReport& rep,
                   SwapCounters& counters, const LevelFn& on_level) {
-  // Chain 0 works in place; the others on copies made before it starts.
-  std::vector<Tin> tins(static_cast<std::size_t>(chains - 1), *m.tin);
+  const bool with_greedy = chains > 1 && o.chains == 0 && o.t0_factor == 0 && o.schedule == Schedule::Adaptive;
+  // Chain 0 works in place; the others, and greedy last, on copies made before it starts.
+  std::vector<Tin> tins(static_cast<std::size_t>(chains - 1 + (with_greedy ? 1 : 0)), *m.tin);
   std::vector<OptMesh> meshes(tins.size(), m);
   for (std::size_t k = 0; k < tins.size(); ++k) meshes[k].tin = &tins[k];
   auto mesh = [&](int k) -> OptMesh& { return k == 0 ? m : meshes[k - 1]; };
@@ -117,13 +120,21 @@ int anneal_chains(OptMesh& m, const OptimizeOptions& o, int chains, double floor
     rep.chain_energy.push_back(runs[k].energy);
     if (runs[k].energy < runs[best].energy) best = k;
   }
-  if (best > 0) {
+  if (with_greedy) {
+    greedy(meshes.back(), floor, counters, o.threads);
+    rep.greedy_candidate = true;
+    rep.greedy_energy = cached_energy(meshes.back());
+    rep.greedy_kept = rep.greedy_energy < runs[best].energy;
+  }
+  if (best > 0 || rep.greedy_kept) {
+    const std::size_t copy = rep.greedy_kept ? meshes.size() - 1 : static_cast<std::size_t>(best - 1);
     Tin* tin = m.tin;
-    tin->triangles = std::move(tins[best - 1].triangles);
-    tin->neighbours = std::move(tins[best - 1].neighbours);
-    m = std::move(meshes[best - 1]);
+    tin->triangles = std::move(tins[copy].triangles);
+    tin->neighbours = std::move(tins[copy].neighbours);
+    m = std::move(meshes[copy]);
     m.tin = tin;
   }
+  if (rep.greedy_kept) return best;  // no annealing levels to report
   const ChainResult& b = runs[best];
   rep.levels = b.anneal.levels;
   rep.regions = b.anneal.regions;
@@ -214,6 +225,7 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
       }
       rep.chains = effective_chains(o, tin.triangles.size());
       rep.chain = anneal_chains(m, o, rep.chains, floor, rep, counters, on_level);
+      if (rep.greedy_kept) break;
       rep.t0_factor = chain_start(o, rep.chain, rep.chains, rep.pilot.start == PilotStart::Hot).t0_factor;
       rep.sweeps_per_level = effective_sweeps_per_level(o);
       rep.cooling = o.cooling;

@@ -90,6 +90,9 @@ struct OptimizeReport {
   int chains = 1, chain = 0;        // annealing chains run, and the one kept (lowest F)
   std::vector<double> chain_energy;  // F at the end of each chain
   PilotReport pilot;                 // how a single chain's start was chosen
+  // Several automatic chains: greedy descent from the input competed, ended at this F, and was kept
+  bool greedy_candidate = false, greedy_kept = false;
+  double greedy_energy = 0;
   bool max_levels_hit = false;
   bool restored_input = false;  // annealing ended above the input's F and went back to the input
   std::size_t attempts = 0, swaps = 0;

@@ -99,10 +99,12 @@ std::string energy_table(const json& r) {
   return s + "</table>\n";
 }
 
-// How annealing started: one chain's start as its pilot chose it, or the best of several chains.
+// How annealing started: one chain's start as its pilot chose it, or the best of several chains, or greedy
+// descent where it ended below them all.
 std::string start_cell(const json& r) {
   const json& pilot = at(r, "/optimize/pilot/start");
   if (pilot.is_string()) return escape(pilot.get<std::string>()) + " (pilot)";
+  if (at(r, "/optimize/greedy_candidate/kept") == true) return "greedy (lowest F)";
   const json& chains = at(r, "/optimize/chains");
   if (at(r, "/optimize/strategy") == "anneal" && chains.is_number() && chains.get<int>() > 1)
     return "best of " + count(chains) + " chains";

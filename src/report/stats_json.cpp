@@ -69,6 +69,8 @@ nlohmann::json to_json(const OptimizeReport& r) {
       {"chains", r.chains},
       {"chain", r.chain},
       {"chain_F", r.chain_energy},
+      {"greedy_candidate", r.greedy_candidate ? nlohmann::json{{"F", r.greedy_energy}, {"kept", r.greedy_kept}}
+                                              : nlohmann::json(nullptr)},
       {"pilot", r.pilot.windows == 0 ? nlohmann::json(nullptr)
                                      : nlohmann::json{{"windows", r.pilot.windows},
                                                       {"triangles", r.pilot.triangles},

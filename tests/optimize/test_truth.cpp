@@ -227,6 +227,31 @@ TEST(TruthTown, ATownOfSparseRoofsGetsGreedyDescentAsItsPilotFinds) {
   EXPECT_LT(near, 0.7 * near_cold) << "default " << near << ", one cold chain " << near_cold;
 }
 
+// A small town of 3 x 3 testdata roofs (24 k triangles) gets four chains, and each used to cut a crease on
+// some roof (bench/quality.cpp: 2.51 mm near the creases in the median seed, 3.68 in the worst). Greedy
+// descent from the input competes, ends below them all, and is exact on every roof, for every seed.
+TEST(TruthTown, ASmallTownKeepsGreedyDescentWhereItEndsBelowEveryChain) {
+  const terrains::RoofParams p;
+  constexpr int kRoofs = 3;
+  const terrains::Extent e = terrains::town_extent(p, kRoofs);
+  const auto truth = [&](double x, double y) { return terrains::roof_height(terrains::town_cell(p, kRoofs, x, y), x, y); };
+  const auto crease = [&](double x, double y) {
+    return terrains::distance_to_crease(terrains::town_cell(p, kRoofs, x, y), x, y);
+  };
+  const Tin delaunay = triangulate(terrains::sample_town(p, kRoofs)).tin;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    Tin tin = delaunay;
+    OptimizeOptions o;
+    o.seed = seed;
+    const OptimizeReport r = optimize(tin, o);
+    EXPECT_TRUE(validate(tin).ok);
+    EXPECT_EQ(r.chains, 4);
+    EXPECT_TRUE(r.greedy_candidate);
+    EXPECT_LE(r.energy_after, *std::min_element(r.chain_energy.begin(), r.chain_energy.end()) * (1 + 1e-12));
+    EXPECT_LT(rmse(tin, e, truth, crease, false).near, 1e-6) << "seed " << seed << ", greedy kept " << r.greedy_kept;
+  }
+}
+
 TEST(TruthRoof, PiecewisePlanarRoofIsRecoveredExactly) {
   const terrains::RoofParams p;
   const Tin delaunay = triangulate(read_text_points(std::string(TINOPT_SOURCE_DIR) + "/testdata/roof.xyz", {}).points).tin;

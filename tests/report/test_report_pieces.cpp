@@ -111,6 +111,8 @@ TEST(ReportHtml, TablesFromTheJsonAndImagesEmbedded) {
   r["optimize"]["pilot"] = nullptr;
   r["optimize"]["chains"] = 3;
   EXPECT_NE(report_html(r, im).find("best of 3 chains"), std::string::npos);
+  r["optimize"]["greedy_candidate"] = {{"F", 1.0}, {"kept", true}};
+  EXPECT_NE(report_html(r, im).find("greedy (lowest F)"), std::string::npos);
 }
 
 // The optimiser's report names the pilot's choice, and gives null where no pilot ran.
@@ -126,6 +128,11 @@ TEST(StatsJson, PilotObjectNamesTheChoice) {
   EXPECT_EQ(j["F_cold"], 2);
   r.pilot.start = PilotStart::Hot;
   EXPECT_EQ(to_json(r)["pilot"]["start"], "hot");
+  EXPECT_TRUE(to_json(r)["greedy_candidate"].is_null());  // no greedy candidate ran
+  r.greedy_candidate = r.greedy_kept = true;
+  r.greedy_energy = 0.5;
+  EXPECT_EQ(to_json(r)["greedy_candidate"]["F"], 0.5);
+  EXPECT_EQ(to_json(r)["greedy_candidate"]["kept"], true);
 }
 
 }  // namespace
