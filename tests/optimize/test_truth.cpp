@@ -193,20 +193,27 @@ TEST(TruthLidar, OneChainOnALargeRoadStartsHotAsItsPilotFinds) {
   EXPECT_LT(near, 0.8 * near_cold) << "default " << near << ", cold start " << near_cold;
 }
 
+// A town of n x n testdata roofs (terrains::sample_town): its Delaunay TIN and the near-crease RMSE of a TIN.
+struct Town {
+  terrains::RoofParams p;
+  int n;
+  Tin delaunay;
+  explicit Town(int roofs) : n(roofs), delaunay(triangulate(terrains::sample_town(p, roofs)).tin) {}
+  double near(const Tin& tin) const {
+    const auto truth = [&](double x, double y) { return terrains::roof_height(terrains::town_cell(p, n, x, y), x, y); };
+    const auto crease = [&](double x, double y) { return terrains::distance_to_crease(terrains::town_cell(p, n, x, y), x, y); };
+    return rmse(tin, terrains::town_extent(p, n), truth, crease, false).near;
+  }
+};
+
 // The counterpart: a town of 100 testdata roofs (265 k triangles), broad planar facets sampled sparsely,
 // where a hot start scrambles the facets and one cold chain, nearly frozen there, cuts a crease on some
 // roofs (bench/quality.cpp: 18.6 mm near the creases hot, 8.4 cold, 3.99 greedy, Delaunay 25.6). The
 // pilot's windows show that annealing does no better than greedy descent, which the TIN then gets
 // (measured here: 4.3 mm, against 9.0 for one cold chain).
 TEST(TruthTown, ATownOfSparseRoofsGetsGreedyDescentAsItsPilotFinds) {
-  const terrains::RoofParams p;
-  constexpr int kRoofs = 10;
-  const terrains::Extent e = terrains::town_extent(p, kRoofs);
-  const auto truth = [&](double x, double y) { return terrains::roof_height(terrains::town_cell(p, kRoofs, x, y), x, y); };
-  const auto crease = [&](double x, double y) {
-    return terrains::distance_to_crease(terrains::town_cell(p, kRoofs, x, y), x, y);
-  };
-  const Tin delaunay = triangulate(terrains::sample_town(p, kRoofs)).tin;
+  const Town town(10);
+  const Tin& delaunay = town.delaunay;
   ASSERT_GT(delaunay.triangles.size(), 200'000u);
   Tin tin = delaunay, cold = delaunay;
   const OptimizeReport r = optimize(tin, OptimizeOptions{});
@@ -221,8 +228,7 @@ TEST(TruthTown, ATownOfSparseRoofsGetsGreedyDescentAsItsPilotFinds) {
   OptimizeOptions o;
   o.t0_factor = kColdStart;
   optimize(cold, o);
-  const double near = rmse(tin, e, truth, crease, false).near, d = rmse(delaunay, e, truth, crease, false).near;
-  const double near_cold = rmse(cold, e, truth, crease, false).near;
+  const double near = town.near(tin), d = town.near(delaunay), near_cold = town.near(cold);
   EXPECT_LT(near, 0.25 * d) << "default " << near << ", Delaunay " << d;
   EXPECT_LT(near, 0.7 * near_cold) << "default " << near << ", one cold chain " << near_cold;
 }
@@ -231,14 +237,8 @@ TEST(TruthTown, ATownOfSparseRoofsGetsGreedyDescentAsItsPilotFinds) {
 // some roof (bench/quality.cpp: 2.51 mm near the creases in the median seed, 3.68 in the worst). Greedy
 // descent from the input competes, ends below them all, and is exact on every roof, for every seed.
 TEST(TruthTown, ASmallTownKeepsGreedyDescentWhereItEndsBelowEveryChain) {
-  const terrains::RoofParams p;
-  constexpr int kRoofs = 3;
-  const terrains::Extent e = terrains::town_extent(p, kRoofs);
-  const auto truth = [&](double x, double y) { return terrains::roof_height(terrains::town_cell(p, kRoofs, x, y), x, y); };
-  const auto crease = [&](double x, double y) {
-    return terrains::distance_to_crease(terrains::town_cell(p, kRoofs, x, y), x, y);
-  };
-  const Tin delaunay = triangulate(terrains::sample_town(p, kRoofs)).tin;
+  const Town town(3);
+  const Tin& delaunay = town.delaunay;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     Tin tin = delaunay;
     OptimizeOptions o;
@@ -248,7 +248,7 @@ TEST(TruthTown, ASmallTownKeepsGreedyDescentWhereItEndsBelowEveryChain) {
     EXPECT_EQ(r.chains, 4);
     EXPECT_TRUE(r.greedy_candidate);
     EXPECT_LE(r.energy_after, *std::min_element(r.chain_energy.begin(), r.chain_energy.end()) * (1 + 1e-12));
-    EXPECT_LT(rmse(tin, e, truth, crease, false).near, 1e-6) << "seed " << seed << ", greedy kept " << r.greedy_kept;
+    EXPECT_LT(town.near(tin), 1e-6) << "seed " << seed << ", greedy kept " << r.greedy_kept;
   }
 }
 
