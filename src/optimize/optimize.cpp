@@ -101,7 +101,7 @@ ChainResult run_chain(OptMesh& m, const OptimizeOptions& o, int k, int chains, b
 // roofs: every chain cuts a crease somewhere, best-first none). Returns the index of the best chain.
 int anneal_chains(OptMesh& m, const OptimizeOptions& o, int chains, double floor, OptimizeReport& rep,
                   SwapCounters& counters, const LevelFn& on_level) {
-  const bool with_greedy = chains > 1 && o.chains == 0 && o.t0_factor == 0 && o.schedule == Schedule::Adaptive;
+  const bool with_greedy = chains > 1 && o.chains == 0 && automatic_start(o);
   // Chain 0 works in place; the others, and greedy last, on copies made before it starts.
   std::vector<Tin> tins(static_cast<std::size_t>(chains - 1 + (with_greedy ? 1 : 0)), *m.tin);
   std::vector<OptMesh> meshes(tins.size(), m);
@@ -219,7 +219,7 @@ OptimizeReport optimize(Tin& tin, const OptimizeOptions& o, const LevelFn& on_le
       randomize(m, o.random_swaps, o.seed, counters);
       break;
     case Strategy::Anneal:
-      if (rep.pilot.windows > 0 && rep.pilot.start == PilotStart::Greedy) {  // annealing did no better there
+      if (rep.pilot.start == PilotStart::Greedy) {  // the pilot found annealing no better than greedy
         greedy(m, floor, counters, o.threads);
         break;
       }

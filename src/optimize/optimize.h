@@ -127,6 +127,9 @@ ChainStart chain_start(const OptimizeOptions& o, int chain, int chains, bool pil
 double effective_t0_factor(const OptimizeOptions& o);  // that of a single chain
 int effective_sweeps_per_level(const OptimizeOptions& o);
 int effective_chains(const OptimizeOptions& o, std::size_t triangles);
+// The adaptive schedule with no start of the user's: its chains alternate hot and cold starts, a single
+// chain's start is the pilot's, and greedy descent competes (small TINs) or is the pilot's third choice.
+inline bool automatic_start(const OptimizeOptions& o) { return o.schedule == Schedule::Adaptive && o.t0_factor == 0; }
 
 // Optimises tin in place. The vertex set, the boundary and (for terrain) upward orientation are kept.
 OptimizeReport optimize(Tin& tin, const OptimizeOptions& options, const LevelFn& on_level = {});

@@ -60,7 +60,7 @@ Tin window_tin(const Tin& tin, std::size_t lo, std::size_t hi, std::vector<Index
 }  // namespace
 
 bool wants_pilot(const OptimizeOptions& o, std::size_t triangles) {
-  return o.strategy == Strategy::Anneal && o.schedule == Schedule::Adaptive && o.t0_factor == 0 &&
+  return o.strategy == Strategy::Anneal && automatic_start(o) &&
          triangles >= kPilotMinTriangles && effective_chains(o, triangles) == 1;
 }
 
