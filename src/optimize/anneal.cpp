@@ -157,9 +157,11 @@ RegionLevel sweep_region(OptMesh& m, const std::uint8_t* owner, const std::uint8
     cache.stamp[a] = now;
     woken.push_back(a);
   };
+  // One evaluation buffer for the whole sweep: evaluate_swap writes every field it later reads, and a
+  // fresh 200-byte SwapEval per visit was zero-filled each time (4 % of the search in perf).
+  SwapEval ev;
   auto visit = [&](Index e) {
     ++out.counters.attempts;
-    SwapEval ev;
     bool fresh = false;
     std::uint8_t code = cache.get(e);
     if (code == kStale) {

@@ -37,10 +37,12 @@ struct Books {
 void best_first(OptMesh& m, double floor, SwapCounters& counters, const std::vector<Index>* seeds,
                 const std::uint8_t* owner, std::uint8_t half, std::uint32_t swap_id_base, Books& books,
                 std::vector<Index>* skipped) {
+  // One evaluation buffer for the pass: a fresh 200-byte SwapEval per evaluation is zero-filled each time.
+  SwapEval scratch, ev;
   auto consider = [&](Index e) {
-    const SwapEval ev = evaluate_swap(m, e);
-    counters.count(ev);
-    return ev.allowed() && ev.delta < 0 && !is_tie(ev, floor) ? ev.delta : 0.0;
+    evaluate_swap(m, e, scratch);
+    counters.count(scratch);
+    return scratch.allowed() && scratch.delta < 0 && !is_tie(scratch, floor) ? scratch.delta : 0.0;
   };
   std::vector<Record> initial;
   auto seed = [&](Index e) {
@@ -57,7 +59,7 @@ void best_first(OptMesh& m, double floor, SwapCounters& counters, const std::vec
     const Record top = heap.top();
     heap.pop();
     if (top.stamp != books.stamp[top.edge]) continue;  // superseded by a newer record
-    const SwapEval ev = evaluate_swap(m, top.edge);    // same neighbourhood, so the same delta
+    evaluate_swap(m, top.edge, ev);  // same neighbourhood, so the same delta
     if (!ev.allowed() || !(ev.delta < 0) || is_tie(ev, floor)) continue;
     if (owner && (owner[ev.quad.r] != half || owner[ev.quad.s] != half)) {
       skipped->push_back(top.edge);
