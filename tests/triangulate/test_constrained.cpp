@@ -262,6 +262,39 @@ TEST(Constrained, MaxEdgeNeverLeavesAPointOutOrPinchesTheTin) {
 
 // Tiles drape a 2D line on their own part of the TIN: the height must not depend on the order CGAL lists a
 // triangle's corners in, nor on which of the two triangles beside an edge a point on it was found in.
+
+// Tiled runs give a crossing a global id and need its bits to be the same in every tile, whatever points the
+// tile loaded around it (pipeline/tiles.h). CGAL computes it from the two input segments, and again exactly
+// when that point falls outside the triangles beside it, which depend on the points. Nearly parallel lines
+// are where the two could differ: angles of 1e-5 to 1e-9 rad, with and without 400 points within 5 mm.
+TEST(Constrained, ACrossingHasTheSameBitsWhateverPointsLieAroundIt) {
+  auto crossing = [](const TriangulateResult& r) {
+    for (std::size_t v = 0; v < r.tin.vertices.size(); ++v)
+      if (r.constraint_vertex_number[v] >= static_cast<std::int64_t>(r.line_points)) return r.tin.vertices[v];
+    return Vec3{0, 0, 0};
+  };
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    Rng rng(seed);
+    const std::vector<Vec3> sparse = field(300, seed);
+    const double angle = std::pow(10.0, -rng.uniform(5, 9));
+    const double cx = rng.uniform(40, 60), cy = rng.uniform(40, 60);
+    Constraints c;
+    c.breaklines.push_back({{at(cx - 30, cy - 30, 101), at(cx + 30, cy + 30, 102)}, true, "a"});
+    c.breaklines.push_back({{at(cx - 30, cy - 30 + 41 * angle, 101), at(cx + 30, cy + 30 - 30 * angle, 102)}, true, "b"});
+    std::vector<Vec3> dense = sparse;
+    for (int k = 0; k < 400; ++k) {
+      const double x = kX0 + cx + rng.uniform(-0.005, 0.005), y = kY0 + cy + rng.uniform(-0.005, 0.005);
+      dense.push_back({x, y, height(x, y)});
+    }
+    const TriangulateResult a = triangulate(sparse, c), b = triangulate(dense, c);
+    ASSERT_EQ(a.intersection_vertices, 1u) << "seed " << seed;
+    ASSERT_EQ(b.intersection_vertices, 1u) << "seed " << seed;
+    const Vec3 pa = crossing(a), pb = crossing(b);
+    EXPECT_TRUE(pa.x == pb.x && pa.y == pb.y) << "seed " << seed << ", angle " << angle;
+    EXPECT_NE(pa.x, 0);
+  }
+}
+
 TEST(HeightOn, TheSameBitsForEveryCornerOrderAndFromBothSidesOfAnEdge) {
   const Vec3 a{512345.123, 5401234.567, 101.3}, b{512351.789, 5401236.001, 97.7}, c{512347.5, 5401241.25, 103.9},
              d{512353.25, 5401242.75, 99.1};  // b-c is the edge the two triangles share
