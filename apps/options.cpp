@@ -115,7 +115,7 @@ void add_optimize_options(CLI::App* cmd, OptimizeArgs& a, bool allow_general) {
                   "First temperature scale; paper: T0 = -factor * min dF (default " + num(effective_t0_factor(paper)) +
                       "), adaptive: a multiple of the calibrated T0 (default: chains alternate " + num(kHotStart) +
                       " and " + num(kColdStart) + ", the lowest F is kept; one chain: the start a pilot on a few windows "
-                      "finds better, or greedy descent where annealing does no better there)");
+                      "finds better, hot being " + num(kPilotHotStart) + " there, or greedy descent where annealing does no better)");
   cmd->add_option("--sweeps-per-level", o.sweeps_per_level,
                   "Visits of every edge per temperature (default: paper " + num(effective_sweeps_per_level(paper)) +
                       ", adaptive " + num(effective_sweeps_per_level(adaptive)) + ")");

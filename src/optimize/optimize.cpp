@@ -56,7 +56,8 @@ void lock_edges(OptMesh& m, const std::vector<Index>& old_of_new, const std::vec
 ChainStart chain_start(const OptimizeOptions& o, int chain, int chains, bool pilot_hot) {
   if (o.t0_factor > 0) return {o.t0_factor, false};
   if (o.schedule == Schedule::Paper) return {2.0, false};
-  if (chains > 1 ? chain % 2 == 0 : pilot_hot) return {kHotStart, true};
+  if (chains > 1 ? chain % 2 == 0 : pilot_hot)
+    return {o.hot_factor > 0 ? o.hot_factor : chains > 1 ? kHotStart : kPilotHotStart, true};
   return {kColdStart, false};
 }
 double effective_t0_factor(const OptimizeOptions& o) { return chain_start(o, 0, 1).t0_factor; }

@@ -50,6 +50,9 @@ struct OptimizeOptions {
   // the lowest F is kept. 0 = automatic: 4 up to 100 k triangles, fewer above, 1 above 200 k (whose start
   // a pilot chooses, optimize/pilot.h).
   int chains = 0;
+  // Adaptive, automatic starts: the factor of a hot start. 0 = kHotStart for several chains, kPilotHotStart
+  // for a single chain that its pilot started hot; the pilot gives its windows' chains the latter.
+  double hot_factor = 0;
   std::vector<std::array<Index, 2>> locked_edges;  // vertex pairs never swapped (breaklines)
 };
 
@@ -117,8 +120,11 @@ using LevelFn = std::function<void(const LevelLog&)>;
 // optimize/pilot.h), or cold. Cold is the calibration of "Schedules" in docs/optimizer.md over every
 // uphill swap; hot is kHotStart times it over the uphill swaps that are not rounding noise. Hot wins on
 // dense data without points on the creases and on planar facets, cold where broad planar areas are
-// sparsely sampled.
-inline constexpr double kHotStart = 10, kColdStart = 1;
+// sparsely sampled. A single chain's hot start is hotter (kPilotHotStart): it has no other chain to fall
+// back on, and the pilot takes it only where it wins on the windows; on the large lidar roads it ends
+// 7-10 % truer near the creases than kHotStart (docs/optimizer.md, "Large TINs"), while among several
+// chains kHotStart keeps the dense roof exact, which a hotter start loses.
+inline constexpr double kHotStart = 10, kPilotHotStart = 100, kColdStart = 1;
 struct ChainStart {
   double t0_factor = kColdStart;
   bool hot = false;  // calibrate on the uphill swaps above the noise only

@@ -107,6 +107,7 @@ PilotReport run_pilot(const Tin& tin, const std::vector<Index>& old_vertex, cons
   OptimizeOptions base = o;
   base.locked_edges = {};
   base.chains = 2;  // chain 0 starts hot, chain 1 cold (chain_start)
+  base.hot_factor = kPilotHotStart;  // the start the whole TIN gets if hot wins
   base.threads = 1;
   const std::size_t all = window_run.size();
   std::vector<OptimizeReport> reports(all);

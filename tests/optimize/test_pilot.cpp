@@ -47,8 +47,13 @@ TEST(Pilot, RunsForOneAnnealingChainWithAnAutomaticStartOnly) {
   o.strategy = Strategy::Greedy;
   EXPECT_FALSE(wants_pilot(o, kPilotMinTriangles));
   // The pilot's answer sets a single chain's start, and only that.
-  EXPECT_EQ(chain_start(d, 0, 1, true).t0_factor, kHotStart);
+  EXPECT_EQ(chain_start(d, 0, 1, true).t0_factor, kPilotHotStart);  // hotter than among several chains
   EXPECT_TRUE(chain_start(d, 0, 1, true).hot);
+  EXPECT_EQ(chain_start(d, 0, 2, true).t0_factor, kHotStart);
+  o = d;
+  o.hot_factor = kPilotHotStart;  // the pilot's windows: the single chain's hot start, among two chains
+  EXPECT_EQ(chain_start(o, 0, 2).t0_factor, kPilotHotStart);
+  EXPECT_EQ(chain_start(o, 1, 2).t0_factor, kColdStart);
   EXPECT_EQ(chain_start(d, 0, 1, false).t0_factor, kColdStart);
   EXPECT_EQ(chain_start(d, 1, 2, true).t0_factor, kColdStart);
 }

@@ -187,8 +187,8 @@ TEST(TruthLidar, OneChainOnALargeRoadStartsHotAsItsPilotFinds) {
   EXPECT_EQ(def.pilot.windows, kPilotWindows);
   EXPECT_EQ(def.pilot.start, PilotStart::Hot);
   EXPECT_EQ(def.pilot.spread, kPilotWindows);
-  EXPECT_EQ(def.t0_factor, kHotStart);
-  EXPECT_GT(def.t0, 5 * cold.t0);  // the chain itself started hot (measured 10.04x)
+  EXPECT_EQ(def.t0_factor, kPilotHotStart);
+  EXPECT_GT(def.t0, 50 * cold.t0);  // the chain itself started hot
   EXPECT_EQ(cold.pilot.windows, 0);  // a start of the user's own: no pilot
   EXPECT_LT(near, 0.8 * near_cold) << "default " << near << ", cold start " << near_cold;
 }
