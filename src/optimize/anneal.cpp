@@ -15,11 +15,9 @@ namespace {
 // Per-edge cache of the last evaluation: most attempts at low temperature then cost a lookup.
 enum Code : std::uint8_t { kStale = 0, kAllowed = 1, kTie = 2, kRejected = 3 /* + Rejection */ };
 
-// Rejections that read only the quad's four corners (and the lock): valid while the quad stands.
+// A cached rejection by a rule of the quad alone: valid while the quad stands.
 constexpr bool keeps_while_quad_stands(std::uint8_t code) {
-  constexpr auto r = [](Rejection x) { return static_cast<std::uint8_t>(kRejected + static_cast<int>(x)); };
-  return code == r(Rejection::Locked) || code == r(Rejection::Upward) || code == r(Rejection::Degenerate) ||
-         code == r(Rejection::Thin);
+  return code >= kRejected && reads_only_the_quad(static_cast<Rejection>(code - kRejected));
 }
 
 // exp(-40) < 1e-17: a swap this far uphill is never accepted, so it is neither drawn nor visited.

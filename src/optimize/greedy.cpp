@@ -1,6 +1,7 @@
 // Section 3.1: always perform the swap with the greatest energy decrease, until none decreases F.
 #include <algorithm>
 #include <queue>
+#include <span>
 
 #include "optimize/optimize.h"
 #include "optimize/regions.h"
@@ -29,32 +30,36 @@ struct Record {
 struct Books {
   std::vector<std::uint32_t> stamp;  // bumped whenever an edge's evaluation may have changed
   std::vector<std::uint32_t> seen;   // id of the last swap that refreshed the edge: once per swap
-  explicit Books(std::size_t edges) : stamp(edges, 0), seen(edges, 0) {}
+  // The last evaluation was refused by a rule of the quad alone (reads_only_the_quad): until a swap
+  // changes that quad, a swap nearby needs no new evaluation (a third of them on lidar roads).
+  std::vector<std::uint8_t> by_quad;
+  explicit Books(std::size_t edges) : stamp(edges, 0), seen(edges, 0), by_quad(edges, 0) {}
 };
 
-// Best-first descent over `seeds` (every edge when null). With `owner`, only edges of `half` are
-// considered and a swap whose new diagonal would touch the border is left in `skipped`.
-void best_first(OptMesh& m, double floor, SwapCounters& counters, const std::vector<Index>* seeds,
-                const std::uint8_t* owner, std::uint8_t half, std::uint32_t swap_id_base, Books& books,
-                std::vector<Index>* skipped) {
+// Best-first descent over `seeds` (every edge with `all`). With `owner`, only edges of `half` are
+// considered, and a swap whose new diagonal would touch the border is left in `left`.
+// Swaps are numbered by `swap_id`, which runs on over the calls that share `books.seen`.
+void best_first(OptMesh& m, double floor, SwapCounters& counters, std::span<const Index> seeds, bool all,
+                const std::uint8_t* owner, std::uint8_t half, Books& books, std::uint32_t& swap_id,
+                std::vector<Index>* left) {
   // One evaluation buffer for the pass: a fresh 200-byte SwapEval per evaluation is zero-filled each time.
   SwapEval scratch, ev;
   auto consider = [&](Index e) {
     evaluate_swap(m, e, scratch);
     counters.count(scratch);
+    books.by_quad[e] = reads_only_the_quad(scratch.rejection);
     return scratch.allowed() && scratch.delta < 0 && !is_tie(scratch, floor) ? scratch.delta : 0.0;
   };
   std::vector<Record> initial;
   auto seed = [&](Index e) {
     if (const double d = consider(e); d < 0) initial.push_back({d, e, books.stamp[e]});
   };
-  if (seeds)
-    for (Index e : *seeds) seed(e);
-  else
+  if (all)
     for (Index e = 0; e < static_cast<Index>(m.edges()); ++e) seed(e);
+  else
+    for (Index e : seeds) seed(e);
   std::priority_queue<Record> heap(std::less<Record>{}, std::move(initial));
 
-  std::uint32_t swap_id = swap_id_base;
   while (!heap.empty()) {
     const Record top = heap.top();
     heap.pop();
@@ -62,15 +67,17 @@ void best_first(OptMesh& m, double floor, SwapCounters& counters, const std::vec
     evaluate_swap(m, top.edge, ev);  // same neighbourhood, so the same delta
     if (!ev.allowed() || !(ev.delta < 0) || is_tie(ev, floor)) continue;
     if (owner && (owner[ev.quad.r] != half || owner[ev.quad.s] != half)) {
-      skipped->push_back(top.edge);
+      left->push_back(top.edge);
       continue;
     }
     apply_swap(m, top.edge, ev);
     ++counters.swaps;
     ++swap_id;
     if (counters.trace) counters.trace->push_back(ev.delta);
-    for_each_affected_edge(m, ev.quad.t, ev.quad.n, [&](Index e, bool) {
-      if (books.seen[e] == swap_id || (owner && !owned_by(m, owner, half, e))) return;
+    for_each_affected_edge(m, ev.quad.t, ev.quad.n, [&](Index e, bool quad_changed) {
+      if (owner && !owned_by(m, owner, half, e)) return;
+      // Not marked seen: the same edge may come again in this swap with its quad changed.
+      if (books.seen[e] == swap_id || (!quad_changed && books.by_quad[e])) return;
       books.seen[e] = swap_id;
       ++books.stamp[e];
       if (const double d = consider(e); d < 0) heap.push({d, e, books.stamp[e]});
@@ -78,37 +85,66 @@ void best_first(OptMesh& m, double floor, SwapCounters& counters, const std::vec
   }
 }
 
+// Border edges a half descends from at a time: near one another, so their quads share the caches.
+constexpr std::size_t kBorderRun = 2048;
+
+void sort_unique(std::vector<Index>& v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+}
+
 }  // namespace
 
 void greedy(OptMesh& m, double floor, SwapCounters& counters, int threads) {
   Books books(m.edges());
+  std::uint32_t swap_id = 0;
   if (threads < 2 || m.edges() < kParallelEdges || counters.trace) {
-    best_first(m, floor, counters, nullptr, nullptr, 0, 0, books, nullptr);
+    best_first(m, floor, counters, {}, true, nullptr, 0, books, swap_id, nullptr);
     return;
   }
   // Best-first jumps all over the mesh and every jump misses the caches, so each thread descends tile
   // by tile (about 4 k triangles, more above 1 M, in Hilbert order): tiles share nothing, so neither the
   // order they are done in nor the timing changes the result.
-  Tiles tiles;
-  split_in_tiles(m, m.tin->triangles.size() / 4096, tiles);
-  SwapCounters part[2];
-  std::vector<Index> skipped[2];
-  in_halves(true, [&](int k) {
-    for (std::size_t tile = k; tile < tiles.edges.size(); tile += 2)
-      best_first(m, floor, part[k], &tiles.edges[tile], tiles.owner.data(), static_cast<std::uint8_t>(tile), 0,
-                 books, &skipped[k]);
-  });
-  counters.add(part[0]);
-  counters.add(part[1]);
-  // What the tiles could not settle: edges with an end on a border, and swaps refused because their new
-  // diagonal would have touched one. Everything else already sits at a local minimum.
-  std::vector<Index> rest = std::move(skipped[0]);
-  rest.insert(rest.end(), skipped[1].begin(), skipped[1].end());
-  for (Index e = 0; e < static_cast<Index>(m.edges()); ++e)
-    if (edge_tile(m, tiles.owner.data(), e) == kTileBorder) rest.push_back(e);
-  std::sort(rest.begin(), rest.end());
+  //
+  // The tiles' borders (8 % of the edges) then go to two halves, one a thread, cut elsewhere along the
+  // curve: shifted tiles would not do, as most of a tile's border faces tiles far along the curve, and
+  // those stay apart. Each half takes its part of the borders in runs of nearby ids (edge ids follow the
+  // Hilbert order) for the caches. One thread settles the little that lies on the halves' border. On a
+  // 2 M-triangle road this cut the time after the tiles from 0.50 s on one thread to 0.1 s.
+  const std::size_t nt = m.tin->triangles.size();
+  std::vector<Index> rest;
+  for (int pass = 0; pass < 2; ++pass) {
+    Tiles tiles;
+    if (pass == 0)
+      split_in_tiles(m, std::clamp<std::size_t>(nt / 4096, 1, kTileBorder - 1), 0, tiles);
+    else
+      split_in_tiles(m, 2, nt / 4, tiles, &rest);
+    SwapCounters part[2];
+    std::vector<Index> left[2];
+    std::fill(books.seen.begin(), books.seen.end(), 0);
+    in_halves(true, [&](int k) {
+      std::uint32_t id = 0;
+      for (std::size_t tile = k; tile < tiles.edges.size(); tile += 2) {
+        const std::span<const Index> edges = tiles.edges[tile];
+        const std::size_t run = pass == 0 ? edges.size() : kBorderRun;
+        for (std::size_t at = 0; at < edges.size(); at += run)
+          best_first(m, floor, part[k], edges.subspan(at, std::min(run, edges.size() - at)), false, tiles.owner.data(),
+                     static_cast<std::uint8_t>(tile), books, id, &left[k]);
+      }
+    });
+    counters.add(part[0]);
+    counters.add(part[1]);
+    // For the next pass: what the tiles left, and every edge on their borders (the tiles' swaps may have
+    // changed it); everything else sits at a local minimum.
+    std::vector<Index> next = std::move(left[0]);
+    next.insert(next.end(), left[1].begin(), left[1].end());
+    for (Index e = 0; e < static_cast<Index>(m.edges()); ++e)
+      if (edge_tile(m, tiles.owner.data(), e) == kTileBorder) next.push_back(e);
+    sort_unique(next);
+    rest = std::move(next);
+  }
   std::fill(books.seen.begin(), books.seen.end(), 0);
-  best_first(m, floor, counters, &rest, nullptr, 0, 0, books, nullptr);
+  best_first(m, floor, counters, rest, false, nullptr, 0, books, swap_id, nullptr);
 }
 
 }  // namespace tinopt

@@ -39,19 +39,25 @@ void split_in_two(const OptMesh& m, std::size_t offset, Split& s) {
   });
 }
 
-void split_in_tiles(const OptMesh& m, std::size_t tiles, Tiles& out) {
+void split_in_tiles(const OptMesh& m, std::size_t tiles, std::size_t offset, Tiles& out,
+                    const std::vector<Index>* among) {
   const Tin& tin = *m.tin;
   const std::size_t nt = tin.triangles.size();
   tiles = std::clamp<std::size_t>(tiles, 1, kTileBorder - 1);
   constexpr std::uint8_t unset = kTileBorder - 1;  // never a tile id: ids stay below tiles <= 253
   out.owner.assign(tin.vertices.size(), unset);
   for (std::size_t t = 0; t < nt; ++t) {
-    const auto tile = static_cast<std::uint8_t>(t * tiles / nt);
+    const auto tile = static_cast<std::uint8_t>((t + nt - offset % nt) % nt * tiles / nt);
     for (Index v : tin.triangles[t]) out.owner[v] = out.owner[v] == unset || out.owner[v] == tile ? tile : kTileBorder;
   }
   out.edges.assign(tiles, {});
-  for (Index e = 0; e < static_cast<Index>(m.edges()); ++e)
+  auto list = [&](Index e) {
     if (const std::uint8_t a = edge_tile(m, out.owner.data(), e); a < tiles) out.edges[a].push_back(e);
+  };
+  if (among)
+    for (Index e : *among) list(e);
+  else
+    for (Index e = 0; e < static_cast<Index>(m.edges()); ++e) list(e);
 }
 
 }  // namespace tinopt

@@ -28,15 +28,17 @@ struct Split {
 
 void split_in_two(const OptMesh& m, std::size_t offset, Split& split);
 
-// The same idea with many parts: the Hilbert-ordered triangles cut into `tiles` (at most 253) runs of
-// equal length, each a compact area small enough for the caches. A vertex belongs to a tile when all
-// its triangles do, else to the border (kTileBorder); edges as above.
+// The same idea with many parts: the Hilbert-ordered triangles, from `offset` on and round, cut into
+// `tiles` (at most 253) runs of equal length, each a compact area small enough for the caches. A vertex
+// belongs to a tile when all its triangles do, else to the border (kTileBorder); edges as above. Tiles
+// lists each tile's interior edges, or with `among` (ascending) only those of its edges.
 inline constexpr std::uint8_t kTileBorder = 255;
 struct Tiles {
   std::vector<std::uint8_t> owner;       // per vertex: tile id or kTileBorder
   std::vector<std::vector<Index>> edges;  // the interior edges of each tile, ascending
 };
-void split_in_tiles(const OptMesh& m, std::size_t tiles, Tiles& out);
+void split_in_tiles(const OptMesh& m, std::size_t tiles, std::size_t offset, Tiles& out,
+                    const std::vector<Index>* among = nullptr);
 
 // The tile both current ends of edge e belong to, or kTileBorder.
 inline std::uint8_t edge_tile(const OptMesh& m, const std::uint8_t* owner, Index e) {

@@ -76,6 +76,12 @@ struct SwapEval {
   bool allowed() const { return rejection == Rejection::None; }
 };
 
+// Whether a refusal read only the quad's four corners (and the lock): it answers the same while the quad
+// stands, however the triangles around it change.
+constexpr bool reads_only_the_quad(Rejection r) {
+  return r == Rejection::Locked || r == Rejection::Upward || r == Rejection::Degenerate || r == Rejection::Thin;
+}
+
 // The energy change of swapping e and whether the rules allow it. delta of a swap is exactly the
 // negative of delta of the swap that undoes it (c and alpha energies).
 SwapEval evaluate_swap(const OptMesh& m, Index e);

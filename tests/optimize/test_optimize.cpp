@@ -253,43 +253,54 @@ TEST(Regions, TilesOwnExactlyTheVerticesWhoseTrianglesAllLieInThem) {
   Tin tin = test::random_terrain(3000, 75);
   const OptMesh m = make_opt_mesh(tin, {}, {});
   const std::size_t nt = tin.triangles.size();
-  Tiles tiles;
-  split_in_tiles(m, 7, tiles);
-  ASSERT_EQ(tiles.edges.size(), 7u);
-  // The tile of triangle t is t * 7 / nt; a vertex's owner must be the tile all its triangles share.
-  std::vector<std::set<std::size_t>> tiles_of(tin.vertices.size());
-  for (std::size_t t = 0; t < nt; ++t)
-    for (Index v : tin.triangles[t]) tiles_of[v].insert(t * 7 / nt);
-  std::size_t border = 0;
-  for (std::size_t v = 0; v < tin.vertices.size(); ++v) {
-    if (tiles_of[v].size() == 1) {
-      EXPECT_EQ(tiles.owner[v], *tiles_of[v].begin());
-    } else {
-      EXPECT_EQ(tiles.owner[v], kTileBorder);
-      ++border;
+  // Every third edge: what a later pass lists is its tile's share of a given list.
+  std::vector<Index> among;
+  for (Index e = 0; e < static_cast<Index>(m.edges()); e += 3) among.push_back(e);
+  for (const std::size_t offset : {std::size_t{0}, nt / 3, nt + 5})
+    for (const bool some : {false, true}) {
+      SCOPED_TRACE("offset " + std::to_string(offset) + (some ? ", among every third edge" : ""));
+      Tiles tiles;
+      split_in_tiles(m, 7, offset, tiles, some ? &among : nullptr);
+      ASSERT_EQ(tiles.edges.size(), 7u);
+      // The tile of triangle t is its place from `offset` on, round the end, times 7 / nt; a vertex's
+      // owner must be the tile all its triangles share.
+      std::vector<std::set<std::size_t>> tiles_of(tin.vertices.size());
+      for (std::size_t t = 0; t < nt; ++t)
+        for (Index v : tin.triangles[t]) tiles_of[v].insert((t + nt - offset % nt) % nt * 7 / nt);
+      std::size_t border = 0;
+      for (std::size_t v = 0; v < tin.vertices.size(); ++v) {
+        if (tiles_of[v].size() == 1) {
+          EXPECT_EQ(tiles.owner[v], *tiles_of[v].begin());
+        } else {
+          EXPECT_EQ(tiles.owner[v], kTileBorder);
+          ++border;
+        }
+      }
+      EXPECT_GT(border, 0u);
+      std::size_t listed = 0;
+      for (std::size_t k = 0; k < 7; ++k) {
+        EXPECT_TRUE(std::is_sorted(tiles.edges[k].begin(), tiles.edges[k].end()));
+        for (Index e : tiles.edges[k]) {
+          const Quad q = quad_of(m, e);
+          EXPECT_EQ(tiles.owner[q.p], k);
+          EXPECT_EQ(tiles.owner[q.q], k);
+          EXPECT_TRUE(!some || e % 3 == 0) << e;
+        }
+        listed += tiles.edges[k].size();
+      }
+      std::size_t owned = 0;  // every (listable) edge with both ends in one tile is listed
+      for (Index e = 0; e < static_cast<Index>(m.edges()); ++e) {
+        const Quad q = quad_of(m, e);
+        owned += (!some || e % 3 == 0) && tiles.owner[q.p] == tiles.owner[q.q] && tiles.owner[q.p] != kTileBorder;
+      }
+      EXPECT_EQ(listed, owned);
+      EXPECT_GT(listed, 0u);
     }
-  }
-  EXPECT_GT(border, 0u);
-  std::size_t listed = 0;
-  for (std::size_t k = 0; k < 7; ++k) {
-    EXPECT_TRUE(std::is_sorted(tiles.edges[k].begin(), tiles.edges[k].end()));
-    for (Index e : tiles.edges[k]) {
-      const Quad q = quad_of(m, e);
-      EXPECT_EQ(tiles.owner[q.p], k);
-      EXPECT_EQ(tiles.owner[q.q], k);
-    }
-    listed += tiles.edges[k].size();
-  }
-  std::size_t owned = 0;  // every edge with both ends in one tile is listed
-  for (Index e = 0; e < static_cast<Index>(m.edges()); ++e) {
-    const Quad q = quad_of(m, e);
-    owned += tiles.owner[q.p] == tiles.owner[q.q] && tiles.owner[q.p] != kTileBorder;
-  }
-  EXPECT_EQ(listed, owned);
 }
 
 TEST(OptimizeGreedy, TilesOnTwoThreadsStillEndInALocalMinimum) {
-  // ~60 k triangles: greedy descends tile by tile (3 tiles) on two threads, then settles the borders.
+  // ~60 k triangles: greedy descends tile by tile (14 tiles) on two threads, then the tiles' borders in
+  // two halves, then the halves' border on one thread.
   Tin tin = test::random_terrain(30000, 73);
   OptMesh m = make_opt_mesh(tin, {}, {});
   const double floor = tie_floor(m);
