@@ -85,9 +85,6 @@ void best_first(OptMesh& m, double floor, SwapCounters& counters, std::span<cons
   }
 }
 
-// Border edges a half descends from at a time: near one another, so their quads share the caches.
-constexpr std::size_t kBorderRun = 2048;
-
 void sort_unique(std::vector<Index>& v) {
   std::sort(v.begin(), v.end());
   v.erase(std::unique(v.begin(), v.end()), v.end());
@@ -108,9 +105,10 @@ void greedy(OptMesh& m, double floor, SwapCounters& counters, int threads) {
   //
   // The tiles' borders (8 % of the edges) then go to two halves, one a thread, cut elsewhere along the
   // curve: shifted tiles would not do, as most of a tile's border faces tiles far along the curve, and
-  // those stay apart. Each half takes its part of the borders in runs of nearby ids (edge ids follow the
-  // Hilbert order) for the caches. One thread settles the little that lies on the halves' border. On a
-  // 2 M-triangle road this cut the time after the tiles from 0.50 s on one thread to 0.1 s.
+  // those stay apart. Each half descends best-first over its part of the borders as a whole: in runs of
+  // 2048 nearby edges it was faster, but cut a crease of the town of roofs that the whole order keeps.
+  // One thread settles the little that lies on the halves' border. On a 2 M-triangle road this cut the
+  // time after the tiles from 0.50 s on one thread to 0.33 s.
   const std::size_t nt = m.tin->triangles.size();
   std::vector<Index> rest;
   for (int pass = 0; pass < 2; ++pass) {
@@ -124,13 +122,9 @@ void greedy(OptMesh& m, double floor, SwapCounters& counters, int threads) {
     std::fill(books.seen.begin(), books.seen.end(), 0);
     in_halves(true, [&](int k) {
       std::uint32_t id = 0;
-      for (std::size_t tile = k; tile < tiles.edges.size(); tile += 2) {
-        const std::span<const Index> edges = tiles.edges[tile];
-        const std::size_t run = pass == 0 ? edges.size() : kBorderRun;
-        for (std::size_t at = 0; at < edges.size(); at += run)
-          best_first(m, floor, part[k], edges.subspan(at, std::min(run, edges.size() - at)), false, tiles.owner.data(),
-                     static_cast<std::uint8_t>(tile), books, id, &left[k]);
-      }
+      for (std::size_t tile = k; tile < tiles.edges.size(); tile += 2)
+        best_first(m, floor, part[k], tiles.edges[tile], false, tiles.owner.data(), static_cast<std::uint8_t>(tile),
+                   books, id, &left[k]);
     });
     counters.add(part[0]);
     counters.add(part[1]);
