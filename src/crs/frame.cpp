@@ -10,13 +10,21 @@
 
 namespace tinopt {
 GeometryFrame prepare_for_geometry(std::vector<Vec3>& points, const std::string& crs, const FrameOptions& options) {
+  LonLatExtent extent;
+  if (!crs.empty() && crs_is_geographic(crs)) extent.add(points);
+  GeometryFrame f = geometry_frame(crs, extent, options);
+  to_frame(f, points);
+  return f;
+}
+
+GeometryFrame geometry_frame(const std::string& crs, const LonLatExtent& extent, const FrameOptions& options) {
   GeometryFrame f;
   f.crs = crs;
   if (crs.empty()) return f;
   const double v_unit = crs_z_unit_metres(crs);
   if (crs_is_geographic(crs)) {
     f.geographic = true;
-    f.metric = metric_frame_for(points, crs_ellipsoid(crs));
+    f.metric = extent.frame(crs_ellipsoid(crs));
     f.z_scale = v_unit;
     f.note = "lon/lat: " + options.verb + " in " + describe(f.metric);
     if (v_unit != 1) f.units_note = "vertical unit " + format_number(v_unit) + " m, horizontal metres (the metric frame)";
@@ -31,7 +39,6 @@ GeometryFrame prepare_for_geometry(std::vector<Vec3>& points, const std::string&
   }
   if (!options.scale_z) f.z_scale = 1;
   f.metric.z_scale = f.z_scale;
-  to_frame(f, points);
   return f;
 }
 

@@ -32,6 +32,10 @@ struct FrameOptions {
 // Projects `points` (in CRS `crs`) into the frame geometry should run in, in place.
 GeometryFrame prepare_for_geometry(std::vector<Vec3>& points, const std::string& crs, const FrameOptions& options = {});
 
+// The frame prepare_for_geometry chooses for points of this extent (read only for a lon/lat CRS), without
+// the points: for inputs read one file at a time (tiles plan), which then go through to_frame.
+GeometryFrame geometry_frame(const std::string& crs, const LonLatExtent& extent, const FrameOptions& options = {});
+
 // Other points in the input CRS (breaklines, boundaries) moved into the same frame, in place.
 void to_frame(const GeometryFrame& frame, std::vector<Vec3>& points);
 

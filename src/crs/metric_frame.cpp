@@ -26,33 +26,6 @@ double wrap180(double lon) {  // -> [-180, 180)
   return r - 180.0;
 }
 
-// The shortest arc of longitude holding every point: start (west end, degrees) and extent (degrees).
-// One-degree bins find the widest empty gap on the circle; the exact ends are then measured from it.
-void longitude_arc(const std::vector<Vec3>& p, double& west, double& extent) {
-  std::array<bool, 360> occupied{};
-  for (const Vec3& v : p) occupied[std::min(359, static_cast<int>(std::floor(wrap180(v.x) + 180.0)))] = true;
-  int best_len = 0, best_start = 0;
-  for (int s = 0; s < 360; ++s) {  // runs of empty bins, circularly
-    if (occupied[s] || !occupied[(s + 359) % 360]) continue;
-    int len = 0;
-    while (len < 360 && !occupied[(s + len) % 360]) ++len;
-    if (len > best_len) best_len = len, best_start = s;
-  }
-  if (best_len == 0) {  // every bin holds a point: the full circle
-    west = -180, extent = 360;
-    return;
-  }
-  // Cut the circle in the middle of the gap and measure the exact extent on the other side.
-  const double cut = best_start - 180.0 + best_len / 2.0;
-  double lo = 360, hi = -360;
-  for (const Vec3& v : p) {
-    const double d = wrap180(v.x - cut - 180.0) + 180.0;  // eastwards from the cut, in (0, 360)
-    lo = std::min(lo, d), hi = std::max(hi, d);
-  }
-  west = wrap180(cut + lo);
-  extent = hi - lo;
-}
-
 const TransverseMercator& tm_for(const MetricFrame& f, double k0) {
   // GeographicLib projections are immutable and thread-safe; cache the last one built.
   thread_local TransverseMercator tm(f.ellipsoid.a, f.ellipsoid.f, k0);
@@ -76,20 +49,62 @@ const PolarStereographic& ps_for(const MetricFrame& f) {
 
 }  // namespace
 
-MetricFrame metric_frame_for(const std::vector<Vec3>& lonlat, const Ellipsoid& ellipsoid) {
-  if (lonlat.empty()) throw Error("no points to choose a metric frame for");
-  double lat_lo = 90, lat_hi = -90;
+void LonLatExtent::add(const std::vector<Vec3>& lonlat, const std::string& what) {
   for (std::size_t i = 0; i < lonlat.size(); ++i) {
     const Vec3& v = lonlat[i];
     if (!std::isfinite(v.x) || !std::isfinite(v.y) || std::abs(v.y) > 90) {
       char msg[160];
-      std::snprintf(msg, sizeof msg, "point %zu (%.10g, %.10g) is not a longitude/latitude in degrees", i, v.x, v.y);
-      throw Error(msg);
+      std::snprintf(msg, sizeof msg, " %zu (%.10g, %.10g) is not a longitude/latitude in degrees", i, v.x, v.y);
+      throw Error(what + msg);
     }
-    lat_lo = std::min(lat_lo, v.y), lat_hi = std::max(lat_hi, v.y);
+    lat_lo_ = std::min(lat_lo_, v.y), lat_hi_ = std::max(lat_hi_, v.y);
+    const std::array<double, 2> lon{wrap180(v.x), v.x};
+    const int bin = std::min(359, static_cast<int>(std::floor(lon[0] + 180.0)));
+    west_[bin] = any_[bin] ? std::min(west_[bin], lon) : lon;
+    east_[bin] = any_[bin] ? std::max(east_[bin], lon) : lon;
+    any_[bin] = true;
   }
+}
+
+// The shortest arc of longitude holding every point: start (west end, degrees) and extent (degrees).
+// The widest run of empty bins on the circle is the gap; the exact ends are then measured from it. No bin
+// holding a point straddles the cut, and the distance from it rises with the longitude in a bin, so each
+// bin's westmost and eastmost points are the only candidates: the ends are those of every point.
+void LonLatExtent::longitude_arc(double& west, double& extent) const {
+  int best_len = 0, best_start = 0;
+  for (int s = 0; s < 360; ++s) {  // runs of empty bins, circularly
+    if (any_[s] || !any_[(s + 359) % 360]) continue;
+    int len = 0;
+    while (len < 360 && !any_[(s + len) % 360]) ++len;
+    if (len > best_len) best_len = len, best_start = s;
+  }
+  if (best_len == 0) {  // every bin holds a point: the full circle
+    west = -180, extent = 360;
+    return;
+  }
+  // Cut the circle in the middle of the gap and measure the exact extent on the other side.
+  const double cut = best_start - 180.0 + best_len / 2.0;
+  double lo = 360, hi = -360;
+  for (int bin = 0; bin < 360; ++bin) {
+    if (!any_[bin]) continue;
+    lo = std::min(lo, wrap180(west_[bin][1] - cut - 180.0) + 180.0);  // eastwards from the cut, in (0, 360)
+    hi = std::max(hi, wrap180(east_[bin][1] - cut - 180.0) + 180.0);
+  }
+  west = wrap180(cut + lo);
+  extent = hi - lo;
+}
+
+MetricFrame metric_frame_for(const std::vector<Vec3>& lonlat, const Ellipsoid& ellipsoid) {
+  LonLatExtent x;
+  x.add(lonlat);
+  return x.frame(ellipsoid);
+}
+
+MetricFrame LonLatExtent::frame(const Ellipsoid& ellipsoid) const {
+  if (empty()) throw Error("no points to choose a metric frame for");
+  const double lat_lo = lat_lo_, lat_hi = lat_hi_;
   double west = 0, extent = 0;
-  longitude_arc(lonlat, west, extent);
+  longitude_arc(west, extent);
   const double lat_c = (lat_lo + lat_hi) / 2, lon_c = wrap180(west + extent / 2);
   MetricFrame f;
   f.ellipsoid = ellipsoid;

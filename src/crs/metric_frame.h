@@ -12,6 +12,7 @@
 // Longitude extents are measured on the circle, so data across the antimeridian is one narrow band.
 // Points are Vec3 {x = lon, y = lat, z}; the metric frame is {x = easting, y = northing, z * z_scale}.
 #pragma once
+#include <array>
 #include <string>
 #include <vector>
 
@@ -34,8 +35,28 @@ struct MetricFrame {
   Ellipsoid ellipsoid{};
 };
 
-// The frame for these lon/lat points (see above). Throws Error when they are empty, hold a latitude
-// outside [-90, 90] or a non-finite coordinate, or span both hemispheres and more than 60° of longitude.
+// What the choice reads from the points, gathered in any order and any number of parts, so that points
+// read file by file get the frame of all of them at once: the latitude range, and per one-degree bin of
+// longitude its westmost and eastmost point's longitude as given (the choice measures from those values).
+class LonLatExtent {
+ public:
+  // Adds points; throws Error naming `what` and the point's index there when one is not a longitude/latitude
+  // in degrees (non-finite, or a latitude outside [-90, 90]).
+  void add(const std::vector<Vec3>& lonlat, const std::string& what = "point");
+  bool empty() const { return lat_lo_ > lat_hi_; }
+  // The frame (see above) for everything added. Throws Error when nothing was, or the points span both
+  // hemispheres and more than 60° of longitude.
+  MetricFrame frame(const Ellipsoid& ellipsoid = {}) const;
+
+ private:
+  double lat_lo_ = 90.5, lat_hi_ = -90.5;
+  // Per bin of wrap180(lon) + 180: the least and greatest (wrapped, as given) longitude, when any_.
+  std::array<std::array<double, 2>, 360> west_{}, east_{};
+  std::array<bool, 360> any_{};
+  void longitude_arc(double& west, double& extent) const;
+};
+
+// The frame for these lon/lat points (LonLatExtent of them).
 MetricFrame metric_frame_for(const std::vector<Vec3>& lonlat, const Ellipsoid& ellipsoid = {});
 
 // In place: lon/lat -> metres and back. Sub-micrometre round trip inside the frame's domain.

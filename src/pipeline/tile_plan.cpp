@@ -82,8 +82,7 @@ struct Spill {
   std::size_t points = 0;
   double xmin = HUGE_VAL, ymin = HUGE_VAL, zmin = HUGE_VAL, xmax = -HUGE_VAL, ymax = -HUGE_VAL, zmax = -HUGE_VAL;
   std::string crs;
-  GeometryFrame frame;  // chosen from the first file with points: every later one moves into it
-  bool framed = false;
+  GeometryFrame frame;  // lon/lat: from the extent of every input; otherwise from the first file's CRS
   json files = json::array();
   std::vector<ConstraintLine> outline;  // a single raster input's valid-pixel outline, in its CRS
 };
@@ -125,43 +124,54 @@ GeometryFrame frame_from_json(const json& j, const std::string& crs) {
 // Lon/lat input: the points as read, beside the spill and each part, so the outputs get them back bit for bit.
 fs::path lonlat_path(const fs::path& p) { return fs::path(p.string() + ".lonlat"); }
 
-// Pass 1: every input once, appended to one spill file; bounds and the CRS on the way.
+// The points of one input (or part of one) in the geometry frame, onto the spill: bounds and hull on the way.
+void add_framed(Spill& s, std::ofstream& out, const fs::path& spill_path, const std::vector<Vec3>& points) {
+  for (const Vec3& p : points) {
+    s.xmin = std::min(s.xmin, p.x), s.xmax = std::max(s.xmax, p.x);
+    s.ymin = std::min(s.ymin, p.y), s.ymax = std::max(s.ymax, p.y);
+  }
+  std::vector<Vec3> both = s.hull;
+  both.insert(both.end(), points.begin(), points.end());
+  s.hull = convex_hull(std::move(both));
+  out.write(reinterpret_cast<const char*>(points.data()), static_cast<std::streamsize>(points.size() * sizeof(Vec3)));
+  if (!out) throw Error(spill_path.string() + ": cannot write (disk full?)");
+}
+
+// Pass 1: every input once, appended to one spill file; bounds and the CRS on the way. Lon/lat inputs go
+// to their own spill first: the metric frame is `run`'s, chosen from the extent of all of them, and known
+// only once the last one is read; they are then projected into the spill in runs of 1 M points.
 Spill spill_inputs(const TilePlanOptions& o, const fs::path& spill_path, const StageHooks& hooks) {
   Spill s;
   std::ofstream out(spill_path, std::ios::binary), lonlat(lonlat_path(spill_path), std::ios::binary);
   if (!out || !lonlat) throw Error(spill_path.string() + ": cannot create");
   const ProgressFn bar = hooks.progress ? hooks.progress("Reading points") : ProgressFn{};
+  const FrameOptions framing{.verb = "triangulated and optimised"};
   PointReadReport report;
+  LonLatExtent extent;
+  bool geographic = false;  // the first file with points is in lon/lat (and so are the others: same CRS)
+  std::string first_with_points, frame_crs;
   for_each_point_file(
       o.run.inputs, o.run.read,
       [&](std::size_t k, PointCloud&& cloud, const InputFileReport& file) {
         s.outline = std::move(cloud.outline);  // for_each_point_file keeps it only for a single input
         // z in the inputs' unit, for the contour levels; x, y, z then in the geometry frame, where the tiles work.
         for (const Vec3& p : cloud.points) s.zmin = std::min(s.zmin, p.z), s.zmax = std::max(s.zmax, p.z);
-        if (crs_is_geographic(cloud.crs)) {
+        if (k == 0) s.crs = cloud.crs;
+        if (first_with_points.empty() && !cloud.points.empty()) {
+          first_with_points = file.path;
+          frame_crs = cloud.crs;
+          geographic = !frame_crs.empty() && crs_is_geographic(frame_crs);
+          if (!geographic) s.frame = geometry_frame(frame_crs, extent, framing);
+        }
+        if (geographic) {
+          extent.add(cloud.points, file.path + ": point");
           lonlat.write(reinterpret_cast<const char*>(cloud.points.data()),
                        static_cast<std::streamsize>(cloud.points.size() * sizeof(Vec3)));
           if (!lonlat) throw Error(spill_path.string() + ": cannot write (disk full?)");
-        }
-        if (k == 0) s.crs = cloud.crs;
-        if (!s.framed && !cloud.points.empty()) {
-          s.frame = prepare_for_geometry(cloud.points, cloud.crs, {.verb = "triangulated and optimised"});
-          s.framed = true;
-          if (hooks.message && !s.frame.note.empty()) hooks.message(s.frame.note + " (chosen from " + file.path + ")");
-          if (hooks.message && !s.frame.units_note.empty()) hooks.message("note: " + s.frame.units_note);
         } else {
           to_frame(s.frame, cloud.points);
+          add_framed(s, out, spill_path, cloud.points);
         }
-        for (const Vec3& p : cloud.points) {
-          s.xmin = std::min(s.xmin, p.x), s.xmax = std::max(s.xmax, p.x);
-          s.ymin = std::min(s.ymin, p.y), s.ymax = std::max(s.ymax, p.y);
-        }
-        std::vector<Vec3> both = s.hull;
-        both.insert(both.end(), cloud.points.begin(), cloud.points.end());
-        s.hull = convex_hull(std::move(both));
-        out.write(reinterpret_cast<const char*>(cloud.points.data()),
-                  static_cast<std::streamsize>(cloud.points.size() * sizeof(Vec3)));
-        if (!out) throw Error(spill_path.string() + ": cannot write (disk full?)");
         s.points += cloud.points.size();
         for (const std::string& w : file.warnings)
           if (hooks.warning) hooks.warning(file.path + ": " + w);
@@ -169,10 +179,27 @@ Spill spill_inputs(const TilePlanOptions& o, const fs::path& spill_path, const S
       },
       &report, bar);
   if (hooks.step_done) hooks.step_done();
-  out.close();
-  if (!out) throw Error(spill_path.string() + ": cannot write (disk full?)");
   if (s.points < 3) throw Error(o.run.inputs.front() + (o.run.inputs.size() > 1 ? " and the other inputs" : "") +
                                 ": need at least 3 points to triangulate, got " + std::to_string(s.points));
+  if (geographic) {
+    lonlat.close();
+    if (!lonlat) throw Error(spill_path.string() + ": cannot write (disk full?)");
+    s.frame = geometry_frame(frame_crs, extent, framing);
+    const std::string from = o.run.inputs.size() > 1 ? "all " + std::to_string(o.run.inputs.size()) + " inputs" : first_with_points;
+    if (hooks.message) hooks.message(s.frame.note + " (chosen from " + from + ")");
+    std::ifstream in(lonlat_path(spill_path), std::ios::binary);
+    std::vector<Vec3> run;
+    for (std::size_t done = 0; done < s.points; done += run.size()) {
+      run.resize(std::min<std::size_t>(s.points - done, 1 << 20));
+      in.read(reinterpret_cast<char*>(run.data()), static_cast<std::streamsize>(run.size() * sizeof(Vec3)));
+      if (!in) throw Error(lonlat_path(spill_path).string() + ": cannot read back what was written");
+      to_frame(s.frame, run);
+      add_framed(s, out, spill_path, run);
+    }
+  }
+  if (hooks.message && !s.frame.units_note.empty()) hooks.message("note: " + s.frame.units_note);
+  out.close();
+  if (!out) throw Error(spill_path.string() + ": cannot write (disk full?)");
   return s;
 }
 

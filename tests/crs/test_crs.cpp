@@ -18,6 +18,7 @@
 #include "triangulate/delaunay.h"
 #include "core/error.h"
 #include "core/fork_join.h"
+#include "core/rng.h"
 #include "crs/frame.h"
 #include "crs/geodesic.h"
 #include "crs/metric_frame.h"
@@ -253,6 +254,58 @@ TEST(MetricFrame, PolarCapGetsUps) {
   }
   // Wide in one hemisphere (Canada, 80° of longitude): polar stereographic too.
   EXPECT_EQ(tinopt::describe(tinopt::metric_frame_for(lonlat_grid(-140, -60, 45, 70))), "UPS north");
+}
+
+// The extent that tiles plan gathers file by file gives the frame of all points at once: kind, zone,
+// hemisphere and the transverse Mercator's central meridian, which is the middle of the shortest arc of
+// longitude holding the points (here found by sorting them and taking the widest gap between neighbours).
+TEST(MetricFrame, AnExtentGatheredInPartsGivesTheFrameOfAllThePoints) {
+  tinopt::Rng rng(11);
+  auto scatter = [&](double lon0, double lon1, double lat0, double lat1, int n) {
+    std::vector<Vec3> p;
+    for (int k = 0; k < n; ++k) {
+      double lon = lon0 + (lon1 - lon0) * rng.uniform();
+      if (lon >= 180) lon -= 360;
+      p.push_back({lon, lat0 + (lat1 - lat0) * rng.uniform(), 0});
+    }
+    return p;
+  };
+  const std::vector<std::vector<Vec3>> sets = {
+      scatter(11.95, 12.1, 48, 48.1, 500),      // across the border of zones 32 and 33
+      scatter(178.5, 184.5, -20, -15, 500),     // across the antimeridian, just wider than a zone: TM
+      scatter(3.3, 21.7, 40, 50, 500),          // wide: TM
+      scatter(-179.9, 179.9, 84.5, 89.5, 500),  // polar cap: UPS
+  };
+  for (const std::vector<Vec3>& all : sets) {
+    const MetricFrame whole = tinopt::metric_frame_for(all);
+    // In three parts, the last first.
+    tinopt::LonLatExtent parts;
+    parts.add(std::vector<Vec3>(all.begin() + 400, all.end()));
+    parts.add(std::vector<Vec3>(all.begin(), all.begin() + 150));
+    parts.add(std::vector<Vec3>(all.begin() + 150, all.begin() + 400));
+    const MetricFrame f = parts.frame();
+    SCOPED_TRACE(tinopt::describe(whole));
+    EXPECT_EQ(f.kind, whole.kind);
+    EXPECT_EQ(f.zone, whole.zone);
+    EXPECT_EQ(f.northp, whole.northp);
+    EXPECT_EQ(f.lon0, whole.lon0);  // bit for bit
+    if (whole.kind != MetricFrame::Kind::TransverseMercator) continue;
+    std::vector<double> lon;
+    for (const Vec3& v : all) lon.push_back(std::fmod(v.x + 540.0, 360.0) - 180.0);
+    std::sort(lon.begin(), lon.end());
+    double gap = lon.front() + 360 - lon.back(), east = lon.back();  // the gap across the antimeridian
+    for (std::size_t k = 1; k < lon.size(); ++k)
+      if (lon[k] - lon[k - 1] > gap) gap = lon[k] - lon[k - 1], east = lon[k - 1];
+    const double middle = std::remainder(east - (360 - gap) / 2, 360.0);
+    EXPECT_NEAR(std::remainder(whole.lon0 - middle, 360.0), 0, 1e-9) << whole.lon0 << " vs " << middle;
+  }
+  EXPECT_EQ(tinopt::describe(tinopt::metric_frame_for(sets[0])), "UTM zone 33N");
+  EXPECT_THAT(error_of([] {
+                tinopt::LonLatExtent x;
+                x.add({{9, 48, 0}, {9, 48.1, 0}, {9, 93, 0}}, "b.xyz: point");
+              }),
+              HasSubstr("b.xyz: point 2 (9, 93) is not a longitude/latitude"));
+  EXPECT_THAT(error_of([] { tinopt::LonLatExtent{}.frame(); }), HasSubstr("no points"));
 }
 
 TEST(MetricFrame, ZScaleAndRefusals) {

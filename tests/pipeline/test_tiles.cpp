@@ -593,7 +593,7 @@ TEST(TilesWithConstraints, A2DLinePointOutsideThePointsIsRefusedByThePlan) {
   EXPECT_FALSE(fs::exists(tmp / "job/constraints.bin"));
 }
 
-// Lon/lat points: the tiles work in the metric frame of the first input (here UTM 32N, as `run` chooses),
+// Lon/lat points: the tiles work in the metric frame that `run` chooses (here UTM 32N),
 // and the outputs give the lon/lat back bit for bit.
 TEST(TilesLonLat, DelaunayMergeEqualsTheSingleProcessTinInDegrees) {
   TempDir tmp;
@@ -623,6 +623,47 @@ TEST(TilesLonLat, DelaunayMergeEqualsTheSingleProcessTinInDegrees) {
   EXPECT_EQ(a["contours"]["delaunay"]["features"], b["contours"]["delaunay"]["features"]);
   EXPECT_LT(rel(a["contours"]["delaunay"]["total_length"], b["contours"]["delaunay"]["total_length"]), 1e-9);
   EXPECT_EQ(a["input"]["frame"], b["input"]["frame"]);
+}
+
+// Two lon/lat files either side of 12°E, the border of UTM zones 32 and 33: the first file lies in zone 32,
+// all the points together have their centre in zone 33. The plan takes `run`'s frame, that of all of them,
+// though it reads them one at a time, and the merge is the single run's TIN.
+TEST(TilesLonLat, FilesAcrossAZoneBorderAreTiledInTheFrameOfAllOfThem) {
+  TempDir tmp;
+  MetricFrame utm32;
+  utm32.kind = MetricFrame::Kind::Utm;
+  utm32.zone = 32;
+  utm32.northp = true;
+  utm32.lon0 = 9;  // the zone's central meridian
+  terrains::RoadParams road{};
+  double border = 700000;  // 12°E in zone 32's metres, on the road's middle row of points (the grid's north
+  for (int k = 0; k < 3; ++k)  // is not true north there: the latitude of that row depends on the easting)
+    border = to_metric(utm32, Vec3{12.0, from_metric(utm32, Vec3{border, road.origin_y + 100, 0}).y, 0}).x;
+  road.origin_x = border - 60;  // 60 of the 200 m west of 12°E
+  std::vector<Vec3> points = terrains::sample_lidar(terrains::extent(road), 6000, terrains::LidarPattern::Random, 8,
+                                                    [&](double x, double y) { return terrains::road_height(road, x, y); });
+  std::vector<Vec3> west, east;
+  for (const Vec3& p : points) (p.x < border ? west : east).push_back(p);
+  from_metric(utm32, west);
+  from_metric(utm32, east);
+  EXPECT_EQ(describe(metric_frame_for(west)), "UTM zone 32N");
+  std::vector<Vec3> both = west;
+  both.insert(both.end(), east.begin(), east.end());
+  EXPECT_EQ(describe(metric_frame_for(both)), "UTM zone 33N");
+  write_xyz(tmp / "west.xyz", west);
+  write_xyz(tmp / "east.xyz", east);
+  RunOptions o = base_options(tmp / "west.xyz", Strategy::None);
+  o.inputs.push_back(tmp / "east.xyz");
+  o.read.crs = "EPSG:4326";
+  const Tiled t = tiled_run(o, tmp / "job", tmp / "out", 80);
+  EXPECT_EQ(describe(t.job.frame.metric), "UTM zone 33N");
+  single_run(o, tmp / "single");
+  const json a = read_json(tmp / "out/report.json"), b = read_json(tmp / "single/report.json");
+  EXPECT_EQ(a["input"]["frame"], b["input"]["frame"]);
+  const Tin merged = read_tin(tmp / "out/delaunay.ply"), single = read_tin(tmp / "single/delaunay.ply");
+  EXPECT_EQ(merged.vertices.size(), points.size());
+  EXPECT_TRUE(triangle_set(merged) == triangle_set(single));
+  EXPECT_EQ(a["contours"]["delaunay"]["features"], b["contours"]["delaunay"]["features"]);
 }
 
 TEST(TilesMerge, RefusesMissingAndFailedTilesAndNamesThem) {
