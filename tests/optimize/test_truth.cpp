@@ -229,7 +229,8 @@ TEST(TruthTown, ATownOfSparseRoofsGetsGreedyDescentAsItsPilotFinds) {
   o.t0_factor = kColdStart;
   optimize(cold, o);
   const double near = town.near(tin), d = town.near(delaunay), near_cold = town.near(cold);
-  EXPECT_LT(near, 0.25 * d) << "default " << near << ", Delaunay " << d;
+  // 0.167 of Delaunay's; greedy that settled the tiles' borders in runs of nearby edges cut a crease (0.191).
+  EXPECT_LT(near, 0.18 * d) << "default " << near << ", Delaunay " << d;
   EXPECT_LT(near, 0.7 * near_cold) << "default " << near << ", one cold chain " << near_cold;
 }
 
