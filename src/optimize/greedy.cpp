@@ -31,7 +31,7 @@ struct Books {
   std::vector<std::uint32_t> stamp;  // bumped whenever an edge's evaluation may have changed
   std::vector<std::uint32_t> seen;   // id of the last swap that refreshed the edge: once per swap
   // The last evaluation was refused by a rule of the quad alone (reads_only_the_quad): until a swap
-  // changes that quad, a swap nearby needs no new evaluation (a third of them on lidar roads).
+  // changes that quad, a swap nearby needs no new evaluation (11 % of them on the 2 M-triangle road).
   std::vector<std::uint8_t> by_quad;
   explicit Books(std::size_t edges) : stamp(edges, 0), seen(edges, 0), by_quad(edges, 0) {}
 };

@@ -187,6 +187,7 @@ Spill spill_inputs(const TilePlanOptions& o, const fs::path& spill_path, const S
     s.frame = geometry_frame(frame_crs, extent, framing);
     const std::string from = o.run.inputs.size() > 1 ? "all " + std::to_string(o.run.inputs.size()) + " inputs" : first_with_points;
     if (hooks.message) hooks.message(s.frame.note + " (chosen from " + from + ")");
+    const ProgressFn projecting = hooks.progress ? hooks.progress("Projecting into the metric frame") : ProgressFn{};
     std::ifstream in(lonlat_path(spill_path), std::ios::binary);
     std::vector<Vec3> run;
     for (std::size_t done = 0; done < s.points; done += run.size()) {
@@ -195,7 +196,9 @@ Spill spill_inputs(const TilePlanOptions& o, const fs::path& spill_path, const S
       if (!in) throw Error(lonlat_path(spill_path).string() + ": cannot read back what was written");
       to_frame(s.frame, run);
       add_framed(s, out, spill_path, run);
+      if (projecting) projecting(static_cast<double>(done + run.size()) / static_cast<double>(s.points));
     }
+    if (hooks.step_done) hooks.step_done();
   }
   if (hooks.message && !s.frame.units_note.empty()) hooks.message("note: " + s.frame.units_note);
   out.close();
