@@ -593,7 +593,7 @@ TEST(TilesWithConstraints, A2DLinePointOutsideThePointsIsRefusedByThePlan) {
   EXPECT_FALSE(fs::exists(tmp / "job/constraints.bin"));
 }
 
-// Lon/lat points: the tiles work in the metric frame that `run` chooses (here UTM 32N),
+// Lon/lat points (near 0°E: the frame that makes them has lon0 0): the tiles work in the frame `run` chooses,
 // and the outputs give the lon/lat back bit for bit.
 TEST(TilesLonLat, DelaunayMergeEqualsTheSingleProcessTinInDegrees) {
   TempDir tmp;
