@@ -1,7 +1,6 @@
 // Section 3.1: always perform the swap with the greatest energy decrease, until none decreases F.
 #include <algorithm>
 #include <queue>
-#include <span>
 
 #include "optimize/optimize.h"
 #include "optimize/regions.h"
@@ -36,12 +35,10 @@ struct Books {
   explicit Books(std::size_t edges) : stamp(edges, 0), seen(edges, 0), by_quad(edges, 0) {}
 };
 
-// Best-first descent over `seeds` (every edge with `all`). With `owner`, only edges of `half` are
+// Best-first descent over `seeds` (every edge when null). With `owner`, only edges of `half` are
 // considered, and a swap whose new diagonal would touch the border is left in `left`.
-// Swaps are numbered by `swap_id`, which runs on over the calls that share `books.seen`.
-void best_first(OptMesh& m, double floor, SwapCounters& counters, std::span<const Index> seeds, bool all,
-                const std::uint8_t* owner, std::uint8_t half, Books& books, std::uint32_t& swap_id,
-                std::vector<Index>* left) {
+void best_first(OptMesh& m, double floor, SwapCounters& counters, const std::vector<Index>* seeds,
+                const std::uint8_t* owner, std::uint8_t half, Books& books, std::vector<Index>* left) {
   // One evaluation buffer for the pass: a fresh 200-byte SwapEval per evaluation is zero-filled each time.
   SwapEval scratch, ev;
   auto consider = [&](Index e) {
@@ -54,12 +51,13 @@ void best_first(OptMesh& m, double floor, SwapCounters& counters, std::span<cons
   auto seed = [&](Index e) {
     if (const double d = consider(e); d < 0) initial.push_back({d, e, books.stamp[e]});
   };
-  if (all)
-    for (Index e = 0; e < static_cast<Index>(m.edges()); ++e) seed(e);
+  if (seeds)
+    for (Index e : *seeds) seed(e);
   else
-    for (Index e : seeds) seed(e);
+    for (Index e = 0; e < static_cast<Index>(m.edges()); ++e) seed(e);
   std::priority_queue<Record> heap(std::less<Record>{}, std::move(initial));
 
+  std::uint32_t swap_id = 0;  // books.seen is reset before each pass, and the calls of a pass share no edge
   while (!heap.empty()) {
     const Record top = heap.top();
     heap.pop();
@@ -94,9 +92,8 @@ void sort_unique(std::vector<Index>& v) {
 
 void greedy(OptMesh& m, double floor, SwapCounters& counters, int threads) {
   Books books(m.edges());
-  std::uint32_t swap_id = 0;
   if (threads < 2 || m.edges() < kParallelEdges || counters.trace) {
-    best_first(m, floor, counters, {}, true, nullptr, 0, books, swap_id, nullptr);
+    best_first(m, floor, counters, nullptr, nullptr, 0, books, nullptr);
     return;
   }
   // Best-first jumps all over the mesh and every jump misses the caches, so each thread descends tile
@@ -119,12 +116,10 @@ void greedy(OptMesh& m, double floor, SwapCounters& counters, int threads) {
       split_in_tiles(m, 2, nt / 4, tiles, &rest);
     SwapCounters part[2];
     std::vector<Index> left[2];
-    std::fill(books.seen.begin(), books.seen.end(), 0);
     in_halves(true, [&](int k) {
-      std::uint32_t id = 0;
       for (std::size_t tile = k; tile < tiles.edges.size(); tile += 2)
-        best_first(m, floor, part[k], tiles.edges[tile], false, tiles.owner.data(), static_cast<std::uint8_t>(tile),
-                   books, id, &left[k]);
+        best_first(m, floor, part[k], &tiles.edges[tile], tiles.owner.data(), static_cast<std::uint8_t>(tile), books,
+                   &left[k]);
     });
     counters.add(part[0]);
     counters.add(part[1]);
@@ -136,9 +131,9 @@ void greedy(OptMesh& m, double floor, SwapCounters& counters, int threads) {
       if (edge_tile(m, tiles.owner.data(), e) == kTileBorder) next.push_back(e);
     sort_unique(next);
     rest = std::move(next);
+    std::fill(books.seen.begin(), books.seen.end(), 0);
   }
-  std::fill(books.seen.begin(), books.seen.end(), 0);
-  best_first(m, floor, counters, rest, false, nullptr, 0, books, swap_id, nullptr);
+  best_first(m, floor, counters, &rest, nullptr, 0, books, nullptr);
 }
 
 }  // namespace tinopt
