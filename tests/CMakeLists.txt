@@ -49,6 +49,7 @@ add_executable(tinopt_tests
   report/test_report_pieces.cpp
   tools/test_terrains.cpp
   triangulate/test_constrained.cpp
+  triangulate/test_line_arrangement.cpp
   triangulate/test_delaunay.cpp
   triangulate/test_hull_slivers.cpp
 )

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <limits>
 
 #include "core/error.h"
 #include "io/atomic_file.h"
@@ -16,7 +17,7 @@ static_assert(std::endian::native == std::endian::little, "the tile files are wr
 
 constexpr char kPointsMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'P', '1'};
 constexpr char kShareMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'R', '3'};
-constexpr char kConstraintsMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'C', '1'};
+constexpr char kConstraintsMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'C', '2'};
 constexpr char kOriginalsMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'O', '1'};
 constexpr int kMaxCells = 4096;
 
@@ -232,50 +233,77 @@ TileShare read_tile_share(const std::string& path) {
   return s;
 }
 
-void write_tile_constraints(const std::string& path, const Constraints& c) {
+void write_tile_constraints(const std::string& path, const LineArrangement& a) {
   AtomicFile file(path, true);
   std::ofstream out(file.temp_path(), std::ios::binary);
   out.write(kConstraintsMagic, 8);
-  put(out, static_cast<std::uint64_t>(c.breaklines.size()));
-  put(out, static_cast<std::uint64_t>(c.boundary.size()));
-  for (const auto* lines : {&c.breaklines, &c.boundary})
-    for (const ConstraintLine& l : *lines) {
-      put(out, static_cast<std::uint8_t>(l.has_z));
-      put(out, static_cast<std::uint32_t>(l.where.size()));
-      out.write(l.where.data(), static_cast<std::streamsize>(l.where.size()));
-      put(out, static_cast<std::uint64_t>(l.points.size()));
-      put_all(out, l.points);
-    }
+  put(out, static_cast<std::uint64_t>(a.breaklines));
+  put(out, static_cast<std::uint64_t>(a.lines));
+  put(out, static_cast<std::uint64_t>(a.vertices.size()));
+  put_all(out, a.vertices);
+  put_all(out, a.number);
+  put_all(out, a.kind);
+  put_all(out, a.sets_z);
+  put_all(out, a.z_spread);
+  put(out, static_cast<std::uint64_t>(a.line_vertex.size()));
+  put_all(out, a.line_vertex);
+  put_all(out, a.line_first);
+  put(out, static_cast<std::uint64_t>(a.pieces.size()));
+  for (const LineArrangement::Piece& p : a.pieces) {
+    put(out, p.a), put(out, p.b), put(out, p.line);
+    put(out, static_cast<std::uint8_t>(p.ring | p.has_z << 1));
+  }
   finish(out, file);
 }
 
-Constraints read_tile_constraints(const std::string& path) {
+LineArrangement read_tile_constraints(const std::string& path) {
   Reader in(path);
   in.magic(kConstraintsMagic, "tinopt tiles constraints file");
-  Constraints c;
-  c.draped = true;
-  const auto breaklines = in.get<std::uint64_t>("the breakline count");
-  const auto rings = in.get<std::uint64_t>("the ring count");
-  // Every line takes at least 13 bytes: the counts must fit the file before anything is allocated.
-  if (breaklines > in.size() / 13 || rings > in.size() / 13) in.fail(8, "claims more lines than the file holds");
-  for (std::uint64_t k = 0; k < breaklines + rings; ++k) {
-    ConstraintLine l;
-    const std::uint64_t at = in.offset();
-    const auto has_z = in.get<std::uint8_t>("a line's z flag");
-    if (has_z > 1) in.fail(at, "bad z flag " + std::to_string(has_z));
-    l.has_z = has_z == 1;
-    const auto len = in.get<std::uint32_t>("a line's name length");
-    std::vector<char> name = in.get_all<char>(len, "name bytes");
-    l.where.assign(name.begin(), name.end());
-    const std::uint64_t count_at = in.offset();
-    l.points = in.get_all<Vec3>(in.get<std::uint64_t>("a line's point count"), "line points");
-    if (l.points.size() < 2) in.fail(count_at, "a line of " + std::to_string(l.points.size()) + " points");
-    for (const Vec3& p : l.points)
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) in.fail(count_at, "a point that is not finite");
-    (k < breaklines ? c.breaklines : c.boundary).push_back(std::move(l));
+  LineArrangement a;
+  a.breaklines = in.get<std::uint64_t>("the breakline count");
+  a.lines = in.get<std::uint64_t>("the line count");
+  if (a.breaklines > a.lines) in.fail(8, "more breaklines than lines");
+  std::uint64_t at = in.offset();
+  const auto nv = in.get<std::uint64_t>("the vertex count");
+  // Every vertex takes 42 bytes: the count must fit the file before anything is allocated.
+  if (nv > in.size() / 42 || nv > static_cast<std::uint64_t>(std::numeric_limits<Index>::max())) in.fail(at, "claims more vertices than the file holds");
+  a.vertices = in.get_all<Vec3>(nv, "vertices");
+  a.number = in.get_all<std::int64_t>(nv, "vertex numbers");
+  a.kind = in.get_all<std::uint8_t>(nv, "vertex kinds");
+  a.sets_z = in.get_all<std::uint8_t>(nv, "vertex z flags");
+  a.z_spread = in.get_all<double>(nv, "crossing spreads");
+  for (std::uint64_t v = 0; v < nv; ++v) {
+    const Vec3& p = a.vertices[v];
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) in.fail(at, "vertex " + std::to_string(v) + " is not finite");
+    if (a.number[v] < 0 || a.kind[v] > LineArrangement::kCrossing || a.sets_z[v] > 1 || !(a.z_spread[v] >= 0))
+      in.fail(at, "vertex " + std::to_string(v) + " has a bad number, kind, z flag or spread");
   }
-  if (in.offset() != in.size()) in.fail(in.offset(), "unexpected bytes after the lines");
-  return c;
+  at = in.offset();
+  const auto np = in.get<std::uint64_t>("the line point count");
+  a.line_vertex = in.get_all<Index>(np, "line points");
+  a.line_first = in.get_all<std::uint8_t>(np, "line point flags");
+  for (std::uint64_t r = 0; r < np; ++r)
+    if (a.line_vertex[r] < 0 || static_cast<std::uint64_t>(a.line_vertex[r]) >= nv || a.line_first[r] > 1)
+      in.fail(at, "line point " + std::to_string(r) + " names vertex " + std::to_string(a.line_vertex[r]) + " of " +
+                      std::to_string(nv));
+  at = in.offset();
+  const auto pieces = in.get<std::uint64_t>("the piece count");
+  if (pieces > (in.size() - std::min(in.size(), in.offset())) / 13) in.fail(at, "claims more pieces than the file holds");
+  a.pieces.resize(pieces);
+  for (LineArrangement::Piece& p : a.pieces) {
+    at = in.offset();
+    p.a = in.get<Index>("a piece");
+    p.b = in.get<Index>("a piece");
+    p.line = in.get<std::uint32_t>("a piece's line");
+    const auto flags = in.get<std::uint8_t>("a piece's flags");
+    p.ring = flags & 1, p.has_z = flags & 2;
+    if (p.a < 0 || p.b < 0 || static_cast<std::uint64_t>(p.a) >= nv || static_cast<std::uint64_t>(p.b) >= nv || p.a == p.b ||
+        p.line >= a.lines || flags > 3 || p.ring != (p.line >= a.breaklines))
+      in.fail(at, "a bad piece (vertices " + std::to_string(p.a) + " and " + std::to_string(p.b) + ", line " +
+                      std::to_string(p.line) + ")");
+  }
+  if (in.offset() != in.size()) in.fail(in.offset(), "unexpected bytes after the pieces");
+  return a;
 }
 
 }  // namespace tinopt

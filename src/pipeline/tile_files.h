@@ -8,9 +8,11 @@
 // frame), uint8 1 when the lon/lat as read follow (x y z doubles per vertex) else 0, then for the Delaunay and
 // the optimised TIN: uint64 triangles, each 3 int32 into those vertices; then uint64 constrained edges, each 2
 // int32, and uint64 breakline edges, each 3 int32 (from, to, line).
-// Constraints (constraints.bin): "TINOPTC1", uint64 breaklines, uint64 rings, then each line: uint8 has_z,
-// uint32 length of its name (`where`), the name, uint64 points, x y z doubles (in the frame; a 2D line's z is
-// its height on the TIN of every point, draped by the plan).
+// Constraints (constraints.bin): the lines' arrangement (triangulate/line_arrangement.h), in the frame, the 2D
+// lines draped by the plan: "TINOPTC2", uint64 breaklines, uint64 lines; uint64 vertices V, then V x y z
+// doubles, V int64 numbers, V uint8 kinds, V uint8 z flags, V double crossing spreads; uint64 line points P,
+// then P int32 vertices, P uint8 first flags; uint64 pieces, each int32 a, int32 b, uint32 line, uint8 flags
+// (1 ring, 2 has z).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -20,6 +22,7 @@
 #include "core/constraints.h"
 #include "core/tin.h"
 #include "core/vec3.h"
+#include "triangulate/line_arrangement.h"
 
 namespace tinopt {
 
@@ -58,7 +61,7 @@ struct TileShare {
 void write_tile_share(const std::string& path, const TileShare& share);
 TileShare read_tile_share(const std::string& path);
 
-void write_tile_constraints(const std::string& path, const Constraints& c);
-Constraints read_tile_constraints(const std::string& path);  // draped set: the 2D lines' z are their heights
+void write_tile_constraints(const std::string& path, const LineArrangement& lines);
+LineArrangement read_tile_constraints(const std::string& path);
 
 }  // namespace tinopt

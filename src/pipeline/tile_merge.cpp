@@ -260,8 +260,8 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
       tri.draped_vertices += json_integer<std::size_t>(c, "vertices_draped", where);
       tri.constraint_on_points += json_integer<std::size_t>(c, "vertices_on_points", where);
       tri.points_outside += json_integer<std::size_t>(c, "points_outside_boundary", where);
-      tri.intersection_vertices = json_integer<std::size_t>(c, "crossings", where);
-      tri.split_vertices = json_integer<std::size_t>(c, "vertices_splitting_long_segments", where);
+      tri.intersection_vertices += json_integer<std::size_t>(c, "crossings", where);
+      tri.split_vertices += json_integer<std::size_t>(c, "vertices_splitting_long_segments", where);
       tri.intersection_z_spread = std::max(tri.intersection_z_spread, c.at("crossing_z_spread").get<double>());
     }
   }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <map>
 #include <memory>
@@ -82,7 +83,7 @@ struct Spill {
   std::size_t points = 0;
   double xmin = HUGE_VAL, ymin = HUGE_VAL, zmin = HUGE_VAL, xmax = -HUGE_VAL, ymax = -HUGE_VAL, zmax = -HUGE_VAL;
   std::string crs;
-  GeometryFrame frame;  // lon/lat: from the extent of every input; otherwise from the first file's CRS
+  GeometryFrame frame;  // lon/lat: from the extent of every input; otherwise from the first CRS a file has
   json files = json::array();
   std::vector<ConstraintLine> outline;  // a single raster input's valid-pixel outline, in its CRS
 };
@@ -137,9 +138,12 @@ void add_framed(Spill& s, std::ofstream& out, const fs::path& spill_path, const 
   if (!out) throw Error(spill_path.string() + ": cannot write (disk full?)");
 }
 
-// Pass 1: every input once, appended to one spill file; bounds and the CRS on the way. Lon/lat inputs go
-// to their own spill first: the metric frame is `run`'s, chosen from the extent of all of them, and known
-// only once the last one is read; they are then projected into the spill in runs of 1 M points.
+// Pass 1: every input once, appended to one spill file; bounds and the CRS on the way. The frame is `run`'s:
+// that of the first CRS any input has (a file without one is taken to be in it). Until a file names one, the
+// points go to the spill as read (the frame of no CRS); a CRS that changes them (lon/lat, or a z unit to
+// scale) sends those points back to wait beside it. Lon/lat points all wait there, since their metric
+// frame is chosen from the extent of all of them, known once the last one is read. The waiting points
+// are then projected into the spill in runs of 1 M points, in input order.
 Spill spill_inputs(const TilePlanOptions& o, const fs::path& spill_path, const StageHooks& hooks) {
   Spill s;
   std::ofstream out(spill_path, std::ios::binary), lonlat(lonlat_path(spill_path), std::ios::binary);
@@ -148,29 +152,82 @@ Spill spill_inputs(const TilePlanOptions& o, const fs::path& spill_path, const S
   const FrameOptions framing{.verb = "triangulated and optimised"};
   PointReadReport report;
   LonLatExtent extent;
-  bool geographic = false;  // the first file with points is in lon/lat (and so are the others: same CRS)
-  std::string first_with_points, frame_crs;
+  bool decided = false;     // a file named the CRS
+  bool geographic = false;  // and it is lon/lat
+  std::string first_with_points;
+  std::vector<std::pair<std::string, std::size_t>> before, waiting;  // files (and their points) read before the
+                                                                     // CRS was known, and those that wait
+  std::size_t waiting_points = 0;
+  // The waiting points, in runs of 1 M: to `use`, in order, with the file they came from.
+  auto read_waiting = [&](const std::function<void(std::vector<Vec3>&, const std::string&)>& use) {
+    lonlat.flush();
+    if (!lonlat) throw Error(spill_path.string() + ": cannot write (disk full?)");
+    std::ifstream in(lonlat_path(spill_path), std::ios::binary);
+    std::vector<Vec3> run;
+    for (const auto& [path, n] : waiting)
+      for (std::size_t done = 0; done < n; done += run.size()) {
+        run.resize(std::min<std::size_t>(n - done, 1 << 20));
+        in.read(reinterpret_cast<char*>(run.data()), static_cast<std::streamsize>(run.size() * sizeof(Vec3)));
+        if (!in) throw Error(lonlat_path(spill_path).string() + ": cannot read back what was written");
+        use(run, path);
+      }
+  };
+  auto project_waiting = [&] {
+    if (waiting.empty()) return;
+    const ProgressFn projecting = hooks.progress ? hooks.progress("Projecting into the metric frame") : ProgressFn{};
+    std::size_t done = 0;
+    read_waiting([&](std::vector<Vec3>& run, const std::string&) {
+      to_frame(s.frame, run);
+      add_framed(s, out, spill_path, run);
+      done += run.size();
+      if (projecting) projecting(static_cast<double>(done) / static_cast<double>(waiting_points));
+    });
+    waiting.clear();
+  };
+  // The points spilled before the CRS was known wait beside the spill, which starts again.
+  auto send_back = [&] {
+    if (before.empty()) return;
+    out.close(), lonlat.close();
+    std::error_code ec;
+    fs::rename(spill_path, lonlat_path(spill_path), ec);
+    if (ec) throw Error(spill_path.string() + ": cannot rename: " + ec.message());
+    out.open(spill_path, std::ios::binary | std::ios::trunc);
+    lonlat.open(lonlat_path(spill_path), std::ios::binary | std::ios::app);
+    if (!out || !lonlat) throw Error(spill_path.string() + ": cannot create");
+    s.hull.clear();
+    s.xmin = s.ymin = HUGE_VAL, s.xmax = s.ymax = -HUGE_VAL;
+    waiting = before;
+    for (const auto& [path, n] : before) waiting_points += n;
+  };
   for_each_point_file(
       o.run.inputs, o.run.read,
-      [&](std::size_t k, PointCloud&& cloud, const InputFileReport& file) {
+      [&](std::size_t, PointCloud&& cloud, const InputFileReport& file) {
         s.outline = std::move(cloud.outline);  // for_each_point_file keeps it only for a single input
         // z in the inputs' unit, for the contour levels; x, y, z then in the geometry frame, where the tiles work.
         for (const Vec3& p : cloud.points) s.zmin = std::min(s.zmin, p.z), s.zmax = std::max(s.zmax, p.z);
-        if (k == 0) s.crs = cloud.crs;
-        if (first_with_points.empty() && !cloud.points.empty()) {
-          first_with_points = file.path;
-          frame_crs = cloud.crs;
-          geographic = !frame_crs.empty() && crs_is_geographic(frame_crs);
-          if (!geographic) s.frame = geometry_frame(frame_crs, extent, framing);
+        if (first_with_points.empty() && !cloud.points.empty()) first_with_points = file.path;
+        if (!decided && !cloud.crs.empty()) {
+          decided = true;
+          s.crs = cloud.crs;
+          geographic = crs_is_geographic(s.crs);
+          if (!geographic) s.frame = geometry_frame(s.crs, extent, framing);
+          if (geographic || s.frame.z_scale != 1) send_back();
+          if (geographic)
+            read_waiting([&](std::vector<Vec3>& run, const std::string& path) { extent.add(run, path + ": point"); });
+          else
+            project_waiting();
         }
         if (geographic) {
           extent.add(cloud.points, file.path + ": point");
           lonlat.write(reinterpret_cast<const char*>(cloud.points.data()),
                        static_cast<std::streamsize>(cloud.points.size() * sizeof(Vec3)));
           if (!lonlat) throw Error(spill_path.string() + ": cannot write (disk full?)");
+          waiting.push_back({file.path, cloud.points.size()});
+          waiting_points += cloud.points.size();
         } else {
           to_frame(s.frame, cloud.points);
           add_framed(s, out, spill_path, cloud.points);
+          if (!decided) before.push_back({file.path, cloud.points.size()});
         }
         s.points += cloud.points.size();
         for (const std::string& w : file.warnings)
@@ -182,22 +239,10 @@ Spill spill_inputs(const TilePlanOptions& o, const fs::path& spill_path, const S
   if (s.points < 3) throw Error(o.run.inputs.front() + (o.run.inputs.size() > 1 ? " and the other inputs" : "") +
                                 ": need at least 3 points to triangulate, got " + std::to_string(s.points));
   if (geographic) {
-    lonlat.close();
-    if (!lonlat) throw Error(spill_path.string() + ": cannot write (disk full?)");
-    s.frame = geometry_frame(frame_crs, extent, framing);
+    s.frame = geometry_frame(s.crs, extent, framing);
     const std::string from = o.run.inputs.size() > 1 ? "all " + std::to_string(o.run.inputs.size()) + " inputs" : first_with_points;
     if (hooks.message) hooks.message(s.frame.note + " (chosen from " + from + ")");
-    const ProgressFn projecting = hooks.progress ? hooks.progress("Projecting into the metric frame") : ProgressFn{};
-    std::ifstream in(lonlat_path(spill_path), std::ios::binary);
-    std::vector<Vec3> run;
-    for (std::size_t done = 0; done < s.points; done += run.size()) {
-      run.resize(std::min<std::size_t>(s.points - done, 1 << 20));
-      in.read(reinterpret_cast<char*>(run.data()), static_cast<std::streamsize>(run.size() * sizeof(Vec3)));
-      if (!in) throw Error(lonlat_path(spill_path).string() + ": cannot read back what was written");
-      to_frame(s.frame, run);
-      add_framed(s, out, spill_path, run);
-      if (projecting) projecting(static_cast<double>(done + run.size()) / static_cast<double>(s.points));
-    }
+    project_waiting();
     if (hooks.step_done) hooks.step_done();
   }
   if (hooks.message && !s.frame.units_note.empty()) hooks.message("note: " + s.frame.units_note);
@@ -465,7 +510,9 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
   if (!constraints.empty()) {
     job.hull = points_hull;  // draping: a 2D line point must lie within the points
     drape_lines(constraints, job, o.run.triangulate.duplicates, hooks);
-    write_tile_constraints((dir / "constraints.bin").string(), constraints);
+    constraints.draped = true;
+    // Arranged once: each tile inserts the pieces near it, their vertices numbered alike in every tile.
+    write_tile_constraints((dir / "constraints.bin").string(), arrange_lines(constraints, o.run.triangulate.max_edge));
     job.constraints = true;
     job.breakline_files = framed.breaklines;
     job.boundary_files = framed.boundary;

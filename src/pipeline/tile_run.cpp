@@ -62,10 +62,10 @@ std::uint64_t edge_key(Index a, Index b) {
 }
 
 // The share's constrained and breakline edges (those of owned Delaunay triangles), and what the lines did
-// here, for report.json: a line point counts in the tile whose box holds it (tile 0 where no tile is), a
-// point outside the boundary in its own tile. The crossings are the same in every tile.
+// here, for report.json: a vertex of the lines counts in the tile whose box holds it (tile 0 where no tile is),
+// and so does a point outside the boundary.
 json share_constraints(const TriangulateResult& tr, const std::vector<char>& owned, const std::vector<std::uint64_t>& vid,
-                       const Constraints& lines, const TileJob& job, const TileGrid& g, int id,
+                       const LineArrangement& lines, const TileJob& job, const TileGrid& g, int id,
                        const std::vector<std::uint64_t>& input_ids, TileShare& share) {
   if (lines.empty()) return json();
   std::vector<std::pair<std::uint64_t, std::uint64_t>> owned_edges;
@@ -90,17 +90,24 @@ json share_constraints(const TriangulateResult& tr, const std::vector<char>& own
       if (is_owned(chain[j], chain[j + 1]))
         share.breakline_edges.push_back({local(chain[j]), local(chain[j + 1]), static_cast<Index>(tr.breakline_chain_lines[c])});
   }
-  std::size_t inserted = 0, draped = 0, on_points = 0, outside = 0, r = 0;
-  for (const auto* set : {&lines.breaklines, &lines.boundary})
-    for (const ConstraintLine& l : *set)
-      for (const Vec3& p : l.points) {
-        const TileKey k = g.tile_of(p.x, p.y);
-        if (std::max(job.tile_at(k.col, k.row), 0) == id) {
-          if (tr.line_point_added.at(r)) ++inserted, draped += !l.has_z;
-          else ++on_points;
-        }
-        ++r;
-      }
+  // Every vertex in the tile's box was inserted: the pieces at it meet the box.
+  auto here = [&](Index v) {
+    const TileKey k = g.tile_of(lines.vertices[v].x, lines.vertices[v].y);
+    return std::max(job.tile_at(k.col, k.row), 0) == id;
+  };
+  std::size_t inserted = 0, draped = 0, on_points = 0, outside = 0, crossings = 0, splits = 0;
+  double spread = 0;
+  for (std::size_t r = 0; r < lines.line_vertex.size(); ++r) {
+    const Index v = lines.line_vertex[r];
+    if (!here(v)) continue;
+    if (lines.line_first[r] && tr.line_vertex_added[v]) ++inserted, draped += lines.kind[v] == LineArrangement::kPoint2d;
+    else ++on_points;
+  }
+  for (std::size_t v = 0; v < lines.vertices.size(); ++v) {
+    if (lines.kind[v] < LineArrangement::kSplit || !tr.line_vertex_added[v] || !here(static_cast<Index>(v))) continue;
+    if (lines.kind[v] == LineArrangement::kSplit) ++splits, ++inserted;
+    else ++crossings, spread = std::max(spread, lines.z_spread[v]);
+  }
   if (!tr.vertex_of_input.empty())
     for (std::size_t i = 0; i < input_ids.size(); ++i)
       outside += (input_ids[i] >> kTileIdShift) == static_cast<std::uint64_t>(id) && tr.vertex_of_input[i] == kNone;
@@ -108,9 +115,9 @@ json share_constraints(const TriangulateResult& tr, const std::vector<char>& own
           {"vertices_draped", draped},
           {"vertices_on_points", on_points},
           {"points_outside_boundary", outside},
-          {"crossings", tr.intersection_vertices},
-          {"vertices_splitting_long_segments", tr.split_vertices},
-          {"crossing_z_spread", tr.intersection_z_spread},
+          {"crossings", crossings},
+          {"vertices_splitting_long_segments", splits},
+          {"crossing_z_spread", spread},
           {"constrained_edges", share.constrained.size()}};
 }
 
@@ -174,8 +181,10 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
   TriangulateResult tr;
   const GeometryFrame& frame = job.frame;  // the tile files are in it already
   std::vector<std::uint64_t> vid;  // global id of each TIN vertex
-  Constraints lines;
+  LineArrangement lines;
   if (job.constraints) lines = read_tile_constraints((fs::path(job.dir) / "constraints.bin").string());
+  const LineIndex line_index(lines, g, src.all());
+  LineChoice near;  // the pieces this round inserts
   std::vector<std::uint64_t> constrained_keys;  // of the TIN's constrained edges, sorted
   std::vector<std::uint64_t> input_ids;         // of the points triangulated, in their order
   std::size_t loaded_points = 0, checked = 0, rounds = 0;
@@ -191,7 +200,8 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
       TriangulateOptions hull = o.triangulate;
       hull.sliver_ratio = 0;
       hull.trim_long = false;  // once the clusters of long triangles are final, below
-      tr = triangulate(in.points, lines, hull);
+      near = line_index.choose(loaded);
+      tr = triangulate(in.points, lines, &near, hull);
     } catch (const Error& e) {
       // Too few or collinear points around an outlier: a wider neighbourhood, until there is nothing more.
       if (!everything) {
@@ -247,7 +257,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
         const bool in_zone = !zone.empty() && zone[k];
         if (!meets_core(a, b, c) && (owns.empty() || !owns[k]) && !in_zone) continue;
         ++checked;
-        is_final(a, b, c, loaded, src, more, blockers);
+        is_final(a, b, c, loaded, src, more, blockers, &line_index, &near);
         for (int e = 0; e < 3; ++e) {
           if (tin.neighbours[k][e] != kNone) continue;
           // A ring's edge bounds the clipped TIN wherever it runs: only the others must lie on the hull.
@@ -367,6 +377,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
                  {"owned_triangles", {{"delaunay", share.delaunay.size()}, {"optimized", share.optimized.size()}}},
                  {"locked_edges", oo.locked_edges.size()},
                  {"constraints", line_counts},
+                 {"line_pieces", {{"inserted", std::count(near.piece.begin(), near.piece.end(), 1)}, {"of", lines.pieces.size()}}},
                  {"max_edge", {{"removed", long_removed}, {"kept", long_kept}}},
                  {"final_checks", {{"triangles", checked}, {"cells_read", src.cells_read()}, {"rounds", rounds}}},
                  {"contour_pieces", {{"delaunay", del_pieces.size()}, {"optimized", opt_pieces.size()}}},

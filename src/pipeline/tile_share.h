@@ -19,7 +19,7 @@ inline constexpr int kTileIdShift = 40;
 inline constexpr std::uint64_t kNoGlobalId = std::numeric_limits<std::uint64_t>::max();
 // The tile id of the vertices the lines made (breakline and ring points, crossings): their global id is
 // kConstraintTile << kTileIdShift | their TriangulateResult::constraint_vertex_number, the same in every tile,
-// since every tile inserts every line.
+// since the plan arranged the lines once (triangulate/line_arrangement.h).
 inline constexpr std::uint64_t kConstraintTile = (std::uint64_t{1} << (64 - kTileIdShift)) - 1;
 
 struct TileBox {

@@ -16,6 +16,7 @@
 #include "core/predicates.h"
 #include "pipeline/tile_files.h"
 #include "pipeline/tile_grid.h"
+#include "pipeline/tile_lines.h"
 #include "pipeline/tile_share.h"
 #include "pipeline/tiles.h"
 
@@ -165,8 +166,9 @@ class Blockers {
 // unless a constrained edge hides it (hides above).
 // When one does, the cells to load next go into `more`: that point's cell, and the circle's whole box when it
 // is small, so that the next round settles the neighbourhood at once.
+// With `lines`, what a tile's choice of pieces left out counts as well (LineIndex::breaks).
 inline bool is_final(const Vec3& a, const Vec3& b, const Vec3& c, const CellSet& loaded, PointSource& src, CellSet& more,
-                     const Blockers& constrained = {}) {
+                     const Blockers& constrained = {}, const LineIndex* lines = nullptr, const LineChoice* chosen = nullptr) {
   const double bx = b.x - a.x, by = b.y - a.y, cx = c.x - a.x, cy = c.y - a.y;
   const double d = 2 * (bx * cy - by * cx);
   const double b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
@@ -220,12 +222,14 @@ inline bool is_final(const Vec3& a, const Vec3& b, const Vec3& c, const CellSet&
       if (std::isfinite(r) && dx * dx + dy * dy > r * r) continue;
       const double dist = std::hypot(x0 + g.cell / 2 - mx, y0 + g.cell / 2 - my);
       if (dist >= best || cell_hidden(x0, y0)) continue;
+      bool breaks = false;
       for (const Vec3& p : src.cell(gx, gy))
         if (incircle(a, b, c, p) >= 0 && !hidden(p)) {
-          best = dist;
-          nearest = {gx, gy, gx + 1, gy + 1};
+          breaks = true;
           break;
         }
+      if (!breaks && lines != nullptr) breaks = lines->breaks(gx, gy, *chosen, a, b, c, hidden);
+      if (breaks) best = dist, nearest = {gx, gy, gx + 1, gy + 1};
     }
   if (best == HUGE_VAL) return true;
   more.add(nearest, all);

@@ -88,7 +88,7 @@ struct TilePlanOptions {
 
 // Reads every input once, one file at a time, and writes job_dir/manifest.json and job_dir/tiles/ID.bin.
 // Breaklines and boundaries (and a single raster input's outline) go to job_dir/constraints.bin, in the frame,
-// 2D lines draped on the TIN of every point.
+// 2D lines draped on the TIN of every point, arranged once (triangulate/line_arrangement.h).
 TileJob plan_tiles(const TilePlanOptions& options, const StageHooks& hooks = {});
 
 // Reads job_dir/manifest.json. Throws Error naming the file when it is missing or not a tinopt tiles manifest.

@@ -1,5 +1,6 @@
-// The constrained Delaunay TIN (CGAL Constrained_triangulation_plus_2): breaklines and boundary rings as
-// constraints, the TIN clipped to the rings. Without constraints, triangulate() of delaunay.cpp.
+// The constrained Delaunay TIN (CGAL Constrained_triangulation_plus_2): the lines arranged first
+// (line_arrangement.cpp, where they cross), their vertices and pieces inserted among the points, the TIN
+// clipped to the rings. Without constraints, triangulate() of delaunay.cpp.
 //
 // Kernel and intersections: Exact_predicates_inexact_constructions_kernel with Exact_predicates_tag. Every
 // predicate is exact; where two constraints cross, CGAL computes the intersection point in doubles and, when
@@ -24,6 +25,7 @@
 #include "core/predicates.h"
 #include "triangulate/cgal_points.h"
 #include "triangulate/delaunay.h"
+#include "triangulate/line_arrangement.h"
 #include "triangulate/trim.h"
 
 namespace tinopt {
@@ -56,10 +58,12 @@ double drape(const Cdtp& t, const std::vector<Vec3>& points, double x, double y)
 }
 
 // Builds the constrained triangulation and converts it; the points keep their input numbering until merged.
+// The lines come arranged (line_arrangement.h), or as Constraints, draped here and arranged.
 class Builder {
  public:
-  Builder(std::vector<Vec3>& points, const Constraints& c, const TriangulateOptions& o, TriangulateResult& r)
-      : points_(points), c_(c), o_(o), r_(r) {}
+  Builder(std::vector<Vec3>& points, const Constraints* c, const LineArrangement* a, const LineChoice* choice,
+          const TriangulateOptions& o, TriangulateResult& r)
+      : points_(points), c_(c), a_(a), choice_(choice), o_(o), r_(r) {}
 
   void run(const ProgressFn& progress) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -74,13 +78,17 @@ class Builder {
         v->info().id = merged.vertex_of_input[v->info().id];
     vertex_of_input_ = std::move(merged.vertex_of_input);
     data_vertices_ = vertices_.size();
-    // Heights of the 2D lines from the (merged) points alone, before any constraint changes the triangulation.
-    std::vector<std::vector<double>> z_lines = line_heights(c_.breaklines), z_rings = line_heights(c_.boundary);
-
-    for (std::size_t k = 0; k < c_.breaklines.size(); ++k) insert_line(c_.breaklines[k], z_lines[k], false, k);
-    for (std::size_t k = 0; k < c_.boundary.size(); ++k) insert_line(c_.boundary[k], z_rings[k], true, k);
+    LineArrangement own;
+    if (a_ == nullptr) {
+      // Heights of the 2D lines from the (merged) points alone, before any constraint changes the triangulation.
+      Constraints lines = *c_;
+      drape_lines(lines.breaklines);
+      drape_lines(lines.boundary);
+      own = arrange_lines(lines, o_.max_edge);
+      a_ = &own;
+    }
+    insert_lines();
     if (progress) progress(0.9);
-    interpolate_crossings();
     r_.input_points = n;
     r_.seconds_insert = seconds_since(t0);
     const auto t1 = std::chrono::steady_clock::now();
@@ -89,121 +97,69 @@ class Builder {
   }
 
  private:
-  std::vector<std::vector<double>> line_heights(const std::vector<ConstraintLine>& lines) {
-    std::vector<std::vector<double>> z(lines.size());
-    for (std::size_t k = 0; k < lines.size(); ++k) {
-      const ConstraintLine& l = lines[k];
-      if (l.points.size() < 2) throw Error(l.where + ": a line needs at least 2 points, it has " + std::to_string(l.points.size()));
+  void drape_lines(std::vector<ConstraintLine>& lines) {
+    if (c_->draped) return;
+    for (ConstraintLine& l : lines) {
+      if (l.has_z) continue;
       for (std::size_t i = 0; i < l.points.size(); ++i) {
-        if (l.has_z) {
-          z[k].push_back(l.points[i].z);
-          continue;
-        }
-        if (c_.draped) {
-          z[k].push_back(l.points[i].z);
-          continue;
-        }
         const double h = drape(t_, vertices_, l.points[i].x, l.points[i].y);
         if (std::isnan(h))
           throw Error(l.where + ": point " + std::to_string(i + 1) +
                       " lies outside the points, so a 2D line has no height there (give it z, or keep it inside)");
-        z[k].push_back(h);
+        l.points[i].z = h;
       }
     }
-    return z;
   }
 
-  Vertex vertex_at(const Vec3& p, double z, bool has_z) {
-    // A face kept as hint may be gone after a constraint went in; a vertex stays, so ask it for one.
-    const Vertex v = t_.insert(K::Point_2(p.x, p.y), last_ == Vertex{} ? Cdtp::Face_handle{} : last_->face());
-    last_ = v;
-    const bool added = v->info().id == kNone;
-    r_.line_point_added.push_back(added);
-    if (added) {
-      v->info().id = static_cast<Index>(vertices_.size());
-      vertices_.push_back({p.x, p.y, z});
-      number_.push_back(static_cast<std::int64_t>(r_.line_points));
-      ++r_.constraint_vertices;
-      if (!has_z) ++r_.draped_vertices;
-    } else {
-      ++r_.constraint_on_points;
-      if (has_z) vertices_[v->info().id].z = z;  // the surveyed line wins over the point it lands on
-    }
-    ++r_.line_points;
-    return v;
-  }
-
-  void insert_line(const ConstraintLine& l, const std::vector<double>& z, bool ring, std::size_t line) {
-    std::vector<Vertex> vs;
-    const std::size_t n = l.points.size(), segments = ring ? n : n - 1;
-    for (std::size_t i = 0; i < segments + 1; ++i) {
-      const std::size_t j = i % n;
-      if (i > 0) split_segment(l.points[i - 1], z[i - 1], l.points[j], z[j], vs);
-      if (i < n) vs.push_back(vertex_at(l.points[i], z[i], l.has_z));
-    }
-    if (ring) vs.push_back(vs.front());
-    for (std::size_t i = 0; i + 1 < vs.size(); ++i) {
-      const Vertex a = vs[i], b = vs[i + 1];
-      if (a == b) continue;  // repeated point
-      segments_.push_back({t_.insert_constraint(a, b), a, b, ring, l.has_z, line});
-    }
-  }
-
-  // With max_edge, a segment longer than it gets evenly spaced vertices (z linear along it): the triangles
-  // beside a long constrained edge would have long free edges, and trimming them would cut the line away.
-  void split_segment(const Vec3& a, double za, const Vec3& b, double zb, std::vector<Vertex>& vs) {
-    if (!(o_.max_edge > 0)) return;
-    const double pieces = std::ceil(std::hypot(b.x - a.x, b.y - a.y) / o_.max_edge);
-    for (double k = 1; k < pieces; ++k) {
-      const double f = k / pieces;
-      const Vertex v = t_.insert(K::Point_2(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)), last_->face());
-      last_ = v;
-      ++split_positions_;
+  // The chosen vertices (a 3D line's z replaces a data point's at its XY), then the chosen pieces.
+  void insert_lines() {
+    const LineArrangement& a = *a_;
+    auto chosen = [](const std::vector<std::uint8_t>* c, std::size_t k) { return c == nullptr || (*c)[k]; };
+    const std::vector<std::uint8_t>* vertex = choice_ ? &choice_->vertex : nullptr;
+    const std::vector<std::uint8_t>* piece = choice_ ? &choice_->piece : nullptr;
+    std::vector<Vertex> handle(a.vertices.size());
+    r_.line_vertex_added.assign(a.vertices.size(), 0);
+    Vertex last{};  // the last vertex: the start of the next search (a face kept as hint may be gone)
+    for (std::size_t k = 0; k < a.vertices.size(); ++k) {
+      if (!chosen(vertex, k)) continue;
+      const Vec3& p = a.vertices[k];
+      const Vertex v = t_.insert(K::Point_2(p.x, p.y), last == Vertex{} ? Cdtp::Face_handle{} : last->face());
+      last = handle[k] = v;
       if (v->info().id == kNone) {
         v->info().id = static_cast<Index>(vertices_.size());
-        vertices_.push_back({v->point().x(), v->point().y(), za + f * (zb - za)});
-        number_.push_back(-static_cast<std::int64_t>(split_positions_));  // numbered once the line points are counted
-        ++r_.constraint_vertices;
-        ++r_.split_vertices;
-      }
-      vs.push_back(v);
-    }
-  }
-
-  // Vertices CGAL created where constraints cross: z linear along each segment through it, the mean over
-  // the 3D lines through it (draped 2D lines only where no 3D line passes: surveyed heights win).
-  void interpolate_crossings() {
-    const Index first = static_cast<Index>(vertices_.size());
-    // Split vertices after the line points, crossings after both.
-    const auto lines = static_cast<std::int64_t>(r_.line_points);
-    for (std::int64_t& k : number_)
-      if (k < 0) k = lines - k - 1;
-    std::int64_t crossing = lines + static_cast<std::int64_t>(split_positions_);
-    std::unordered_map<Index, std::array<double, 4>> acc[2];  // [has_z]: sum, count, min, max of the lines' z
-    for (const Segment& s : segments_) {
-      const Vec3 a = vertices_[s.a->info().id], b = vertices_[s.b->info().id];
-      const double len = std::hypot(b.x - a.x, b.y - a.y);
-      for (Vertex v : t_.vertices_in_constraint(s.cid)) {
-        if (v->info().id == kNone) {
-          v->info().id = static_cast<Index>(vertices_.size());
-          vertices_.push_back({v->point().x(), v->point().y(), 0});
-          number_.push_back(crossing++);
+        vertices_.push_back(p);
+        number_.push_back(a.number[k]);
+        r_.line_vertex_added[k] = 1;
+        if (a.kind[k] == LineArrangement::kSplit) ++r_.constraint_vertices, ++r_.split_vertices;
+        if (a.kind[k] == LineArrangement::kCrossing) {
           ++r_.intersection_vertices;
+          r_.intersection_z_spread = std::max(r_.intersection_z_spread, a.z_spread[k]);
         }
-        if (v->info().id < first) continue;  // a point of the data or of a line: it has its height
-        const Vec3& p = vertices_[v->info().id];
-        const double z = a.z + (len > 0 ? std::hypot(p.x - a.x, p.y - a.y) / len : 0) * (b.z - a.z);
-        auto [it, fresh] = acc[s.has_z].try_emplace(v->info().id, std::array<double, 4>{0, 0, z, z});
-        std::array<double, 4>& q = it->second;
-        q[0] += z, q[1] += 1, q[2] = std::min(q[2], z), q[3] = std::max(q[3], z);
+      } else if (a.sets_z[k]) {
+        vertices_[v->info().id].z = p.z;  // the surveyed line wins over the point it lands on
       }
     }
-    for (int has_z : {0, 1})
-      for (const auto& [id, q] : acc[has_z]) {
-        if (!has_z && acc[1].count(id)) continue;
-        vertices_[id].z = q[0] / q[1];
-        r_.intersection_z_spread = std::max(r_.intersection_z_spread, q[3] - q[2]);
+    r_.line_points = a.line_vertex.size();
+    for (std::size_t r = 0; r < a.line_vertex.size(); ++r) {
+      const Index k = a.line_vertex[r];
+      if (!chosen(vertex, static_cast<std::size_t>(k))) continue;
+      if (a.line_first[r] && r_.line_vertex_added[k]) {
+        ++r_.constraint_vertices;
+        r_.draped_vertices += a.kind[k] == LineArrangement::kPoint2d;
+      } else {
+        ++r_.constraint_on_points;
       }
+    }
+    for (std::size_t k = 0; k < a.pieces.size(); ++k) {
+      if (!chosen(piece, k)) continue;
+      const LineArrangement::Piece& p = a.pieces[k];
+      segments_.push_back({t_.insert_constraint(handle[p.a], handle[p.b]), p.ring, p.line});
+    }
+    // No two pieces cross (they are edges of one triangulation): CGAL made no vertex of its own.
+    for (auto v = t_.finite_vertices_begin(); v != t_.finite_vertices_end(); ++v)
+      if (v->info().id == kNone)
+        throw Error("the lines' pieces cross at (" + std::to_string(v->point().x()) + ", " +
+                    std::to_string(v->point().y()) + ") although they were arranged: an internal error");
   }
 
   // Faces inside the rings by the even-odd rule: a flood fill from outside that changes side across every
@@ -243,7 +199,7 @@ class Builder {
 
   void convert() {
     std::vector<char> side;
-    const bool clip = !c_.boundary.empty();
+    const bool clip = a_->lines > a_->breaklines;  // rings: every tile inserts them whole
     if (clip) side = inside_faces();
     std::vector<Cdtp::Face_handle> faces;
     for (auto f = t_.finite_faces_begin(); f != t_.finite_faces_end(); ++f)
@@ -302,8 +258,11 @@ class Builder {
     for (const Segment& s : segments_) {
       if (s.ring) continue;
       if (s.line != line) flush(), line = s.line;
+      bool start = true;
       for (Vertex v : t_.vertices_in_constraint(s.cid)) {
         const Index id = new_id[v->info().id];
+        if (start && !chain.empty() && chain.back() != id) flush();  // a piece this TIN lacks (tiles)
+        start = false;
         if (id == kNone) flush();
         else if (chain.empty() || chain.back() != id) chain.push_back(id);
       }
@@ -313,23 +272,22 @@ class Builder {
 
   struct Segment {
     Cdtp::Constraint_id cid;
-    Vertex a, b;
-    bool ring, has_z;
-    std::size_t line;  // index into breaklines or boundary
+    bool ring;
+    std::size_t line;  // index over the breaklines, then the rings
   };
 
   std::vector<Vec3>& points_;
-  const Constraints& c_;
+  const Constraints* c_;
+  const LineArrangement* a_;
+  const LineChoice* choice_;
   const TriangulateOptions& o_;
   TriangulateResult& r_;
   Cdtp t_;
-  std::vector<Vec3> vertices_;  // merged data points, then constraint vertices, then crossings
-  std::vector<std::int64_t> number_;  // of each constraint vertex (vertices_ from data_vertices_ on)
-  std::size_t split_positions_ = 0;
+  std::vector<Vec3> vertices_;  // merged data points, then the lines' vertices
+  std::vector<std::int64_t> number_;  // of each line vertex (vertices_ from data_vertices_ on)
   std::vector<std::int32_t> vertex_of_input_;
   std::size_t data_vertices_ = 0;
-  std::vector<Segment> segments_;
-  Vertex last_{};  // the last vertex a line point gave: the start of the next one's search
+  std::vector<Segment> segments_;  // the pieces inserted, in the arrangement's order
 };
 
 }  // namespace
@@ -377,6 +335,18 @@ std::vector<DrapeHit> drape_points(std::vector<Vec3> points, const std::vector<V
   return hits;
 }
 
+namespace {
+
+TriangulateResult trimmed(TriangulateResult r, const TriangulateOptions& options) {
+  const TrimResult trim = trim_long_triangles(r.tin, options.trim_long ? options.max_edge : 0, &r.constrained_edges);
+  r.max_edge_removed = trim.removed;
+  r.max_edge_kept = trim.kept;
+  r.slivers_removed = trim_hull_slivers(r.tin, options.sliver_ratio, &r.constrained_edges);
+  return r;
+}
+
+}  // namespace
+
 TriangulateResult triangulate(std::vector<Vec3> points, const Constraints& constraints,
                               const TriangulateOptions& options, const ProgressFn& progress) {
   TriangulateResult r;
@@ -384,14 +354,23 @@ TriangulateResult triangulate(std::vector<Vec3> points, const Constraints& const
     r = triangulate(std::move(points), options, progress);
   } else {
     cgal_points::check_count(points.size());
-    Builder(points, constraints, options, r).run(progress);
+    Builder(points, &constraints, nullptr, nullptr, options, r).run(progress);
     if (progress) progress(1.0);
   }
-  const TrimResult trim = trim_long_triangles(r.tin, options.trim_long ? options.max_edge : 0, &r.constrained_edges);
-  r.max_edge_removed = trim.removed;
-  r.max_edge_kept = trim.kept;
-  r.slivers_removed = trim_hull_slivers(r.tin, options.sliver_ratio, &r.constrained_edges);
-  return r;
+  return trimmed(std::move(r), options);
+}
+
+TriangulateResult triangulate(std::vector<Vec3> points, const LineArrangement& lines, const LineChoice* choice,
+                              const TriangulateOptions& options, const ProgressFn& progress) {
+  TriangulateResult r;
+  if (lines.empty()) {
+    r = triangulate(std::move(points), options, progress);
+  } else {
+    cgal_points::check_count(points.size());
+    Builder(points, nullptr, &lines, choice, options, r).run(progress);
+    if (progress) progress(1.0);
+  }
+  return trimmed(std::move(r), options);
 }
 
 }  // namespace tinopt

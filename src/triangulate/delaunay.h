@@ -9,6 +9,7 @@
 #include "core/duplicates.h"
 #include "core/progress.h"
 #include "core/tin.h"
+#include "triangulate/line_arrangement.h"
 
 namespace tinopt {
 
@@ -48,12 +49,12 @@ struct TriangulateResult {
   std::size_t intersection_vertices = 0;    // where constraints cross: z is the mean of the crossing 3D lines' z
                                             // there (of the draped 2D lines' where no 3D line crosses)
   double intersection_z_spread = 0;         // the largest difference between those lines' z at a crossing
-  // Per TIN vertex: -1 for a data point's, else its number among the constraints' vertices, the same whatever
-  // points are given: a line point's position over the breaklines then the rings (the first of the same XY),
-  // then the crossings in the order met (lines in order, each from its start). Tiled runs name vertices by it.
+  // Per TIN vertex: -1 for a data point's, else its LineArrangement::number (triangulate/line_arrangement.h),
+  // the same whatever points are given. Tiled runs name vertices by it.
   std::vector<std::int64_t> constraint_vertex_number;
   std::size_t line_points = 0;              // points of all the lines, as given
-  std::vector<char> line_point_added;       // per line point (the same order): 1 when it made a vertex of its own
+  std::vector<char> line_vertex_added;      // per vertex of the lines' arrangement: 1 when it made a TIN vertex
+                                            // of its own (before clipping), 0 on a data point or not inserted
   std::size_t points_outside = 0;           // input points outside the boundary: dropped (vertex_of_input kNone)
   std::size_t max_edge_removed = 0;         // triangles removed by max_edge
   std::size_t max_edge_kept = 0;            // longer than max_edge but kept (triangulate/trim.h)
@@ -83,6 +84,12 @@ std::vector<DrapeHit> drape_points(std::vector<Vec3> points, const std::vector<V
 // constraints meet at a new vertex. Throws Error naming the line (`where`) for a 2D line point outside the
 // points' hull (no height to drape), and for a boundary that leaves no triangle.
 TriangulateResult triangulate(std::vector<Vec3> points, const Constraints& constraints,
+                              const TriangulateOptions& options = {}, const ProgressFn& progress = {});
+
+// As above, with the lines arranged already (their 2D lines draped), and of them only the pieces and
+// vertices `choice` names (nullptr: all): the same TIN where the chosen pieces are all those that reach it.
+// The counts cover the chosen vertices only.
+TriangulateResult triangulate(std::vector<Vec3> points, const LineArrangement& lines, const LineChoice* choice,
                               const TriangulateOptions& options = {}, const ProgressFn& progress = {});
 
 }  // namespace tinopt

@@ -577,6 +577,98 @@ TEST_F(ConstrainedTiles, OptimisedMergeKeepsEveryConstrainedEdgeAndIsValid) {
   EXPECT_GT(a["optimize"]["swaps"].get<int>(), 100);
 }
 
+// Kerbs and edges of pavement: many short lines all over the job, some crossing. A tile inserts only the
+// pieces near it (the rings whole), yet the merge is the single run's TIN with its counts.
+TEST(TilesWithConstraints, EachTileInsertsOnlyTheLinesNearItAndTheMergeIsTheSingleRun) {
+  TempDir tmp;
+  const terrains::RoadParams road{};
+  const terrains::Extent box = terrains::extent(road);
+  auto ground = [&](double x, double y) { return terrains::road_height(road, x, y); };
+  write_xyz(tmp / "p.xyz", terrains::sample_lidar(box, 20000, terrains::LidarPattern::Random, 5, ground));
+  test::Rng rng(11);
+  std::string features;
+  char buf[160];
+  for (int k = 0; k < 90; ++k) {
+    const bool has_z = k % 4 != 0;
+    const double x = rng.uniform(box.x0 + 10, box.x1 - 30), y = rng.uniform(box.y0 + 10, box.y1 - 30);
+    const double a = rng.uniform(0, 6.283), len = rng.uniform(8, 20);
+    std::string coords;
+    for (int i = 0; i < 3; ++i) {
+      const double px = x + i * len / 2 * std::cos(a) + (i == 1 ? rng.uniform(-1, 1) : 0), py = y + i * len / 2 * std::sin(a);
+      if (has_z) std::snprintf(buf, sizeof buf, "%s[%.17g, %.17g, %.17g]", i ? ", " : "", px, py, ground(px, py) + 0.2);
+      else std::snprintf(buf, sizeof buf, "%s[%.17g, %.17g]", i ? ", " : "", px, py);
+      coords += buf;
+    }
+    features += std::string(features.empty() ? "" : ",") +
+                R"({"type": "Feature", "properties": {}, "geometry": {"type": "LineString", "coordinates": [)" + coords + "]}}";
+  }
+  test::write_file(tmp / "kerbs.geojson", R"({"type": "FeatureCollection", "features": [)" + features + "]}");
+  RunOptions o = base_options(tmp / "p.xyz", Strategy::None);
+  o.constraints.breaklines = {tmp / "kerbs.geojson"};
+  const Tiled t = tiled_run(o, tmp / "job", tmp / "out", 80);
+  ASSERT_EQ(t.job.tiles.size(), 9u);
+  single_run(o, tmp / "single");
+  std::size_t fewest = 1 << 30, all = 0;
+  for (const json& st : t.merged.report["tiles"]["status"]) {
+    fewest = std::min(fewest, st["line_pieces"]["inserted"].get<std::size_t>());
+    all = st["line_pieces"]["of"].get<std::size_t>();
+    EXPECT_LT(st["line_pieces"]["inserted"].get<std::size_t>(), all * 3 / 5) << st["tile"];
+  }
+  EXPECT_GT(all, 180u);
+  EXPECT_LT(fewest, all / 3);  // a corner tile
+  const Tin merged = read_tin(tmp / "out/delaunay.ply"), single = read_tin(tmp / "single/delaunay.ply");
+  EXPECT_TRUE(triangle_set(merged) == triangle_set(single));
+  auto sorted = [](std::vector<Vec3> v) {
+    std::sort(v.begin(), v.end(), [](const Vec3& a, const Vec3& b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); });
+    return v;
+  };
+  EXPECT_TRUE(sorted(merged.vertices) == sorted(single.vertices));
+  const json a = read_json(tmp / "out/report.json"), b = read_json(tmp / "single/report.json");
+  for (const char* k : {"constrained_edges", "vertices_inserted", "vertices_draped", "vertices_on_points", "crossings",
+                        "crossing_z_spread"})
+    EXPECT_EQ(a["constraints"][k], b["constraints"][k]) << k;
+  EXPECT_GT(b["constraints"]["crossings"].get<int>(), 3);
+  for (const char* w : {"delaunay", "optimized"})
+    EXPECT_EQ(a["contours"][w]["features"], b["contours"][w]["features"]) << w;
+}
+
+// A pond where four tiles meet, with lines on it (a jetty, a weir) and no points: the triangles across the pond
+// are final by the points, yet a line far from a tile's cells crosses some. The tile must load that line's
+// cells and insert it (LineIndex::breaks).
+TEST(TilesWithConstraints, LinesInAVoidReachEveryTileWhoseTrianglesTheyCross) {
+  TempDir tmp;
+  const terrains::RoadParams road{};
+  const terrains::Extent box = terrains::extent(road);
+  auto ground = [&](double x, double y) { return terrains::road_height(road, x, y); };
+  const double cx = box.x0 + 80, cy = box.y0 + 80;  // a corner of four tiles of 80 m
+  std::vector<Vec3> points;
+  for (const Vec3& p : terrains::sample_lidar(box, 24000, terrains::LidarPattern::Random, 6, ground))
+    if (std::max(std::abs(p.x - cx), std::abs(p.y - cy)) > 40) points.push_back(p);
+  write_xyz(tmp / "p.xyz", points);
+  test::Rng rng(3);
+  std::string features;
+  char buf[200];
+  for (int k = 0; k < 24; ++k) {
+    const double x = cx + rng.uniform(-36, 30), y = cy + rng.uniform(-36, 36), a = rng.uniform(0, 3.1416);
+    std::snprintf(buf, sizeof buf, "[[%.17g, %.17g, %.17g], [%.17g, %.17g, %.17g]]", x, y, 101.0 + k % 3,
+                  x + 6 * std::cos(a), y + 6 * std::sin(a), 101.5);
+    features += std::string(features.empty() ? "" : ",") +
+                R"({"type": "Feature", "properties": {}, "geometry": {"type": "LineString", "coordinates": )" + buf + "}}";
+  }
+  test::write_file(tmp / "pond.geojson", R"({"type": "FeatureCollection", "features": [)" + features + "]}");
+  RunOptions o = base_options(tmp / "p.xyz", Strategy::None);
+  o.constraints.breaklines = {tmp / "pond.geojson"};
+  const Tiled t = tiled_run(o, tmp / "job", tmp / "out", 80);
+  ASSERT_EQ(t.job.tiles.size(), 9u);
+  single_run(o, tmp / "single");
+  const Tin merged = read_tin(tmp / "out/delaunay.ply"), single = read_tin(tmp / "single/delaunay.ply");
+  EXPECT_TRUE(triangle_set(merged) == triangle_set(single));
+  EXPECT_EQ(merged.triangles.size(), single.triangles.size());
+  std::size_t fewest = 1 << 30;
+  for (const json& st : t.merged.report["tiles"]["status"]) fewest = std::min(fewest, st["line_pieces"]["inserted"].get<std::size_t>());
+  EXPECT_LT(fewest, 24u);  // some tile leaves lines out
+}
+
 TEST(TilesWithConstraints, A2DLinePointOutsideThePointsIsRefusedByThePlan) {
   TempDir tmp;
   write_xyz(tmp / "p.xyz", test::random_points(200, 3));  // in a 100 m square
@@ -628,6 +720,45 @@ TEST(TilesLonLat, DelaunayMergeEqualsTheSingleProcessTinInDegrees) {
 // Two lon/lat files either side of 12°E, the border of UTM zones 32 and 33: the first file lies in zone 32,
 // all the points together have their centre in zone 33. The plan takes `run`'s frame, that of all of them,
 // though it reads them one at a time, and the merge is the single run's TIN.
+// The first input has no CRS (a text file of lon/lat), the second names one (GeoJSON: lon/lat, CRS84). `run`
+// takes the first CRS any input has for all of them; the plan must too, though it learns it only at the
+// second file, after the first one's points went to its spill.
+TEST(TilesLonLat, AFirstFileWithoutACrsTakesTheCrsALaterOneNames) {
+  TempDir tmp;
+  MetricFrame utm32;
+  utm32.kind = MetricFrame::Kind::Utm;
+  utm32.zone = 32;
+  utm32.northp = true;
+  utm32.lon0 = 9;
+  const terrains::RoadParams road{};
+  std::vector<Vec3> points = terrains::sample_lidar(terrains::extent(road), 5000, terrains::LidarPattern::Random, 4,
+                                                    [&](double x, double y) { return terrains::road_height(road, x, y); });
+  from_metric(utm32, points);
+  const std::vector<Vec3> first(points.begin(), points.begin() + 2000), second(points.begin() + 2000, points.end());
+  write_xyz(tmp / "first.xyz", first);
+  std::string features;
+  char buf[256];
+  for (const Vec3& p : second) {
+    std::snprintf(buf, sizeof buf, R"(%s{"type": "Feature", "properties": {}, "geometry": {"type": "Point", "coordinates": [%.17g, %.17g, %.17g]}})",
+                  features.empty() ? "" : ",", p.x, p.y, p.z);
+    features += buf;
+  }
+  test::write_file(tmp / "second.geojson", R"({"type": "FeatureCollection", "features": [)" + features + "]}");
+  RunOptions o = base_options(tmp / "first.xyz", Strategy::None);
+  o.inputs.push_back(tmp / "second.geojson");
+  const Tiled t = tiled_run(o, tmp / "job", tmp / "out", 80);
+  EXPECT_TRUE(t.job.frame.geographic);
+  EXPECT_EQ(describe(t.job.frame.metric), "UTM zone 32N");
+  EXPECT_GT(t.job.tiles.size(), 4u);
+  single_run(o, tmp / "single");
+  const json a = read_json(tmp / "out/report.json"), b = read_json(tmp / "single/report.json");
+  EXPECT_EQ(a["input"]["frame"], b["input"]["frame"]);
+  EXPECT_EQ(a["input"]["crs"], b["input"]["crs"]);
+  const Tin merged = read_tin(tmp / "out/delaunay.ply"), single = read_tin(tmp / "single/delaunay.ply");
+  EXPECT_EQ(merged.vertices.size(), points.size());
+  EXPECT_TRUE(triangle_set(merged) == triangle_set(single));
+}
+
 TEST(TilesLonLat, FilesAcrossAZoneBorderAreTiledInTheFrameOfAllOfThem) {
   TempDir tmp;
   MetricFrame utm32;
