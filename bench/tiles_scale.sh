@@ -4,12 +4,15 @@
 # N and 4 N points at the same density, so the same tile size gives 4x the tiles; prints per-tile peak RSS,
 # the merge's, and the wall times. TINOPT and MAKE_TESTDATA name the binaries (default: build/).
 # Usage: bench/tiles_scale.sh [N] [TILE_SIZE] (default 250000 points, 400 m tiles). TINOPT_BENCH_JOBS=N runs
-# the tiles N at a time with GNU parallel (default 1, so each tile's time is its own).
+# the tiles N at a time with GNU parallel (default 1, so each tile's time is its own). TINOPT_BENCH_KERBS=K
+# adds K short 2D breaklines (kerbs, 6-20 m, draped by the plan) spread over the job, N's share of them over
+# N points (4 K over 4 N), given to the plan and to `run` alike; each tile's line_pieces are then printed.
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 N=${1:-250000}
 TILE=${2:-400}
 JOBS=${TINOPT_BENCH_JOBS:-1}
+KERBS=${TINOPT_BENCH_KERBS:-0}
 T=${TINOPT:-$ROOT/build/apps/tinopt}
 MAKE_TESTDATA=${MAKE_TESTDATA:-$ROOT/build/tools/make_testdata}
 WORK=${TMPDIR:-/tmp}/tinopt-tiles-scale
@@ -23,7 +26,28 @@ for n in "$N" $((4 * N)); do
   f=$WORK/road-$n.xyz
   [ -f "$f" ] || "$MAKE_TESTDATA" --road "$n" "$f" >/dev/null
   rm -rf "$WORK/job-$n" "$WORK/out-$n" "$WORK/run-$n"
-  "$T" tiles plan "$f" -o "$WORK/job-$n" --tile-size "$TILE" --no-html -q
+  lines=()
+  if [ "$KERBS" -gt 0 ]; then
+    k=$((KERBS * n / N))
+    python3 - "$f" "$k" "$WORK/kerbs-$n.geojson" <<'PY'
+import json, math, random, sys
+xs, ys = [], []
+for line in open(sys.argv[1]):
+    v = line.split()
+    if len(v) >= 3 and not line.startswith("#"):
+        xs.append(float(v[0])), ys.append(float(v[1]))
+x0, x1, y0, y1 = min(xs) + 30, max(xs) - 30, min(ys) + 30, max(ys) - 30
+rng = random.Random(7)
+features = []
+for _ in range(int(sys.argv[2])):
+    x, y, a, l = rng.uniform(x0, x1), rng.uniform(y0, y1), rng.uniform(0, math.pi), rng.uniform(6, 20)
+    pts = [[x + t * l / 2 * math.cos(a), y + t * l / 2 * math.sin(a)] for t in (0, 1, 2)]
+    features.append({"type": "Feature", "properties": {}, "geometry": {"type": "LineString", "coordinates": pts}})
+json.dump({"type": "FeatureCollection", "features": features}, open(sys.argv[3], "w"))
+PY
+    lines=(--breaklines "$WORK/kerbs-$n.geojson")
+  fi
+  "$T" tiles plan "$f" -o "$WORK/job-$n" --tile-size "$TILE" --no-html -q "${lines[@]}"
   ids=$("$T" tiles list "$WORK/job-$n")
   start=$(date +%s.%N)
   echo "$ids" | parallel --will-cite -j "$JOBS" "/usr/bin/time -v '$T' tiles run '$WORK/job-$n' --tile {} -q 2> '$WORK/job-$n/time-{}.txt'"
@@ -36,7 +60,7 @@ for n in "$N" $((4 * N)); do
     [ "$l" -gt "$tile_max" ] && tile_max=$l
   done
   /usr/bin/time -v "$T" tiles merge "$WORK/job-$n" -o "$WORK/out-$n" -q 2> "$WORK/merge-$n.txt"
-  /usr/bin/time -v "$T" run "$f" -o "$WORK/run-$n" --no-html -q 2> "$WORK/run-$n.txt"
+  /usr/bin/time -v "$T" run "$f" -o "$WORK/run-$n" --no-html -q "${lines[@]}" 2> "$WORK/run-$n.txt"
   printf '%10s %6s %10s %12.0f %12.1f %10.1f %12.0f %10.1f %12.0f\n' "$n" "$(echo "$ids" | wc -l)" "$tile_max" \
     "$(mb "$tile_peak")" "$tiles_s" "$(wall "$WORK/merge-$n.txt")" \
     "$(mb "$(peak "$WORK/merge-$n.txt")")" "$(wall "$WORK/run-$n.txt")" "$(mb "$(peak "$WORK/run-$n.txt")")"
@@ -45,6 +69,9 @@ import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:3])
 fa, fb = a["optimize"]["F_after"], b["optimize"]["F_after"]
 print(f"           F tiles {fa:.6g}, run {fb:.6g} ({100 * (fa / fb - 1):+.2f} %); contour lines {a['contours']['optimized']['features']} vs {b['contours']['optimized']['features']}")
+pieces = [s["line_pieces"]["inserted"] for s in a["tiles"]["status"] if "line_pieces" in s]
+if pieces and a["tiles"]["status"][0]["line_pieces"]["of"]:
+    print(f"           line pieces per tile: most {max(pieces)}, mean {sum(pieces) / len(pieces):.0f}, of {a['tiles']['status'][0]['line_pieces']['of']}")
 PY
 done
 echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -83,11 +83,11 @@ set_tests_properties(Scripts.TilesParallel PROPERTIES SKIP_RETURN_CODE 77 TIMEOU
 if(NOT TINOPT_SANITIZE)
   foreach(bench tiles_scale run_stages)
     add_test(NAME Bench.${bench}Smoke COMMAND ${CMAKE_COMMAND} -E env TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/bench-${bench}
-             TINOPT=$<TARGET_FILE:tinopt> MAKE_TESTDATA=$<TARGET_FILE:make_testdata>
+             TINOPT=$<TARGET_FILE:tinopt> MAKE_TESTDATA=$<TARGET_FILE:make_testdata> TINOPT_BENCH_KERBS=20
              bash ${PROJECT_SOURCE_DIR}/bench/${bench}.sh 3000 100)
     set_tests_properties(Bench.${bench}Smoke PROPERTIES TIMEOUT 300)
   endforeach()
-  set_tests_properties(Bench.tiles_scaleSmoke PROPERTIES PASS_REGULAR_EXPRESSION "F tiles .* contour lines [0-9]+ vs [0-9]+")
+  set_tests_properties(Bench.tiles_scaleSmoke PROPERTIES PASS_REGULAR_EXPRESSION "F tiles .* contour lines [0-9]+ vs [0-9]+.*line pieces per tile: most [0-9]+")
   set_tests_properties(Bench.run_stagesSmoke PROPERTIES PASS_REGULAR_EXPRESSION "Maximum resident.*total +[0-9.]+ s")
 endif()
 
