@@ -337,7 +337,17 @@ std::vector<DrapeHit> drape_points(std::vector<Vec3> points, const std::vector<V
 
 namespace {
 
-TriangulateResult trimmed(TriangulateResult r, const TriangulateOptions& options) {
+// The lines as Constraints (c) or arranged (a, of which `choice`), then trimmed.
+TriangulateResult constrained(std::vector<Vec3> points, const Constraints* c, const LineArrangement* a,
+                              const LineChoice* choice, const TriangulateOptions& options, const ProgressFn& progress) {
+  TriangulateResult r;
+  if (c ? c->empty() : a->empty()) {
+    r = triangulate(std::move(points), options, progress);
+  } else {
+    cgal_points::check_count(points.size());
+    Builder(points, c, a, choice, options, r).run(progress);
+    if (progress) progress(1.0);
+  }
   const TrimResult trim = trim_long_triangles(r.tin, options.trim_long ? options.max_edge : 0, &r.constrained_edges);
   r.max_edge_removed = trim.removed;
   r.max_edge_kept = trim.kept;
@@ -349,28 +359,12 @@ TriangulateResult trimmed(TriangulateResult r, const TriangulateOptions& options
 
 TriangulateResult triangulate(std::vector<Vec3> points, const Constraints& constraints,
                               const TriangulateOptions& options, const ProgressFn& progress) {
-  TriangulateResult r;
-  if (constraints.empty()) {
-    r = triangulate(std::move(points), options, progress);
-  } else {
-    cgal_points::check_count(points.size());
-    Builder(points, &constraints, nullptr, nullptr, options, r).run(progress);
-    if (progress) progress(1.0);
-  }
-  return trimmed(std::move(r), options);
+  return constrained(std::move(points), &constraints, nullptr, nullptr, options, progress);
 }
 
 TriangulateResult triangulate(std::vector<Vec3> points, const LineArrangement& lines, const LineChoice* choice,
                               const TriangulateOptions& options, const ProgressFn& progress) {
-  TriangulateResult r;
-  if (lines.empty()) {
-    r = triangulate(std::move(points), options, progress);
-  } else {
-    cgal_points::check_count(points.size());
-    Builder(points, nullptr, &lines, choice, options, r).run(progress);
-    if (progress) progress(1.0);
-  }
-  return trimmed(std::move(r), options);
+  return constrained(std::move(points), nullptr, &lines, choice, options, progress);
 }
 
 }  // namespace tinopt

@@ -45,6 +45,23 @@ void write_xyz(const std::string& path, const std::vector<Vec3>& points) {
 
 json read_json(const std::string& path) { return json::parse(test::read_file(path)); }
 
+// A GeoJSON file of line strings, with their z or without (2D: draped).
+void write_lines(const std::string& path, const std::vector<std::vector<Vec3>>& lines, bool with_z) {
+  std::string features;
+  char buf[128];
+  for (const std::vector<Vec3>& l : lines) {
+    std::string coords;
+    for (const Vec3& q : l) {
+      if (with_z) std::snprintf(buf, sizeof buf, "%s[%.17g, %.17g, %.17g]", coords.empty() ? "" : ", ", q.x, q.y, q.z);
+      else std::snprintf(buf, sizeof buf, "%s[%.17g, %.17g]", coords.empty() ? "" : ", ", q.x, q.y);
+      coords += buf;
+    }
+    features += std::string(features.empty() ? "" : ",") +
+                R"({"type": "Feature", "properties": {}, "geometry": {"type": "LineString", "coordinates": [)" + coords + "]}}";
+  }
+  test::write_file(path, R"({"type": "FeatureCollection", "features": [)" + features + "]}");
+}
+
 RunOptions base_options(const std::string& input, Strategy strategy) {
   RunOptions o;
   o.inputs = {input};
@@ -586,25 +603,21 @@ TEST(TilesWithConstraints, EachTileInsertsOnlyTheLinesNearItAndTheMergeIsTheSing
   auto ground = [&](double x, double y) { return terrains::road_height(road, x, y); };
   write_xyz(tmp / "p.xyz", terrains::sample_lidar(box, 20000, terrains::LidarPattern::Random, 5, ground));
   test::Rng rng(11);
-  std::string features;
-  char buf[160];
+  std::vector<std::vector<Vec3>> kerbs[2];  // [has_z]
   for (int k = 0; k < 90; ++k) {
     const bool has_z = k % 4 != 0;
     const double x = rng.uniform(box.x0 + 10, box.x1 - 30), y = rng.uniform(box.y0 + 10, box.y1 - 30);
     const double a = rng.uniform(0, 6.283), len = rng.uniform(8, 20);
-    std::string coords;
+    std::vector<Vec3>& l = kerbs[has_z].emplace_back();
     for (int i = 0; i < 3; ++i) {
       const double px = x + i * len / 2 * std::cos(a) + (i == 1 ? rng.uniform(-1, 1) : 0), py = y + i * len / 2 * std::sin(a);
-      if (has_z) std::snprintf(buf, sizeof buf, "%s[%.17g, %.17g, %.17g]", i ? ", " : "", px, py, ground(px, py) + 0.2);
-      else std::snprintf(buf, sizeof buf, "%s[%.17g, %.17g]", i ? ", " : "", px, py);
-      coords += buf;
+      l.push_back({px, py, ground(px, py) + 0.2});
     }
-    features += std::string(features.empty() ? "" : ",") +
-                R"({"type": "Feature", "properties": {}, "geometry": {"type": "LineString", "coordinates": [)" + coords + "]}}";
   }
-  test::write_file(tmp / "kerbs.geojson", R"({"type": "FeatureCollection", "features": [)" + features + "]}");
+  write_lines(tmp / "kerbs.geojson", kerbs[1], true);
+  write_lines(tmp / "kerbs2d.geojson", kerbs[0], false);
   RunOptions o = base_options(tmp / "p.xyz", Strategy::None);
-  o.constraints.breaklines = {tmp / "kerbs.geojson"};
+  o.constraints.breaklines = {tmp / "kerbs.geojson", tmp / "kerbs2d.geojson"};
   const Tiled t = tiled_run(o, tmp / "job", tmp / "out", 80);
   ASSERT_EQ(t.job.tiles.size(), 9u);
   single_run(o, tmp / "single");
@@ -646,16 +659,12 @@ TEST(TilesWithConstraints, LinesInAVoidReachEveryTileWhoseTrianglesTheyCross) {
     if (std::max(std::abs(p.x - cx), std::abs(p.y - cy)) > 40) points.push_back(p);
   write_xyz(tmp / "p.xyz", points);
   test::Rng rng(3);
-  std::string features;
-  char buf[200];
+  std::vector<std::vector<Vec3>> lines;
   for (int k = 0; k < 24; ++k) {
     const double x = cx + rng.uniform(-36, 30), y = cy + rng.uniform(-36, 36), a = rng.uniform(0, 3.1416);
-    std::snprintf(buf, sizeof buf, "[[%.17g, %.17g, %.17g], [%.17g, %.17g, %.17g]]", x, y, 101.0 + k % 3,
-                  x + 6 * std::cos(a), y + 6 * std::sin(a), 101.5);
-    features += std::string(features.empty() ? "" : ",") +
-                R"({"type": "Feature", "properties": {}, "geometry": {"type": "LineString", "coordinates": )" + buf + "}}";
+    lines.push_back({{x, y, 101.0 + k % 3}, {x + 6 * std::cos(a), y + 6 * std::sin(a), 101.5}});
   }
-  test::write_file(tmp / "pond.geojson", R"({"type": "FeatureCollection", "features": [)" + features + "]}");
+  write_lines(tmp / "pond.geojson", lines, true);
   RunOptions o = base_options(tmp / "p.xyz", Strategy::None);
   o.constraints.breaklines = {tmp / "pond.geojson"};
   const Tiled t = tiled_run(o, tmp / "job", tmp / "out", 80);
