@@ -23,11 +23,13 @@ bool meets(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec
 
 }  // namespace
 
-LineIndex::LineIndex(const LineArrangement& lines, const TileGrid& g, const CellBox& all) : lines_(&lines) {
+LineIndex::LineIndex(const LineArrangement& lines, const TileJob& job, const TileGrid& g, const CellBox& all)
+    : lines_(&lines) {
   auto cell = [&](double v) { return static_cast<std::int64_t>(std::floor(v / g.cell)); };
   auto within = [&](const Vec3& p) {
     const std::int64_t gx = cell(p.x), gy = cell(p.y);
-    return gx >= all.x0 - 1 && gx <= all.x1 && gy >= all.y0 - 1 && gy <= all.y1;
+    const TileKey k = g.tile_of(p.x, p.y);
+    return gx >= all.x0 - 1 && gx <= all.x1 && gy >= all.y0 - 1 && gy <= all.y1 && job.tile_at(k.col, k.row) >= 0;
   };
   std::vector<std::uint8_t> used(lines.vertices.size(), 0);
   std::vector<std::pair<std::int64_t, std::int64_t>> at;
@@ -52,8 +54,11 @@ LineIndex::LineIndex(const LineArrangement& lines, const TileGrid& g, const Cell
     at.erase(std::unique(at.begin(), at.end()), at.end());
     for (const auto& c : at) cells_[c].push_back(static_cast<std::uint32_t>(k));
   }
-  for (std::size_t v = 0; v < lines.vertices.size(); ++v)
-    if (!used[v]) cells_[{cell(lines.vertices[v].x), cell(lines.vertices[v].y)}].push_back(static_cast<std::uint32_t>(v) | kVertex);
+  for (std::size_t v = 0; v < lines.vertices.size(); ++v) {
+    if (used[v]) continue;
+    const Vec3& p = lines.vertices[v];
+    (within(p) ? cells_[{cell(p.x), cell(p.y)}] : always_).push_back(static_cast<std::uint32_t>(v) | kVertex);
+  }
 }
 
 LineChoice LineIndex::choose(const CellSet& loaded) const {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "pipeline/tile_grid.h"
+#include "pipeline/tiles.h"
 #include "triangulate/line_arrangement.h"
 
 namespace tinopt {
@@ -20,9 +21,10 @@ class LineIndex {
  public:
   LineIndex() = default;
   // Each breakline piece by the cells it passes through and their neighbours (the margin covers the rounding
-  // of a cell's edge), each vertex that no piece uses by its cell. Rings, and pieces that reach beyond the job's
-  // cells `all`, are always inserted.
-  LineIndex(const LineArrangement& lines, const TileGrid& g, const CellBox& all);
+  // of a cell's edge), each vertex that no piece uses by its cell. Rings, and pieces with a vertex where no
+  // tile is (beyond the job's cells `all`, or in a tile without points: tile 0 counts those vertices), are
+  // always inserted.
+  LineIndex(const LineArrangement& lines, const TileJob& job, const TileGrid& g, const CellBox& all);
   bool empty() const { return lines_ == nullptr || lines_->empty(); }
 
   // The pieces and vertices a TIN of the loaded cells inserts (triangulate()'s choice).

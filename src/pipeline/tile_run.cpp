@@ -183,7 +183,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
   std::vector<std::uint64_t> vid;  // global id of each TIN vertex
   LineArrangement lines;
   if (job.constraints) lines = read_tile_constraints((fs::path(job.dir) / "constraints.bin").string());
-  const LineIndex line_index(lines, g, src.all());
+  const LineIndex line_index(lines, job, g, src.all());
   LineChoice near;  // the pieces this round inserts
   std::vector<std::uint64_t> constrained_keys;  // of the TIN's constrained edges, sorted
   std::vector<std::uint64_t> input_ids;         // of the points triangulated, in their order

@@ -647,35 +647,46 @@ TEST(TilesWithConstraints, EachTileInsertsOnlyTheLinesNearItAndTheMergeIsTheSing
 
 // A pond where four tiles meet, with lines on it (a jetty, a weir) and no points: the triangles across the pond
 // are final by the points, yet a line far from a tile's cells crosses some. The tile must load that line's
-// cells and insert it (LineIndex::breaks).
+// cells and insert it (LineIndex::breaks). Then a lake as large as a tile, whose tile has no points: tile 0
+// counts its lines' vertices, and inserts them.
 TEST(TilesWithConstraints, LinesInAVoidReachEveryTileWhoseTrianglesTheyCross) {
-  TempDir tmp;
   const terrains::RoadParams road{};
   const terrains::Extent box = terrains::extent(road);
   auto ground = [&](double x, double y) { return terrains::road_height(road, x, y); };
-  const double cx = box.x0 + 80, cy = box.y0 + 80;  // a corner of four tiles of 80 m
-  std::vector<Vec3> points;
-  for (const Vec3& p : terrains::sample_lidar(box, 24000, terrains::LidarPattern::Random, 6, ground))
-    if (std::max(std::abs(p.x - cx), std::abs(p.y - cy)) > 40) points.push_back(p);
-  write_xyz(tmp / "p.xyz", points);
-  test::Rng rng(3);
-  std::vector<std::vector<Vec3>> lines;
-  for (int k = 0; k < 24; ++k) {
-    const double x = cx + rng.uniform(-36, 30), y = cy + rng.uniform(-36, 36), a = rng.uniform(0, 3.1416);
-    lines.push_back({{x, y, 101.0 + k % 3}, {x + 6 * std::cos(a), y + 6 * std::sin(a), 101.5}});
+  struct Void {
+    double cx, cy, half;
+    std::size_t tiles;
+  };
+  for (const Void& w : {Void{box.x0 + 80, box.y0 + 80, 40, 9}, Void{box.x0 + 120, box.y0 + 120, 40.5, 8}}) {
+    TempDir tmp;
+    std::vector<Vec3> points;
+    for (const Vec3& p : terrains::sample_lidar(box, 24000, terrains::LidarPattern::Random, 6, ground))
+      if (std::max(std::abs(p.x - w.cx), std::abs(p.y - w.cy)) > w.half) points.push_back(p);
+    write_xyz(tmp / "p.xyz", points);
+    test::Rng rng(3);
+    std::vector<std::vector<Vec3>> lines;
+    for (int k = 0; k < 24; ++k) {
+      const double x = w.cx + rng.uniform(-36, 30), y = w.cy + rng.uniform(-36, 36), a = rng.uniform(0, 3.1416);
+      lines.push_back({{x, y, 101.0 + k % 3}, {x + 6 * std::cos(a), y + 6 * std::sin(a), 101.5}});
+    }
+    write_lines(tmp / "pond.geojson", lines, true);
+    RunOptions o = base_options(tmp / "p.xyz", Strategy::None);
+    o.constraints.breaklines = {tmp / "pond.geojson"};
+    const Tiled t = tiled_run(o, tmp / "job", tmp / "out", 80);
+    ASSERT_EQ(t.job.tiles.size(), w.tiles);
+    single_run(o, tmp / "single");
+    const Tin merged = read_tin(tmp / "out/delaunay.ply"), single = read_tin(tmp / "single/delaunay.ply");
+    EXPECT_TRUE(triangle_set(merged) == triangle_set(single)) << w.tiles;
+    EXPECT_EQ(merged.triangles.size(), single.triangles.size());
+    const json a = read_json(tmp / "out/report.json"), b = read_json(tmp / "single/report.json");
+    for (const char* k : {"constrained_edges", "vertices_inserted", "vertices_on_points", "crossings"})
+      EXPECT_EQ(a["constraints"][k], b["constraints"][k]) << k << ", " << w.tiles << " tiles";
+    std::size_t fewest = 1 << 30;
+    for (const json& st : t.merged.report["tiles"]["status"]) fewest = std::min(fewest, st["line_pieces"]["inserted"].get<std::size_t>());
+    if (w.tiles == 9) {
+      EXPECT_LT(fewest, 24u);  // some tile leaves lines out
+    }
   }
-  write_lines(tmp / "pond.geojson", lines, true);
-  RunOptions o = base_options(tmp / "p.xyz", Strategy::None);
-  o.constraints.breaklines = {tmp / "pond.geojson"};
-  const Tiled t = tiled_run(o, tmp / "job", tmp / "out", 80);
-  ASSERT_EQ(t.job.tiles.size(), 9u);
-  single_run(o, tmp / "single");
-  const Tin merged = read_tin(tmp / "out/delaunay.ply"), single = read_tin(tmp / "single/delaunay.ply");
-  EXPECT_TRUE(triangle_set(merged) == triangle_set(single));
-  EXPECT_EQ(merged.triangles.size(), single.triangles.size());
-  std::size_t fewest = 1 << 30;
-  for (const json& st : t.merged.report["tiles"]["status"]) fewest = std::min(fewest, st["line_pieces"]["inserted"].get<std::size_t>());
-  EXPECT_LT(fewest, 24u);  // some tile leaves lines out
 }
 
 TEST(TilesWithConstraints, A2DLinePointOutsideThePointsIsRefusedByThePlan) {
