@@ -45,14 +45,14 @@ void write_xyz(const std::string& path, const std::vector<Vec3>& points) {
 
 json read_json(const std::string& path) { return json::parse(test::read_file(path)); }
 
-// A GeoJSON file of line strings, with their z or without (2D: draped).
-void write_lines(const std::string& path, const std::vector<std::vector<Vec3>>& lines, bool with_z) {
+// A GeoJSON file of line strings, each with its z or without (has_z false: 2D, draped).
+void write_lines(const std::string& path, const std::vector<ConstraintLine>& lines) {
   std::string features;
   char buf[128];
-  for (const std::vector<Vec3>& l : lines) {
+  for (const ConstraintLine& l : lines) {
     std::string coords;
-    for (const Vec3& q : l) {
-      if (with_z) std::snprintf(buf, sizeof buf, "%s[%.17g, %.17g, %.17g]", coords.empty() ? "" : ", ", q.x, q.y, q.z);
+    for (const Vec3& q : l.points) {
+      if (l.has_z) std::snprintf(buf, sizeof buf, "%s[%.17g, %.17g, %.17g]", coords.empty() ? "" : ", ", q.x, q.y, q.z);
       else std::snprintf(buf, sizeof buf, "%s[%.17g, %.17g]", coords.empty() ? "" : ", ", q.x, q.y);
       coords += buf;
     }
@@ -441,29 +441,20 @@ class ConstrainedTiles : public ::testing::Test {
     std::vector<Vec3> points = terrains::sample_lidar(terrains::extent(road_), 30000, terrains::LidarPattern::Random, 9,
                                                       [](double x, double y) { return terrains::road_height(road_, x, y); });
     write_xyz(*tmp_ / "road.xyz", points);
-    char line[128];
-    std::string features;
-    auto add = [&](const std::vector<Vec3>& l, bool z) {
-      std::string coords;
-      for (const Vec3& q : l) {
-        if (z) std::snprintf(line, sizeof line, "%s[%.17g, %.17g, %.17g]", coords.empty() ? "" : ", ", q.x, q.y, q.z);
-        else std::snprintf(line, sizeof line, "%s[%.17g, %.17g]", coords.empty() ? "" : ", ", q.x, q.y);
-        coords += line;
-      }
-      features += std::string(features.empty() ? "" : ",") +
-                  R"({"type": "Feature", "properties": {}, "geometry": {"type": "LineString", "coordinates": [)" + coords + "]}}";
-    };
-    for (const terrains::RoadCreaseLine& l : terrains::road_crease_lines(road_, 3.0)) creases_.push_back(l.points), add(l.points, true);
+    std::vector<ConstraintLine> lines;
+    for (const terrains::RoadCreaseLine& l : terrains::road_crease_lines(road_, 3.0))
+      creases_.push_back(l.points), lines.push_back({l.points, true, ""});
     const double x0 = road_.origin_x, y0 = road_.origin_y;
-    add({{x0 + 15, y0 + 20, 0}, {x0 + 95, y0 + 105, 0}, {x0 + 185, y0 + 170, 0}}, false);
+    lines.push_back({{{x0 + 15, y0 + 20, 0}, {x0 + 95, y0 + 105, 0}, {x0 + 185, y0 + 170, 0}}, false, ""});
     // A dyke: a 3D line 1.5 m above the ground, across four tiles; the optimiser would flatten it.
     std::vector<Vec3> dyke;
     for (int k = 0; k <= 160; ++k) {
       const double x = x0 + 20 + k, y = y0 + 150 - 0.6875 * k;
       dyke.push_back({x, y, terrains::road_height(road_, x, y) + 1.5});
     }
-    add(dyke, true);
-    test::write_file(*tmp_ / "lines.geojson", R"({"type": "FeatureCollection", "features": [)" + features + "]}");
+    lines.push_back({dyke, true, ""});
+    write_lines(*tmp_ / "lines.geojson", lines);
+    char line[128];
     auto pt = [&](double u, double v) {
       std::snprintf(line, sizeof line, "[%.17g, %.17g]", x0 + u, y0 + v);
       return std::string(line);
@@ -603,21 +594,20 @@ TEST(TilesWithConstraints, EachTileInsertsOnlyTheLinesNearItAndTheMergeIsTheSing
   auto ground = [&](double x, double y) { return terrains::road_height(road, x, y); };
   write_xyz(tmp / "p.xyz", terrains::sample_lidar(box, 20000, terrains::LidarPattern::Random, 5, ground));
   test::Rng rng(11);
-  std::vector<std::vector<Vec3>> kerbs[2];  // [has_z]
+  std::vector<ConstraintLine> kerbs;
   for (int k = 0; k < 90; ++k) {
-    const bool has_z = k % 4 != 0;
+    ConstraintLine& l = kerbs.emplace_back();
+    l.has_z = k % 4 != 0;
     const double x = rng.uniform(box.x0 + 10, box.x1 - 30), y = rng.uniform(box.y0 + 10, box.y1 - 30);
     const double a = rng.uniform(0, 6.283), len = rng.uniform(8, 20);
-    std::vector<Vec3>& l = kerbs[has_z].emplace_back();
     for (int i = 0; i < 3; ++i) {
       const double px = x + i * len / 2 * std::cos(a) + (i == 1 ? rng.uniform(-1, 1) : 0), py = y + i * len / 2 * std::sin(a);
-      l.push_back({px, py, ground(px, py) + 0.2});
+      l.points.push_back({px, py, ground(px, py) + 0.2});
     }
   }
-  write_lines(tmp / "kerbs.geojson", kerbs[1], true);
-  write_lines(tmp / "kerbs2d.geojson", kerbs[0], false);
+  write_lines(tmp / "kerbs.geojson", kerbs);
   RunOptions o = base_options(tmp / "p.xyz", Strategy::None);
-  o.constraints.breaklines = {tmp / "kerbs.geojson", tmp / "kerbs2d.geojson"};
+  o.constraints.breaklines = {tmp / "kerbs.geojson"};
   const Tiled t = tiled_run(o, tmp / "job", tmp / "out", 80);
   ASSERT_EQ(t.job.tiles.size(), 9u);
   single_run(o, tmp / "single");
@@ -664,12 +654,12 @@ TEST(TilesWithConstraints, LinesInAVoidReachEveryTileWhoseTrianglesTheyCross) {
       if (std::max(std::abs(p.x - w.cx), std::abs(p.y - w.cy)) > w.half) points.push_back(p);
     write_xyz(tmp / "p.xyz", points);
     test::Rng rng(3);
-    std::vector<std::vector<Vec3>> lines;
+    std::vector<ConstraintLine> lines;
     for (int k = 0; k < 24; ++k) {
       const double x = w.cx + rng.uniform(-36, 30), y = w.cy + rng.uniform(-36, 36), a = rng.uniform(0, 3.1416);
-      lines.push_back({{x, y, 101.0 + k % 3}, {x + 6 * std::cos(a), y + 6 * std::sin(a), 101.5}});
+      lines.push_back({{{x, y, 101.0 + k % 3}, {x + 6 * std::cos(a), y + 6 * std::sin(a), 101.5}}, true, ""});
     }
-    write_lines(tmp / "pond.geojson", lines, true);
+    write_lines(tmp / "pond.geojson", lines);
     RunOptions o = base_options(tmp / "p.xyz", Strategy::None);
     o.constraints.breaklines = {tmp / "pond.geojson"};
     const Tiled t = tiled_run(o, tmp / "job", tmp / "out", 80);
