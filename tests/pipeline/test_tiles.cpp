@@ -45,6 +45,15 @@ void write_xyz(const std::string& path, const std::vector<Vec3>& points) {
 
 json read_json(const std::string& path) { return json::parse(test::read_file(path)); }
 
+MetricFrame utm_zone_32n() {
+  MetricFrame f;
+  f.kind = MetricFrame::Kind::Utm;
+  f.zone = 32;
+  f.northp = true;
+  f.lon0 = 9;  // the zone's central meridian
+  return f;
+}
+
 // A GeoJSON file of line strings, each with its z or without (has_z false: 2D, draped).
 void write_lines(const std::string& path, const std::vector<ConstraintLine>& lines) {
   std::string features;
@@ -727,19 +736,12 @@ TEST(TilesLonLat, DelaunayMergeEqualsTheSingleProcessTinInDegrees) {
   EXPECT_EQ(a["input"]["frame"], b["input"]["frame"]);
 }
 
-// Two lon/lat files either side of 12°E, the border of UTM zones 32 and 33: the first file lies in zone 32,
-// all the points together have their centre in zone 33. The plan takes `run`'s frame, that of all of them,
-// though it reads them one at a time, and the merge is the single run's TIN.
 // The first input has no CRS (a text file of lon/lat), the second names one (GeoJSON: lon/lat, CRS84). `run`
 // takes the first CRS any input has for all of them; the plan must too, though it learns it only at the
 // second file, after the first one's points went to its spill.
 TEST(TilesLonLat, AFirstFileWithoutACrsTakesTheCrsALaterOneNames) {
   TempDir tmp;
-  MetricFrame utm32;
-  utm32.kind = MetricFrame::Kind::Utm;
-  utm32.zone = 32;
-  utm32.northp = true;
-  utm32.lon0 = 9;
+  const MetricFrame utm32 = utm_zone_32n();
   const terrains::RoadParams road{};
   std::vector<Vec3> points = terrains::sample_lidar(terrains::extent(road), 5000, terrains::LidarPattern::Random, 4,
                                                     [&](double x, double y) { return terrains::road_height(road, x, y); });
@@ -769,13 +771,12 @@ TEST(TilesLonLat, AFirstFileWithoutACrsTakesTheCrsALaterOneNames) {
   EXPECT_TRUE(triangle_set(merged) == triangle_set(single));
 }
 
+// Two lon/lat files either side of 12°E, the border of UTM zones 32 and 33: the first file lies in zone 32,
+// all the points together have their centre in zone 33. The plan takes `run`'s frame, that of all of them,
+// though it reads them one at a time, and the merge is the single run's TIN.
 TEST(TilesLonLat, FilesAcrossAZoneBorderAreTiledInTheFrameOfAllOfThem) {
   TempDir tmp;
-  MetricFrame utm32;
-  utm32.kind = MetricFrame::Kind::Utm;
-  utm32.zone = 32;
-  utm32.northp = true;
-  utm32.lon0 = 9;  // the zone's central meridian
+  const MetricFrame utm32 = utm_zone_32n();
   terrains::RoadParams road{};
   double border = 700000;  // 12°E in zone 32's metres, on the road's middle row of points (the grid's north
   for (int k = 0; k < 3; ++k)  // is not true north there: the latitude of that row depends on the easting)
