@@ -78,14 +78,13 @@ class Builder {
         v->info().id = merged.vertex_of_input[v->info().id];
     vertex_of_input_ = std::move(merged.vertex_of_input);
     data_vertices_ = vertices_.size();
-    LineArrangement own;
     if (a_ == nullptr) {
       // Heights of the 2D lines from the (merged) points alone, before any constraint changes the triangulation.
       Constraints lines = *c_;
       drape_lines(lines.breaklines);
       drape_lines(lines.boundary);
-      own = arrange_lines(lines, o_.max_edge);
-      a_ = &own;
+      own_ = arrange_lines(lines, o_.max_edge);
+      a_ = &own_;
     }
     insert_lines();
     if (progress) progress(0.9);
@@ -278,7 +277,8 @@ class Builder {
 
   std::vector<Vec3>& points_;
   const Constraints* c_;
-  const LineArrangement* a_;
+  const LineArrangement* a_;  // given, or own_
+  LineArrangement own_;        // the arrangement of Constraints given as such
   const LineChoice* choice_;
   const TriangulateOptions& o_;
   TriangulateResult& r_;
