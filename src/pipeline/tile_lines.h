@@ -19,7 +19,6 @@ struct CellBox;
 
 class LineIndex {
  public:
-  LineIndex() = default;
   // Each breakline piece by the cells it passes through and their neighbours (the margin covers the rounding
   // of a cell's edge), each vertex that no piece uses by its cell. Rings, and pieces with a vertex where no
   // tile is (beyond the job's cells `all`, or in a tile without points: tile 0 counts those vertices), are
@@ -29,7 +28,6 @@ class LineIndex {
 
   // The pieces and vertices a TIN of the loaded cells inserts (triangulate()'s choice).
   LineChoice choose(const CellSet& loaded) const;
-  std::size_t pieces() const { return lines_ ? lines_->pieces.size() : 0; }
 
   // Whether something `chosen` left out, indexed at cell (gx, gy), changes the triangle abc in the TIN of
   // all lines: a vertex in its circumcircle (or on it) that `hidden` does not hide, or a piece that meets it.
