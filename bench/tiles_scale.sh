@@ -6,7 +6,8 @@
 # Usage: bench/tiles_scale.sh [N] [TILE_SIZE] (default 250000 points, 400 m tiles). TINOPT_BENCH_JOBS=N runs
 # the tiles N at a time with GNU parallel (default 1, so each tile's time is its own). TINOPT_BENCH_KERBS=K
 # adds K short 2D breaklines (kerbs, 6-20 m, draped by the plan) spread over the job, N's share of them over
-# N points (4 K over 4 N), given to the plan and to `run` alike; each tile's line_pieces are then printed.
+# N points (4 K over 4 N), given to the plan and to `run` alike; each tile's line_pieces (inserted, and read
+# from constraints.bin) are then printed.
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 N=${1:-250000}
@@ -70,8 +71,9 @@ a, b = (json.load(open(p)) for p in sys.argv[1:3])
 fa, fb = a["optimize"]["F_after"], b["optimize"]["F_after"]
 print(f"           F tiles {fa:.6g}, run {fb:.6g} ({100 * (fa / fb - 1):+.2f} %); contour lines {a['contours']['optimized']['features']} vs {b['contours']['optimized']['features']}")
 pieces = [s["line_pieces"]["inserted"] for s in a["tiles"]["status"] if "line_pieces" in s]
+read = [s["line_pieces"]["read"] for s in a["tiles"]["status"] if "line_pieces" in s]
 if pieces and a["tiles"]["status"][0]["line_pieces"]["of"]:
-    print(f"           line pieces per tile: most {max(pieces)}, mean {sum(pieces) / len(pieces):.0f}, of {a['tiles']['status'][0]['line_pieces']['of']}")
+    print(f"           line pieces per tile: most {max(pieces)}, mean {sum(pieces) / len(pieces):.0f}, read at most {max(read)}, of {a['tiles']['status'][0]['line_pieces']['of']}")
 PY
 done
 echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -43,6 +43,7 @@ add_executable(tinopt_tests
   pipeline/test_run.cpp
   pipeline/test_voids.cpp
   pipeline/test_stages.cpp
+  pipeline/test_tile_constraints.cpp
   pipeline/test_tiles.cpp
   pipeline/test_tiles_slurm.cpp
   render/test_render.cpp
@@ -87,7 +88,7 @@ if(NOT TINOPT_SANITIZE)
              bash ${PROJECT_SOURCE_DIR}/bench/${bench}.sh 3000 100)
     set_tests_properties(Bench.${bench}Smoke PROPERTIES TIMEOUT 300)
   endforeach()
-  set_tests_properties(Bench.tiles_scaleSmoke PROPERTIES PASS_REGULAR_EXPRESSION "F tiles .* contour lines [0-9]+ vs [0-9]+.*line pieces per tile: most [0-9]+")
+  set_tests_properties(Bench.tiles_scaleSmoke PROPERTIES PASS_REGULAR_EXPRESSION "F tiles .* contour lines [0-9]+ vs [0-9]+.*line pieces per tile: most [0-9]+, mean [0-9]+, read at most [0-9]+")
   set_tests_properties(Bench.run_stagesSmoke PROPERTIES PASS_REGULAR_EXPRESSION "Maximum resident.*total +[0-9.]+ s")
 endif()
 

@@ -17,7 +17,7 @@ static_assert(std::endian::native == std::endian::little, "the tile files are wr
 
 constexpr char kPointsMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'P', '1'};
 constexpr char kShareMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'R', '3'};
-constexpr char kConstraintsMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'C', '2'};
+constexpr char kConstraintsMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'C', '3'};
 constexpr char kOriginalsMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'O', '1'};
 constexpr int kMaxCells = 4096;
 
@@ -233,76 +233,202 @@ TileShare read_tile_share(const std::string& path) {
   return s;
 }
 
-void write_tile_constraints(const std::string& path, const LineArrangement& a) {
+namespace {
+
+struct VertexRecord {
+  Vec3 p;
+  std::int64_t number;
+  double z_spread;
+  std::uint8_t kind, sets_z, made, zero;
+  std::uint32_t line_points;
+};
+static_assert(sizeof(VertexRecord) == 48);
+struct PieceRecord {
+  Index a, b;
+  std::uint32_t line;
+  std::uint8_t flags, zero[3];
+};
+static_assert(sizeof(PieceRecord) == 16);
+struct CellRecord {
+  std::int64_t gx, gy;
+  std::uint64_t first;
+};
+static_assert(sizeof(CellRecord) == 24);
+constexpr std::uint64_t kConstraintsHeader = 8 + 7 * 8;
+
+}  // namespace
+
+void write_tile_constraints(const std::string& path, const LineArrangement& a, const LineCells& cells) {
+  // Per vertex: the line points at it, and whether one of them made it.
+  std::vector<std::uint32_t> line_points(a.vertices.size(), 0);
+  std::vector<std::uint8_t> made(a.vertices.size(), 0);
+  for (std::size_t r = 0; r < a.line_vertex.size(); ++r) {
+    ++line_points[a.line_vertex[r]];
+    made[a.line_vertex[r]] |= a.line_first[r];
+  }
+  std::uint64_t entries = 0;
+  for (const auto& [key, list] : cells.cells) entries += list.size();
   AtomicFile file(path, true);
   std::ofstream out(file.temp_path(), std::ios::binary);
   out.write(kConstraintsMagic, 8);
-  put(out, static_cast<std::uint64_t>(a.breaklines));
-  put(out, static_cast<std::uint64_t>(a.lines));
-  put(out, static_cast<std::uint64_t>(a.vertices.size()));
-  put_all(out, a.vertices);
-  put_all(out, a.number);
-  put_all(out, a.kind);
-  put_all(out, a.sets_z);
-  put_all(out, a.z_spread);
-  put(out, static_cast<std::uint64_t>(a.line_vertex.size()));
-  put_all(out, a.line_vertex);
-  put_all(out, a.line_first);
-  put(out, static_cast<std::uint64_t>(a.pieces.size()));
-  for (const LineArrangement::Piece& p : a.pieces) {
-    put(out, p.a), put(out, p.b), put(out, p.line);
-    put(out, static_cast<std::uint8_t>(p.ring | p.has_z << 1));
+  for (std::uint64_t n : {std::uint64_t{a.breaklines}, std::uint64_t{a.lines}, std::uint64_t{a.vertices.size()},
+                          std::uint64_t{a.pieces.size()}, std::uint64_t{cells.always.size()},
+                          std::uint64_t{cells.cells.size()}, entries})
+    put(out, n);
+  for (std::size_t v = 0; v < a.vertices.size(); ++v)
+    put(out, VertexRecord{a.vertices[v], a.number[v], a.z_spread[v], a.kind[v], a.sets_z[v], made[v], 0, line_points[v]});
+  for (const LineArrangement::Piece& p : a.pieces)
+    put(out, PieceRecord{p.a, p.b, p.line, static_cast<std::uint8_t>(p.ring | p.has_z << 1), {0, 0, 0}});
+  put_all(out, cells.always);
+  std::uint64_t first = 0;
+  for (const auto& [key, list] : cells.cells) {
+    put(out, CellRecord{key.second, key.first, first});
+    first += list.size();
   }
+  for (const auto& [key, list] : cells.cells) put_all(out, list);
   finish(out, file);
 }
 
-LineArrangement read_tile_constraints(const std::string& path) {
-  Reader in(path);
+struct ConstraintsFile::Impl {
+  Reader in;
+};
+
+ConstraintsFile::ConstraintsFile(const std::string& path) : in_(new Impl{Reader(path)}) {
+  Reader& in = in_->in;
   in.magic(kConstraintsMagic, "tinopt tiles constraints file");
+  breaklines_ = in.get<std::uint64_t>("the breakline count");
+  lines_ = in.get<std::uint64_t>("the line count");
+  vertices_ = in.get<std::uint64_t>("the vertex count");
+  pieces_ = in.get<std::uint64_t>("the piece count");
+  const auto always = in.get<std::uint64_t>("the count of entries every tile inserts");
+  cells_ = in.get<std::uint64_t>("the cell count");
+  entries_ = in.get<std::uint64_t>("the cell entry count");
+  if (breaklines_ > lines_) in.fail(8, "more breaklines than lines");
+  // Each section must fit the file before its size is multiplied out, and together they must fill it.
+  std::uint64_t left = in.size() - std::min(in.size(), kConstraintsHeader);
+  auto section = [&](std::uint64_t n, std::uint64_t bytes, const char* what) {
+    if (n > left / bytes) in.fail(8, std::string("claims more ") + what + " than the file holds");
+    left -= n * bytes;
+  };
+  section(vertices_, sizeof(VertexRecord), "vertices");
+  section(pieces_, sizeof(PieceRecord), "pieces");
+  section(always, 4, "entries every tile inserts");
+  section(cells_, sizeof(CellRecord), "cells");
+  section(entries_, 4, "cell entries");
+  if (left != 0) in.fail(kConstraintsHeader, "its counts do not add up to its size");
+  if (vertices_ > static_cast<std::uint64_t>(std::numeric_limits<Index>::max()) || pieces_ >= kCellVertex)
+    in.fail(8, "claims more vertices or pieces than an entry can name");
+  vertex_at_ = kConstraintsHeader;
+  piece_at_ = vertex_at_ + vertices_ * sizeof(VertexRecord);
+  const std::uint64_t always_at = piece_at_ + pieces_ * sizeof(PieceRecord);
+  cell_at_ = always_at + always * 4;
+  entry_at_ = cell_at_ + cells_ * sizeof(CellRecord);
+  in.seek(always_at);
+  always_ = in.get_all<std::uint32_t>(always, "entries every tile inserts");
+  for (std::uint32_t e : always_) check_entry(always_at, e);
+}
+
+ConstraintsFile::~ConstraintsFile() = default;
+
+void ConstraintsFile::check_entry(std::uint64_t at, std::uint32_t e) const {
+  if ((e & kCellVertex) ? (e & ~kCellVertex) >= vertices_ : e >= pieces_)
+    in_->in.fail(at, "an entry names " + std::string(e & kCellVertex ? "vertex " : "piece ") +
+                         std::to_string(e & ~kCellVertex) + ", which the file does not hold");
+}
+
+ConstraintsFile::Vertex ConstraintsFile::vertex(std::uint32_t v) {
+  Reader& in = in_->in;
+  const std::uint64_t at = vertex_at_ + std::uint64_t{v} * sizeof(VertexRecord);
+  if (v >= vertices_) in.fail(at, "no vertex " + std::to_string(v));
+  in.seek(at);
+  const auto r = in.get<VertexRecord>("a vertex");
+  if (!std::isfinite(r.p.x) || !std::isfinite(r.p.y) || !std::isfinite(r.p.z))
+    in.fail(at, "vertex " + std::to_string(v) + " is not finite");
+  if (r.number < 0 || r.kind > LineArrangement::kCrossing || r.sets_z > 1 || r.made > 1 || r.zero != 0 ||
+      !(r.z_spread >= 0))
+    in.fail(at, "vertex " + std::to_string(v) + " has a bad number, kind, flag or spread");
+  return {r.p, r.number, r.z_spread, r.kind, r.sets_z, r.made, r.line_points};
+}
+
+LineArrangement::Piece ConstraintsFile::piece(std::uint32_t k) {
+  Reader& in = in_->in;
+  const std::uint64_t at = piece_at_ + std::uint64_t{k} * sizeof(PieceRecord);
+  if (k >= pieces_) in.fail(at, "no piece " + std::to_string(k));
+  in.seek(at);
+  const auto r = in.get<PieceRecord>("a piece");
+  const LineArrangement::Piece p{r.a, r.b, r.line, (r.flags & 1) != 0, (r.flags & 2) != 0};
+  if (p.a < 0 || p.b < 0 || static_cast<std::uint64_t>(p.a) >= vertices_ || static_cast<std::uint64_t>(p.b) >= vertices_ ||
+      p.a == p.b || p.line >= lines_ || r.flags > 3 || r.zero[0] != 0 || r.zero[1] != 0 || r.zero[2] != 0 ||
+      p.ring != (p.line >= breaklines_))
+    in.fail(at, "a bad piece (vertices " + std::to_string(p.a) + " and " + std::to_string(p.b) + ", line " +
+                    std::to_string(p.line) + ")");
+  return p;
+}
+
+std::vector<std::uint32_t> ConstraintsFile::cell_at(std::uint64_t i, std::int64_t& gx, std::int64_t& gy) {
+  Reader& in = in_->in;
+  const std::uint64_t at = cell_at_ + i * sizeof(CellRecord);
+  in.seek(at);
+  const auto r = in.get<CellRecord>("a cell");
+  const std::uint64_t end = i + 1 < cells_ ? in.get<CellRecord>("a cell").first : entries_;
+  if (r.first > end || end > entries_) in.fail(at, "a cell's entries run out of order or beyond the file");
+  gx = r.gx, gy = r.gy;
+  const std::uint64_t entries = entry_at_ + r.first * 4;
+  in.seek(entries);
+  std::vector<std::uint32_t> list = in.get_all<std::uint32_t>(end - r.first, "cell entries");
+  for (std::uint32_t e : list) check_entry(entries, e);
+  return list;
+}
+
+std::vector<std::uint32_t> ConstraintsFile::cell(std::int64_t gx, std::int64_t gy) {
+  Reader& in = in_->in;
+  // Bisection over the cells ordered by (gy, gx); each probe must lie between the two that bound it.
+  std::uint64_t lo = 0, hi = cells_;
+  std::pair<std::int64_t, std::int64_t> low{std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::min()};
+  std::pair<std::int64_t, std::int64_t> high{std::numeric_limits<std::int64_t>::max(), std::numeric_limits<std::int64_t>::max()};
+  const std::pair<std::int64_t, std::int64_t> want{gy, gx};
+  while (lo < hi) {
+    const std::uint64_t mid = lo + (hi - lo) / 2;
+    const std::uint64_t at = cell_at_ + mid * sizeof(CellRecord);
+    in.seek(at);
+    const auto r = in.get<CellRecord>("a cell");
+    const std::pair<std::int64_t, std::int64_t> key{r.gy, r.gx};
+    if (!(low < key && key < high)) in.fail(at, "the cells are not in order");
+    if (key == want) {
+      std::int64_t x, y;
+      return cell_at(mid, x, y);
+    }
+    if (key < want) lo = mid + 1, low = key;
+    else hi = mid, high = key;
+  }
+  return {};
+}
+
+LineArrangement read_tile_constraints(const std::string& path) {
+  ConstraintsFile f(path);
   LineArrangement a;
-  a.breaklines = in.get<std::uint64_t>("the breakline count");
-  a.lines = in.get<std::uint64_t>("the line count");
-  if (a.breaklines > a.lines) in.fail(8, "more breaklines than lines");
-  std::uint64_t at = in.offset();
-  const auto nv = in.get<std::uint64_t>("the vertex count");
-  // Every vertex takes 42 bytes: the count must fit the file before anything is allocated.
-  if (nv > in.size() / 42 || nv > static_cast<std::uint64_t>(std::numeric_limits<Index>::max())) in.fail(at, "claims more vertices than the file holds");
-  a.vertices = in.get_all<Vec3>(nv, "vertices");
-  a.number = in.get_all<std::int64_t>(nv, "vertex numbers");
-  a.kind = in.get_all<std::uint8_t>(nv, "vertex kinds");
-  a.sets_z = in.get_all<std::uint8_t>(nv, "vertex z flags");
-  a.z_spread = in.get_all<double>(nv, "crossing spreads");
-  for (std::uint64_t v = 0; v < nv; ++v) {
-    const Vec3& p = a.vertices[v];
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) in.fail(at, "vertex " + std::to_string(v) + " is not finite");
-    if (a.number[v] < 0 || a.kind[v] > LineArrangement::kCrossing || a.sets_z[v] > 1 || !(a.z_spread[v] >= 0))
-      in.fail(at, "vertex " + std::to_string(v) + " has a bad number, kind, z flag or spread");
+  a.breaklines = f.breaklines();
+  a.lines = f.lines();
+  for (std::uint32_t v = 0; v < f.vertices(); ++v) {
+    const ConstraintsFile::Vertex r = f.vertex(v);
+    a.vertices.push_back(r.p);
+    a.number.push_back(r.number);
+    a.kind.push_back(r.kind);
+    a.sets_z.push_back(r.sets_z);
+    a.z_spread.push_back(r.z_spread);
+    for (std::uint32_t k = 0; k < r.line_points; ++k) {
+      a.line_vertex.push_back(static_cast<Index>(v));
+      a.line_first.push_back(k == 0 ? r.made : 0);
+    }
   }
-  at = in.offset();
-  const auto np = in.get<std::uint64_t>("the line point count");
-  a.line_vertex = in.get_all<Index>(np, "line points");
-  a.line_first = in.get_all<std::uint8_t>(np, "line point flags");
-  for (std::uint64_t r = 0; r < np; ++r)
-    if (a.line_vertex[r] < 0 || static_cast<std::uint64_t>(a.line_vertex[r]) >= nv || a.line_first[r] > 1)
-      in.fail(at, "line point " + std::to_string(r) + " names vertex " + std::to_string(a.line_vertex[r]) + " of " +
-                      std::to_string(nv));
-  at = in.offset();
-  const auto pieces = in.get<std::uint64_t>("the piece count");
-  if (pieces > (in.size() - std::min(in.size(), in.offset())) / 13) in.fail(at, "claims more pieces than the file holds");
-  a.pieces.resize(pieces);
-  for (LineArrangement::Piece& p : a.pieces) {
-    at = in.offset();
-    p.a = in.get<Index>("a piece");
-    p.b = in.get<Index>("a piece");
-    p.line = in.get<std::uint32_t>("a piece's line");
-    const auto flags = in.get<std::uint8_t>("a piece's flags");
-    p.ring = flags & 1, p.has_z = flags & 2;
-    if (p.a < 0 || p.b < 0 || static_cast<std::uint64_t>(p.a) >= nv || static_cast<std::uint64_t>(p.b) >= nv || p.a == p.b ||
-        p.line >= a.lines || flags > 3 || p.ring != (p.line >= a.breaklines))
-      in.fail(at, "a bad piece (vertices " + std::to_string(p.a) + " and " + std::to_string(p.b) + ", line " +
-                      std::to_string(p.line) + ")");
+  for (std::uint32_t k = 0; k < f.pieces(); ++k) a.pieces.push_back(f.piece(k));
+  std::pair<std::int64_t, std::int64_t> last{std::numeric_limits<std::int64_t>::min(), 0};
+  for (std::uint64_t i = 0; i < f.cells(); ++i) {
+    std::int64_t gx, gy;
+    f.cell_at(i, gx, gy);
+    if (i > 0 && !(last < std::pair{gy, gx})) throw Error(path + ": cell " + std::to_string(i) + " is out of order");
+    last = {gy, gx};
   }
-  if (in.offset() != in.size()) in.fail(in.offset(), "unexpected bytes after the pieces");
   return a;
 }
 

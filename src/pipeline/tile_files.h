@@ -9,13 +9,18 @@
 // the optimised TIN: uint64 triangles, each 3 int32 into those vertices; then uint64 constrained edges, each 2
 // int32, and uint64 breakline edges, each 3 int32 (from, to, line).
 // Constraints (constraints.bin): the lines' arrangement (triangulate/line_arrangement.h), in the frame, the 2D
-// lines draped by the plan: "TINOPTC2", uint64 breaklines, uint64 lines; uint64 vertices V, then V x y z
-// doubles, V int64 numbers, V uint8 kinds, V uint8 z flags, V double crossing spreads; uint64 line points P,
-// then P int32 vertices, P uint8 first flags; uint64 pieces, each int32 a, int32 b, uint32 line, uint8 flags
-// (1 ring, 2 has z).
+// lines draped by the plan, indexed by cell so that a tile reads only what lies near it: "TINOPTC3", uint64
+// breaklines, lines, vertices V, pieces P, always-inserted entries A, cells C, cell entries E; then V vertices of
+// 48 bytes (x y z doubles, int64 number, double crossing spread, uint8 kind, uint8 z flag, uint8 1 when a line
+// point made it, a zero byte, uint32 line points there); P pieces of 16 bytes (int32 a, int32 b, uint32 line,
+// uint8 flags: 1 ring, 2 has z; 3 zero bytes); A uint32 entries; C cells of 24 bytes (int64 gx, int64 gy,
+// uint64 first entry), ordered by (gy, gx), each holding the entries up to the next cell's first; E uint32
+// entries. An entry names a piece, or with bit 31 set a vertex that no piece uses.
 #pragma once
 #include <array>
 #include <cstdint>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -61,7 +66,49 @@ struct TileShare {
 void write_tile_share(const std::string& path, const TileShare& share);
 TileShare read_tile_share(const std::string& path);
 
-void write_tile_constraints(const std::string& path, const LineArrangement& lines);
+// Which entries (pieces, or kCellVertex | vertex) each cell (gy, gx) lists, and those every tile inserts.
+inline constexpr std::uint32_t kCellVertex = 0x80000000u;
+struct LineCells {
+  std::map<std::pair<std::int64_t, std::int64_t>, std::vector<std::uint32_t>> cells;  // (gy, gx)
+  std::vector<std::uint32_t> always;
+};
+void write_tile_constraints(const std::string& path, const LineArrangement& lines, const LineCells& cells);
+
+// constraints.bin read a record at a time: the header and the always-inserted entries when opened, a cell's
+// entries, a vertex or a piece when asked. Every record is checked as it is read.
+class ConstraintsFile {
+ public:
+  struct Vertex {
+    Vec3 p;
+    std::int64_t number = 0;
+    double z_spread = 0;
+    std::uint8_t kind = 0, sets_z = 0, made = 0;  // made: a line point made it (LineArrangement::line_first)
+    std::uint32_t line_points = 0;               // the line points at it
+  };
+  explicit ConstraintsFile(const std::string& path);
+  ~ConstraintsFile();
+  std::uint64_t breaklines() const { return breaklines_; }
+  std::uint64_t lines() const { return lines_; }
+  std::uint64_t vertices() const { return vertices_; }
+  std::uint64_t pieces() const { return pieces_; }
+  std::uint64_t cells() const { return cells_; }
+  const std::vector<std::uint32_t>& always() const { return always_; }
+  Vertex vertex(std::uint32_t v);
+  LineArrangement::Piece piece(std::uint32_t k);
+  // The entries of cell (gx, gy) (none when it lists none), found by bisection; cell_at reads the i-th cell.
+  std::vector<std::uint32_t> cell(std::int64_t gx, std::int64_t gy);
+  std::vector<std::uint32_t> cell_at(std::uint64_t i, std::int64_t& gx, std::int64_t& gy);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> in_;
+  std::uint64_t breaklines_ = 0, lines_ = 0, vertices_ = 0, pieces_ = 0, cells_ = 0, entries_ = 0;
+  std::uint64_t vertex_at_ = 0, piece_at_ = 0, cell_at_ = 0, entry_at_ = 0;  // byte offsets of the sections
+  std::vector<std::uint32_t> always_;
+  void check_entry(std::uint64_t at, std::uint32_t e) const;
+};
+
+// The whole file as an arrangement (every record and cell read and checked: tests, fuzzing).
 LineArrangement read_tile_constraints(const std::string& path);
 
 }  // namespace tinopt

@@ -23,22 +23,22 @@ bool meets(const Vec3& p, const Vec3& q, const Vec3& a, const Vec3& b, const Vec
 
 }  // namespace
 
-LineIndex::LineIndex(const LineArrangement& lines, const TileJob& job, const TileGrid& g, const CellBox& all)
-    : lines_(&lines) {
+LineCells index_line_cells(const LineArrangement& lines, const TileJob& job, const TileGrid& g, const CellBox& all) {
   auto cell = [&](double v) { return static_cast<std::int64_t>(std::floor(v / g.cell)); };
   auto within = [&](const Vec3& p) {
     const std::int64_t gx = cell(p.x), gy = cell(p.y);
     const TileKey k = g.tile_of(p.x, p.y);
     return gx >= all.x0 - 1 && gx <= all.x1 && gy >= all.y0 - 1 && gy <= all.y1 && job.tile_at(k.col, k.row) >= 0;
   };
+  LineCells out;
   std::vector<std::uint8_t> used(lines.vertices.size(), 0);
-  std::vector<std::pair<std::int64_t, std::int64_t>> at;
+  std::vector<std::pair<std::int64_t, std::int64_t>> at;  // (gy, gx)
   for (std::size_t k = 0; k < lines.pieces.size(); ++k) {
     const LineArrangement::Piece& piece = lines.pieces[k];
     used[piece.a] = used[piece.b] = 1;
     const Vec3 &p = lines.vertices[piece.a], &q = lines.vertices[piece.b];
     if (piece.ring || !within(p) || !within(q)) {
-      always_.push_back(static_cast<std::uint32_t>(k));
+      out.always.push_back(static_cast<std::uint32_t>(k));
       continue;
     }
     // Samples half a cell apart, each with the 3 x 3 cells around it: every cell the piece passes through.
@@ -48,57 +48,107 @@ LineIndex::LineIndex(const LineArrangement& lines, const TileJob& job, const Til
       const double f = static_cast<double>(s) / steps;
       const std::int64_t gx = cell(p.x + f * (q.x - p.x)), gy = cell(p.y + f * (q.y - p.y));
       for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dx = -1; dx <= 1; ++dx) at.push_back({gx + dx, gy + dy});
+        for (std::int64_t dx = -1; dx <= 1; ++dx) at.push_back({gy + dy, gx + dx});
     }
     std::sort(at.begin(), at.end());
     at.erase(std::unique(at.begin(), at.end()), at.end());
-    for (const auto& c : at) cells_[c].push_back(static_cast<std::uint32_t>(k));
+    for (const auto& c : at) out.cells[c].push_back(static_cast<std::uint32_t>(k));
   }
   for (std::size_t v = 0; v < lines.vertices.size(); ++v) {
     if (used[v]) continue;
     const Vec3& p = lines.vertices[v];
-    (within(p) ? cells_[{cell(p.x), cell(p.y)}] : always_).push_back(static_cast<std::uint32_t>(v) | kVertex);
+    (within(p) ? out.cells[{cell(p.y), cell(p.x)}] : out.always).push_back(static_cast<std::uint32_t>(v) | kCellVertex);
   }
+  return out;
 }
 
-LineChoice LineIndex::choose(const CellSet& loaded) const {
-  if (empty()) return {};
-  const LineArrangement& a = *lines_;
-  LineChoice c;
-  c.piece.assign(a.pieces.size(), 0);
-  c.vertex.assign(a.vertices.size(), 0);
-  auto take = [&](std::uint32_t e) {
-    if (e & kVertex) {
-      c.vertex[e & ~kVertex] = 1;
-      return;
-    }
-    c.piece[e] = 1;
-    c.vertex[a.pieces[e].a] = c.vertex[a.pieces[e].b] = 1;
+LineIndex::LineIndex(const std::string& path) : file_(path) {
+  for (std::uint32_t e : file_.always()) read_entry(e);
+  chosen_.breaklines = file_.breaklines();
+  chosen_.lines = file_.lines();
+}
+
+void LineIndex::read_entry(std::uint32_t e) {
+  auto vertex = [&](std::uint32_t v) {
+    if (!vertices_.count(v)) vertices_.emplace(v, file_.vertex(v));
   };
-  for (std::uint32_t k : always_) take(k);
-  for (const auto& [gy, gx] : loaded.cells) {
-    const auto it = cells_.find({gx, gy});
-    if (it != cells_.end())
-      for (std::uint32_t e : it->second) take(e);
-  }
-  return c;
+  if (e & kCellVertex) return vertex(e & ~kCellVertex);
+  if (pieces_.count(e)) return;
+  const LineArrangement::Piece p = file_.piece(e);
+  pieces_.emplace(e, p);
+  vertex(static_cast<std::uint32_t>(p.a));
+  vertex(static_cast<std::uint32_t>(p.b));
 }
 
-bool LineIndex::breaks(std::int64_t gx, std::int64_t gy, const LineChoice& chosen, const Vec3& a, const Vec3& b,
-                       const Vec3& c, const std::function<bool(const Vec3&)>& hidden) const {
-  if (empty()) return false;
+const std::vector<std::uint32_t>& LineIndex::cell(std::int64_t gx, std::int64_t gy) {
   const auto it = cells_.find({gx, gy});
-  if (it == cells_.end()) return false;
-  const LineArrangement& l = *lines_;
-  auto in_circle = [&](Index v) { return !chosen.vertex[v] && incircle(a, b, c, l.vertices[v]) >= 0 && !hidden(l.vertices[v]); };
-  for (std::uint32_t e : it->second) {
-    if (e & kVertex) {
-      if (in_circle(static_cast<Index>(e & ~kVertex))) return true;
+  if (it != cells_.end()) return it->second;
+  std::vector<std::uint32_t> list = file_.cell(gx, gy);
+  for (std::uint32_t e : list) read_entry(e);
+  return cells_.emplace(std::pair{gx, gy}, std::move(list)).first->second;
+}
+
+const LineArrangement& LineIndex::choose(const CellSet& loaded) {
+  chosen_vertices_.clear();
+  chosen_pieces_.clear();
+  auto take = [&](std::uint32_t e) {
+    if (e & kCellVertex) return chosen_vertices_.push_back(e & ~kCellVertex);
+    chosen_pieces_.push_back(e);
+    const LineArrangement::Piece& p = pieces_.at(e);
+    chosen_vertices_.push_back(static_cast<std::uint32_t>(p.a));
+    chosen_vertices_.push_back(static_cast<std::uint32_t>(p.b));
+  };
+  for (std::uint32_t e : file_.always()) take(e);
+  for (const auto& [gy, gx] : loaded.cells)
+    for (std::uint32_t e : cell(gx, gy)) take(e);
+  for (auto* ids : {&chosen_vertices_, &chosen_pieces_}) {
+    std::sort(ids->begin(), ids->end());
+    ids->erase(std::unique(ids->begin(), ids->end()), ids->end());
+  }
+  // In the whole arrangement's order, so that the TIN is the one its choice of these would give.
+  LineArrangement& a = chosen_;
+  for (auto* v : {&a.kind, &a.sets_z, &a.line_first}) v->clear();
+  a.vertices.clear(), a.number.clear(), a.z_spread.clear(), a.pieces.clear(), a.line_vertex.clear();
+  auto local = [&](Index v) {
+    const auto u = static_cast<std::uint32_t>(v);
+    return static_cast<Index>(std::lower_bound(chosen_vertices_.begin(), chosen_vertices_.end(), u) - chosen_vertices_.begin());
+  };
+  for (std::uint32_t v : chosen_vertices_) {
+    const ConstraintsFile::Vertex& r = vertices_.at(v);
+    for (std::uint32_t k = 0; k < r.line_points; ++k) {
+      a.line_vertex.push_back(static_cast<Index>(a.vertices.size()));
+      a.line_first.push_back(k == 0 ? r.made : 0);
+    }
+    a.vertices.push_back(r.p);
+    a.number.push_back(r.number);
+    a.kind.push_back(r.kind);
+    a.sets_z.push_back(r.sets_z);
+    a.z_spread.push_back(r.z_spread);
+  }
+  for (std::uint32_t k : chosen_pieces_) {
+    LineArrangement::Piece p = pieces_.at(k);
+    p.a = local(p.a), p.b = local(p.b);
+    a.pieces.push_back(p);
+  }
+  return a;
+}
+
+bool LineIndex::breaks(std::int64_t gx, std::int64_t gy, const Vec3& a, const Vec3& b, const Vec3& c,
+                       const std::function<bool(const Vec3&)>& hidden) {
+  const std::vector<std::uint32_t>& list = cell(gx, gy);
+  auto chosen = [](const std::vector<std::uint32_t>& ids, std::uint32_t k) { return std::binary_search(ids.begin(), ids.end(), k); };
+  auto in_circle = [&](std::uint32_t v) {
+    return !chosen(chosen_vertices_, v) && incircle(a, b, c, position(v)) >= 0 && !hidden(position(v));
+  };
+  for (std::uint32_t e : list) {
+    if (e & kCellVertex) {
+      if (in_circle(e & ~kCellVertex)) return true;
       continue;
     }
-    if (chosen.piece[e]) continue;
-    const LineArrangement::Piece& p = l.pieces[e];
-    if (in_circle(p.a) || in_circle(p.b) || meets(l.vertices[p.a], l.vertices[p.b], a, b, c)) return true;
+    if (chosen(chosen_pieces_, e)) continue;
+    const LineArrangement::Piece& p = pieces_.at(e);
+    const auto pa = static_cast<std::uint32_t>(p.a), pb = static_cast<std::uint32_t>(p.b);
+    if (in_circle(pa) || in_circle(pb) || meets(position(pa), position(pb), a, b, c)) return true;
   }
   return false;
 }

@@ -512,7 +512,10 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
     drape_lines(constraints, job, o.run.triangulate.duplicates, hooks);
     constraints.draped = true;
     // Arranged once: each tile inserts the pieces near it, their vertices numbered alike in every tile.
-    write_tile_constraints((dir / "constraints.bin").string(), arrange_lines(constraints, o.run.triangulate.max_edge));
+    // Indexed by cell, so that a tile reads only the pieces near it.
+    const LineArrangement lines = arrange_lines(constraints, o.run.triangulate.max_edge);
+    write_tile_constraints((dir / "constraints.bin").string(), lines,
+                           index_line_cells(lines, job, TileGrid(job.tile_size), job_cells(job)));
     job.constraints = true;
     job.breakline_files = framed.breaklines;
     job.boundary_files = framed.boundary;

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "contour/contour_pieces.h"
@@ -181,10 +182,10 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
   TriangulateResult tr;
   const GeometryFrame& frame = job.frame;  // the tile files are in it already
   std::vector<std::uint64_t> vid;  // global id of each TIN vertex
-  LineArrangement lines;
-  if (job.constraints) lines = read_tile_constraints((fs::path(job.dir) / "constraints.bin").string());
-  const LineIndex line_index(lines, job, g, src.all());
-  LineChoice near;  // the pieces this round inserts
+  std::optional<LineIndex> line_index;
+  if (job.constraints) line_index.emplace((fs::path(job.dir) / "constraints.bin").string());
+  const LineArrangement no_lines;
+  const LineArrangement* lines = &no_lines;  // the lines this round inserts
   std::vector<std::uint64_t> constrained_keys;  // of the TIN's constrained edges, sorted
   std::vector<std::uint64_t> input_ids;         // of the points triangulated, in their order
   std::size_t loaded_points = 0, checked = 0, rounds = 0;
@@ -200,8 +201,8 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
       TriangulateOptions hull = o.triangulate;
       hull.sliver_ratio = 0;
       hull.trim_long = false;  // once the clusters of long triangles are final, below
-      near = line_index.choose(loaded);
-      tr = triangulate(in.points, lines, &near, hull);
+      if (line_index) lines = &line_index->choose(loaded);
+      tr = triangulate(in.points, *lines, nullptr, hull);
     } catch (const Error& e) {
       // Too few or collinear points around an outlier: a wider neighbourhood, until there is nothing more.
       if (!everything) {
@@ -257,7 +258,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
         const bool in_zone = !zone.empty() && zone[k];
         if (!meets_core(a, b, c) && (owns.empty() || !owns[k]) && !in_zone) continue;
         ++checked;
-        is_final(a, b, c, loaded, src, more, blockers, &line_index, &near);
+        is_final(a, b, c, loaded, src, more, blockers, line_index ? &*line_index : nullptr);
         for (int e = 0; e < 3; ++e) {
           if (tin.neighbours[k][e] != kNone) continue;
           // A ring's edge bounds the clipped TIN wherever it runs: only the others must lie on the hull.
@@ -327,7 +328,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
   // The share: owned triangles of both TINs, their vertices (in the frame), their contour pieces.
   const auto t4 = std::chrono::steady_clock::now();
   TileShare share = make_share(tr.tin, owned, optimized, owned_opt, vid);
-  const json line_counts = share_constraints(tr, owned, vid, lines, job, g, id, input_ids, share);
+  const json line_counts = share_constraints(tr, owned, vid, *lines, job, g, id, input_ids, share);
   if (frame.geographic) {
     // The lon/lat as read, from each point's own tile: the outputs give them back bit for bit.
     share.original.resize(share.ids.size());
@@ -377,7 +378,9 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
                  {"owned_triangles", {{"delaunay", share.delaunay.size()}, {"optimized", share.optimized.size()}}},
                  {"locked_edges", oo.locked_edges.size()},
                  {"constraints", line_counts},
-                 {"line_pieces", {{"inserted", std::count(near.piece.begin(), near.piece.end(), 1)}, {"of", lines.pieces.size()}}},
+                 {"line_pieces", {{"inserted", lines->pieces.size()},
+                                  {"read", line_index ? line_index->pieces_read() : 0},
+                                  {"of", line_index ? line_index->pieces_in_job() : 0}}},
                  {"max_edge", {{"removed", long_removed}, {"kept", long_kept}}},
                  {"final_checks", {{"triangles", checked}, {"cells_read", src.cells_read()}, {"rounds", rounds}}},
                  {"contour_pieces", {{"delaunay", del_pieces.size()}, {"optimized", opt_pieces.size()}}},

@@ -40,14 +40,19 @@ struct CellSet {
   }
 };
 
+// The cells of the job's tiles' box.
+inline CellBox job_cells(const TileJob& job) {
+  CellBox all{INT64_MAX, INT64_MAX, INT64_MIN, INT64_MIN};
+  for (const TileInfo& t : job.tiles) {
+    all.x0 = std::min(all.x0, t.col * kTileCells), all.x1 = std::max(all.x1, (t.col + 1) * kTileCells);
+    all.y0 = std::min(all.y0, t.row * kTileCells), all.y1 = std::max(all.y1, (t.row + 1) * kTileCells);
+  }
+  return all;
+}
+
 class PointSource {
  public:
-  PointSource(const TileJob& job) : job_(job), grid_(job.tile_size) {
-    for (const TileInfo& t : job.tiles) {
-      all_.x0 = std::min(all_.x0, t.col * kTileCells), all_.x1 = std::max(all_.x1, (t.col + 1) * kTileCells);
-      all_.y0 = std::min(all_.y0, t.row * kTileCells), all_.y1 = std::max(all_.y1, (t.row + 1) * kTileCells);
-    }
-  }
+  PointSource(const TileJob& job) : job_(job), grid_(job.tile_size), all_(job_cells(job)) {}
   const TileGrid& grid() const { return grid_; }
   const CellBox& all() const { return all_; }
   std::string path(int id) const { return (std::filesystem::path(job_.dir) / "tiles" / (std::to_string(id) + ".bin")).string(); }
@@ -106,7 +111,7 @@ class PointSource {
  private:
   const TileJob& job_;
   TileGrid grid_;
-  CellBox all_{INT64_MAX, INT64_MAX, INT64_MIN, INT64_MIN};
+  CellBox all_;
   std::map<int, TilePointsHeader> headers_;
   std::map<std::pair<std::int64_t, std::int64_t>, std::vector<Vec3>> cells_;
   std::size_t cells_read_ = 0;
@@ -168,7 +173,7 @@ class Blockers {
 // is small, so that the next round settles the neighbourhood at once.
 // With `lines`, what a tile's choice of pieces left out counts as well (LineIndex::breaks).
 inline bool is_final(const Vec3& a, const Vec3& b, const Vec3& c, const CellSet& loaded, PointSource& src, CellSet& more,
-                     const Blockers& constrained = {}, const LineIndex* lines = nullptr, const LineChoice* chosen = nullptr) {
+                     const Blockers& constrained = {}, LineIndex* lines = nullptr) {
   const double bx = b.x - a.x, by = b.y - a.y, cx = c.x - a.x, cy = c.y - a.y;
   const double d = 2 * (bx * cy - by * cx);
   const double b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
@@ -228,7 +233,7 @@ inline bool is_final(const Vec3& a, const Vec3& b, const Vec3& c, const CellSet&
           breaks = true;
           break;
         }
-      if (!breaks && lines != nullptr) breaks = lines->breaks(gx, gy, *chosen, a, b, c, hidden);
+      if (!breaks && lines != nullptr) breaks = lines->breaks(gx, gy, a, b, c, hidden);
       if (breaks) best = dist, nearest = {gx, gy, gx + 1, gy + 1};
     }
   if (best == HUGE_VAL) return true;

@@ -594,8 +594,8 @@ TEST_F(ConstrainedTiles, OptimisedMergeKeepsEveryConstrainedEdgeAndIsValid) {
   EXPECT_GT(a["optimize"]["swaps"].get<int>(), 100);
 }
 
-// Kerbs and edges of pavement: many short lines all over the job, some crossing. A tile inserts only the
-// pieces near it (the rings whole), yet the merge is the single run's TIN with its counts.
+// Kerbs and edges of pavement: many short lines all over the job, some crossing. A tile reads and inserts
+// only the pieces near it (the rings whole), yet the merge is the single run's TIN with its counts.
 TEST(TilesWithConstraints, EachTileInsertsOnlyTheLinesNearItAndTheMergeIsTheSingleRun) {
   TempDir tmp;
   const terrains::RoadParams road{};
@@ -620,14 +620,20 @@ TEST(TilesWithConstraints, EachTileInsertsOnlyTheLinesNearItAndTheMergeIsTheSing
   const Tiled t = tiled_run(o, tmp / "job", tmp / "out", 80);
   ASSERT_EQ(t.job.tiles.size(), 9u);
   single_run(o, tmp / "single");
-  std::size_t fewest = 1 << 30, all = 0;
+  std::size_t fewest = 1 << 30, fewest_read = 1 << 30, all = 0;
   for (const json& st : t.merged.report["tiles"]["status"]) {
-    fewest = std::min(fewest, st["line_pieces"]["inserted"].get<std::size_t>());
-    all = st["line_pieces"]["of"].get<std::size_t>();
-    EXPECT_LT(st["line_pieces"]["inserted"].get<std::size_t>(), all * 3 / 5) << st["tile"];
+    const json& pieces = st["line_pieces"];
+    fewest = std::min(fewest, pieces["inserted"].get<std::size_t>());
+    fewest_read = std::min(fewest_read, pieces["read"].get<std::size_t>());
+    all = pieces["of"].get<std::size_t>();
+    EXPECT_LT(pieces["inserted"].get<std::size_t>(), all * 3 / 5) << st["tile"];
+    // What the finality checks asked about beyond what it inserted, and no more than that: not the whole file.
+    EXPECT_GE(pieces["read"].get<std::size_t>(), pieces["inserted"].get<std::size_t>()) << st["tile"];
+    EXPECT_LT(pieces["read"].get<std::size_t>(), all * 3 / 4) << st["tile"];
   }
   EXPECT_GT(all, 180u);
   EXPECT_LT(fewest, all / 3);  // a corner tile
+  EXPECT_LT(fewest_read, all / 2);
   const Tin merged = read_tin(tmp / "out/delaunay.ply"), single = read_tin(tmp / "single/delaunay.ply");
   EXPECT_TRUE(triangle_set(merged) == triangle_set(single));
   auto sorted = [](std::vector<Vec3> v) {
