@@ -15,7 +15,8 @@
 // point made it, a zero byte, uint32 line points there); P pieces of 16 bytes (int32 a, int32 b, uint32 line,
 // uint8 flags: 1 ring, 2 has z; 3 zero bytes); A uint32 entries; C cells of 24 bytes (int64 gx, int64 gy,
 // uint64 first entry), ordered by (gy, gx), each holding the entries up to the next cell's first; E uint32
-// entries. An entry names a piece, or with bit 31 set a vertex that no piece uses.
+// entries. An entry names a piece, or with bit 31 set a vertex that no piece uses (pipeline/tile_lines.h says
+// which cells list what).
 #pragma once
 #include <array>
 #include <cstdint>

@@ -41,14 +41,12 @@ LineCells index_line_cells(const LineArrangement& lines, const TileJob& job, con
       out.always.push_back(static_cast<std::uint32_t>(k));
       continue;
     }
-    // Samples half a cell apart, each with the 3 x 3 cells around it: every cell the piece passes through.
+    // The cells of samples half a cell apart: every cell the piece passes through is next to one of them.
     const int steps = static_cast<int>(std::ceil(2 * std::hypot(q.x - p.x, q.y - p.y) / g.cell)) + 1;
     at.clear();
     for (int s = 0; s <= steps; ++s) {
       const double f = static_cast<double>(s) / steps;
-      const std::int64_t gx = cell(p.x + f * (q.x - p.x)), gy = cell(p.y + f * (q.y - p.y));
-      for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dx = -1; dx <= 1; ++dx) at.push_back({gy + dy, gx + dx});
+      at.push_back({cell(p.y + f * (q.y - p.y)), cell(p.x + f * (q.x - p.x))});
     }
     std::sort(at.begin(), at.end());
     at.erase(std::unique(at.begin(), at.end()), at.end());
@@ -80,12 +78,26 @@ void LineIndex::read_entry(std::uint32_t e) {
   vertex(static_cast<std::uint32_t>(p.b));
 }
 
+const std::vector<std::uint32_t>& LineIndex::listed(std::int64_t gx, std::int64_t gy) {
+  const auto it = listed_.find({gx, gy});
+  if (it != listed_.end()) return it->second;
+  std::vector<std::uint32_t> list = file_.cell(gx, gy);
+  for (std::uint32_t e : list) read_entry(e);
+  return listed_.emplace(std::pair{gx, gy}, std::move(list)).first->second;
+}
+
 const std::vector<std::uint32_t>& LineIndex::cell(std::int64_t gx, std::int64_t gy) {
   const auto it = cells_.find({gx, gy});
   if (it != cells_.end()) return it->second;
-  std::vector<std::uint32_t> list = file_.cell(gx, gy);
-  for (std::uint32_t e : list) read_entry(e);
-  return cells_.emplace(std::pair{gx, gy}, std::move(list)).first->second;
+  std::vector<std::uint32_t> near = listed(gx, gy);  // its vertices, and the pieces of its 3 x 3 cells
+  for (std::int64_t dy = -1; dy <= 1; ++dy)
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      if (dx != 0 || dy != 0)
+        for (std::uint32_t e : listed(gx + dx, gy + dy))
+          if (!(e & kCellVertex)) near.push_back(e);
+  std::sort(near.begin(), near.end());
+  near.erase(std::unique(near.begin(), near.end()), near.end());
+  return cells_.emplace(std::pair{gx, gy}, std::move(near)).first->second;
 }
 
 const LineArrangement& LineIndex::choose(const CellSet& loaded) {

@@ -20,10 +20,9 @@ namespace tinopt {
 struct CellSet;
 struct CellBox;
 
-// Each breakline piece by the cells it passes through and their neighbours (the margin covers the rounding
-// of a cell's edge), each vertex that no piece uses by its cell. Rings, and pieces with a vertex where no
-// tile is (beyond the job's cells `all`, or in a tile without points: tile 0 counts those vertices), are
-// always inserted.
+// Each breakline piece by the cells of points along it half a cell apart, each vertex that no piece uses by
+// its cell. Rings, and pieces with a vertex where no tile is (beyond the job's cells `all`, or in a tile
+// without points: tile 0 counts those vertices), are always inserted.
 LineCells index_line_cells(const LineArrangement& lines, const TileJob& job, const TileGrid& g, const CellBox& all);
 
 class LineIndex {
@@ -50,12 +49,16 @@ class LineIndex {
       return std::hash<std::int64_t>()(k.first * 0x9E3779B97F4A7C15ull ^ k.second);
     }
   };
-  const std::vector<std::uint32_t>& cell(std::int64_t gx, std::int64_t gy);  // read on first ask
+  // What the file lists at a cell (read on first ask), and what the index holds there: its vertices and the
+  // pieces listed in its 3 x 3 cells, i.e. every piece that passes through it or a cell next to it (the
+  // margin covers the rounding of a cell's edge).
+  const std::vector<std::uint32_t>& listed(std::int64_t gx, std::int64_t gy);
+  const std::vector<std::uint32_t>& cell(std::int64_t gx, std::int64_t gy);
   void read_entry(std::uint32_t e);
   const Vec3& position(std::uint32_t v) const { return vertices_.at(v).p; }
 
   ConstraintsFile file_;
-  std::unordered_map<std::pair<std::int64_t, std::int64_t>, std::vector<std::uint32_t>, CellHash> cells_;  // (gx, gy)
+  std::unordered_map<std::pair<std::int64_t, std::int64_t>, std::vector<std::uint32_t>, CellHash> listed_, cells_;  // (gx, gy)
   std::unordered_map<std::uint32_t, ConstraintsFile::Vertex> vertices_;  // by their index in the whole arrangement
   std::unordered_map<std::uint32_t, LineArrangement::Piece> pieces_;     // the same, ends named likewise
   LineArrangement chosen_;
