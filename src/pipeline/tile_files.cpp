@@ -259,13 +259,6 @@ constexpr std::uint64_t kConstraintsHeader = 8 + 7 * 8;
 }  // namespace
 
 void write_tile_constraints(const std::string& path, const LineArrangement& a, const LineCells& cells) {
-  // Per vertex: the line points at it, and whether one of them made it.
-  std::vector<std::uint32_t> line_points(a.vertices.size(), 0);
-  std::vector<std::uint8_t> made(a.vertices.size(), 0);
-  for (std::size_t r = 0; r < a.line_vertex.size(); ++r) {
-    ++line_points[a.line_vertex[r]];
-    made[a.line_vertex[r]] |= a.line_first[r];
-  }
   std::uint64_t entries = 0;
   for (const auto& [key, list] : cells.cells) entries += list.size();
   AtomicFile file(path, true);
@@ -276,7 +269,7 @@ void write_tile_constraints(const std::string& path, const LineArrangement& a, c
                           std::uint64_t{cells.cells.size()}, entries})
     put(out, n);
   for (std::size_t v = 0; v < a.vertices.size(); ++v)
-    put(out, VertexRecord{a.vertices[v], a.number[v], a.z_spread[v], a.kind[v], a.sets_z[v], made[v], 0, line_points[v]});
+    put(out, VertexRecord{a.vertices[v], a.number[v], a.z_spread[v], a.kind[v], a.sets_z[v], a.made[v], 0, a.points_at[v]});
   for (const LineArrangement::Piece& p : a.pieces)
     put(out, PieceRecord{p.a, p.b, p.line, static_cast<std::uint8_t>(p.ring | p.has_z << 1), {0, 0, 0}});
   put_all(out, cells.always);
@@ -344,7 +337,7 @@ ConstraintsFile::Vertex ConstraintsFile::vertex(std::uint32_t v) {
   const auto r = in.get<VertexRecord>("a vertex");
   if (!std::isfinite(r.p.x) || !std::isfinite(r.p.y) || !std::isfinite(r.p.z))
     in.fail(at, "vertex " + std::to_string(v) + " is not finite");
-  if (r.number < 0 || r.kind > LineArrangement::kCrossing || r.sets_z > 1 || r.made > 1 || r.zero != 0 ||
+  if (r.number < 0 || r.kind > LineArrangement::kCrossing || r.sets_z > 1 || r.made > (r.line_points > 0) || r.zero != 0 ||
       !(r.z_spread >= 0))
     in.fail(at, "vertex " + std::to_string(v) + " has a bad number, kind, flag or spread");
   return {r.p, r.number, r.z_spread, r.kind, r.sets_z, r.made, r.line_points};
@@ -416,10 +409,8 @@ LineArrangement read_tile_constraints(const std::string& path) {
     a.kind.push_back(r.kind);
     a.sets_z.push_back(r.sets_z);
     a.z_spread.push_back(r.z_spread);
-    for (std::uint32_t k = 0; k < r.line_points; ++k) {
-      a.line_vertex.push_back(static_cast<Index>(v));
-      a.line_first.push_back(k == 0 ? r.made : 0);
-    }
+    a.points_at.push_back(r.line_points);
+    a.made.push_back(r.made);
   }
   for (std::uint32_t k = 0; k < f.pieces(); ++k) a.pieces.push_back(f.piece(k));
   std::pair<std::int64_t, std::int64_t> last{std::numeric_limits<std::int64_t>::min(), 0};

@@ -83,8 +83,8 @@ class ConstraintsFile {
     Vec3 p;
     std::int64_t number = 0;
     double z_spread = 0;
-    std::uint8_t kind = 0, sets_z = 0, made = 0;  // made: a line point made it (LineArrangement::line_first)
-    std::uint32_t line_points = 0;               // the line points at it
+    std::uint8_t kind = 0, sets_z = 0, made = 0;  // LineArrangement's kind, sets_z and made
+    std::uint32_t line_points = 0;               // LineArrangement::points_at
   };
   explicit ConstraintsFile(const std::string& path);
   ~ConstraintsFile();
@@ -109,7 +109,8 @@ class ConstraintsFile {
   void check_entry(std::uint64_t at, std::uint32_t e) const;
 };
 
-// The whole file as an arrangement (every record and cell read and checked: tests, fuzzing).
+// The whole file as an arrangement, its line points by vertex only (points_at, made; no line_vertex), every
+// record and cell read and checked (tests, fuzzing).
 LineArrangement read_tile_constraints(const std::string& path);
 
 }  // namespace tinopt

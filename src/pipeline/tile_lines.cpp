@@ -119,18 +119,16 @@ const LineArrangement& LineIndex::choose(const CellSet& loaded) {
   }
   // In the whole arrangement's order, so that the TIN is the one its choice of these would give.
   LineArrangement& a = chosen_;
-  for (auto* v : {&a.kind, &a.sets_z, &a.line_first}) v->clear();
-  a.vertices.clear(), a.number.clear(), a.z_spread.clear(), a.pieces.clear(), a.line_vertex.clear();
+  for (auto* v : {&a.kind, &a.sets_z, &a.made}) v->clear();
+  a.vertices.clear(), a.number.clear(), a.z_spread.clear(), a.pieces.clear(), a.points_at.clear();
   auto local = [&](Index v) {
     const auto u = static_cast<std::uint32_t>(v);
     return static_cast<Index>(std::lower_bound(chosen_vertices_.begin(), chosen_vertices_.end(), u) - chosen_vertices_.begin());
   };
   for (std::uint32_t v : chosen_vertices_) {
     const ConstraintsFile::Vertex& r = vertices_.at(v);
-    for (std::uint32_t k = 0; k < r.line_points; ++k) {
-      a.line_vertex.push_back(static_cast<Index>(a.vertices.size()));
-      a.line_first.push_back(k == 0 ? r.made : 0);
-    }
+    a.points_at.push_back(r.line_points);
+    a.made.push_back(r.made);
     a.vertices.push_back(r.p);
     a.number.push_back(r.number);
     a.kind.push_back(r.kind);

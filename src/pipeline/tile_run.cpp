@@ -98,14 +98,12 @@ json share_constraints(const TriangulateResult& tr, const std::vector<char>& own
   };
   std::size_t inserted = 0, draped = 0, on_points = 0, outside = 0, crossings = 0, splits = 0;
   double spread = 0;
-  for (std::size_t r = 0; r < lines.line_vertex.size(); ++r) {
-    const Index v = lines.line_vertex[r];
-    if (!here(v)) continue;
-    if (lines.line_first[r] && tr.line_vertex_added[v]) ++inserted, draped += lines.kind[v] == LineArrangement::kPoint2d;
-    else ++on_points;
-  }
   for (std::size_t v = 0; v < lines.vertices.size(); ++v) {
-    if (lines.kind[v] < LineArrangement::kSplit || !tr.line_vertex_added[v] || !here(static_cast<Index>(v))) continue;
+    if (!here(static_cast<Index>(v))) continue;
+    const bool made = lines.made[v] && tr.line_vertex_added[v];  // its first line point, inserted (constrained.cpp)
+    inserted += made, draped += made && lines.kind[v] == LineArrangement::kPoint2d;
+    on_points += lines.points_at[v] - made;
+    if (lines.kind[v] < LineArrangement::kSplit || !tr.line_vertex_added[v]) continue;
     if (lines.kind[v] == LineArrangement::kSplit) ++splits, ++inserted;
     else ++crossings, spread = std::max(spread, lines.z_spread[v]);
   }

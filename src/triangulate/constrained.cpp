@@ -138,16 +138,14 @@ class Builder {
         vertices_[v->info().id].z = p.z;  // the surveyed line wins over the point it lands on
       }
     }
-    r_.line_points = a.line_vertex.size();
-    for (std::size_t r = 0; r < a.line_vertex.size(); ++r) {
-      const Index k = a.line_vertex[r];
-      if (!chosen(vertex, static_cast<std::size_t>(k))) continue;
-      if (a.line_first[r] && r_.line_vertex_added[k]) {
-        ++r_.constraint_vertices;
-        r_.draped_vertices += a.kind[k] == LineArrangement::kPoint2d;
-      } else {
-        ++r_.constraint_on_points;
-      }
+    // Of the line points at a chosen vertex, the one that made it counts as inserted when the vertex is new.
+    for (std::size_t k = 0; k < a.vertices.size(); ++k) {
+      r_.line_points += a.points_at[k];
+      if (!chosen(vertex, k)) continue;
+      const bool inserted = a.made[k] && r_.line_vertex_added[k];
+      r_.constraint_vertices += inserted;
+      r_.draped_vertices += inserted && a.kind[k] == LineArrangement::kPoint2d;
+      r_.constraint_on_points += a.points_at[k] - inserted;
     }
     for (std::size_t k = 0; k < a.pieces.size(); ++k) {
       if (!chosen(piece, k)) continue;

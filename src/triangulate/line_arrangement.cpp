@@ -163,6 +163,12 @@ class Arranger {
 LineArrangement arrange_lines(const Constraints& c, double max_edge) {
   LineArrangement a;
   Arranger(c, max_edge, a).run();
+  a.points_at.assign(a.vertices.size(), 0);
+  a.made.assign(a.vertices.size(), 0);
+  for (std::size_t r = 0; r < a.line_vertex.size(); ++r) {
+    ++a.points_at[a.line_vertex[r]];
+    a.made[a.line_vertex[r]] |= a.line_first[r];
+  }
   return a;
 }
 

@@ -34,6 +34,10 @@ struct LineArrangement {
   std::vector<Piece> pieces;         // the lines in order, each from its start; none crosses another
   std::vector<Index> line_vertex;    // per line point (breaklines, then rings, each in order): its vertex
   std::vector<std::uint8_t> line_first;  // per line point: 1 when it made its vertex (no earlier one at its XY)
+  // The same per vertex, which is all that the counts of docs/report.md read (a tile's choice of the
+  // arrangement, pipeline/tile_lines.h, has only these): the line points at it, and 1 when one of them made it.
+  std::vector<std::uint32_t> points_at;
+  std::vector<std::uint8_t> made;
   std::size_t breaklines = 0;            // lines [0, breaklines) are breaklines, the rest rings
   std::size_t lines = 0;
   bool empty() const { return lines == 0; }

@@ -89,12 +89,12 @@ TEST(TileConstraintsFile, EveryCellIsFoundAndTheWholeFileReadsBackAsTheArrangeme
       EXPECT_EQ(b.pieces[k].ring, a.pieces[k].ring);
       EXPECT_EQ(b.pieces[k].has_z, a.pieces[k].has_z);
     }
-    // The line points come back by vertex: as many at each, the one that made it first.
-    std::vector<int> points_a(a.vertices.size()), made_a(a.vertices.size()), points_b(a.vertices.size()), made_b(a.vertices.size());
-    for (std::size_t r = 0; r < a.line_vertex.size(); ++r) ++points_a[a.line_vertex[r]], made_a[a.line_vertex[r]] += a.line_first[r];
-    for (std::size_t r = 0; r < b.line_vertex.size(); ++r) ++points_b[b.line_vertex[r]], made_b[b.line_vertex[r]] += b.line_first[r];
-    EXPECT_EQ(points_b, points_a);
-    EXPECT_EQ(made_b, made_a);
+    // The line points come back by vertex: as many at each, and whether one made it.
+    EXPECT_EQ(b.points_at, a.points_at);
+    EXPECT_EQ(b.made, a.made);
+    std::size_t at_shared = 0;
+    for (std::uint32_t n : a.points_at) at_shared += n > 1;
+    EXPECT_GE(at_shared, 1u);  // the shared point
     ConstraintsFile f(path.string());
     EXPECT_EQ(f.always(), cells.always);
     for (const auto& [key, list] : cells.cells) EXPECT_EQ(f.cell(key.second, key.first), list) << key.second << " " << key.first;
