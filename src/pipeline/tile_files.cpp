@@ -397,21 +397,22 @@ std::vector<std::uint32_t> ConstraintsFile::cell(std::int64_t gx, std::int64_t g
   return {};
 }
 
+void ConstraintsFile::Vertex::append_to(LineArrangement& a) const {
+  a.vertices.push_back(p);
+  a.number.push_back(number);
+  a.kind.push_back(kind);
+  a.sets_z.push_back(sets_z);
+  a.z_spread.push_back(z_spread);
+  a.points_at.push_back(line_points);
+  a.made.push_back(made);
+}
+
 LineArrangement read_tile_constraints(const std::string& path) {
   ConstraintsFile f(path);
   LineArrangement a;
   a.breaklines = f.breaklines();
   a.lines = f.lines();
-  for (std::uint32_t v = 0; v < f.vertices(); ++v) {
-    const ConstraintsFile::Vertex r = f.vertex(v);
-    a.vertices.push_back(r.p);
-    a.number.push_back(r.number);
-    a.kind.push_back(r.kind);
-    a.sets_z.push_back(r.sets_z);
-    a.z_spread.push_back(r.z_spread);
-    a.points_at.push_back(r.line_points);
-    a.made.push_back(r.made);
-  }
+  for (std::uint32_t v = 0; v < f.vertices(); ++v) f.vertex(v).append_to(a);
   for (std::uint32_t k = 0; k < f.pieces(); ++k) a.pieces.push_back(f.piece(k));
   std::pair<std::int64_t, std::int64_t> last{std::numeric_limits<std::int64_t>::min(), 0};
   for (std::uint64_t i = 0; i < f.cells(); ++i) {

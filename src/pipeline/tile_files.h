@@ -85,6 +85,7 @@ class ConstraintsFile {
     double z_spread = 0;
     std::uint8_t kind = 0, sets_z = 0, made = 0;  // LineArrangement's kind, sets_z and made
     std::uint32_t line_points = 0;               // LineArrangement::points_at
+    void append_to(LineArrangement& a) const;    // as a's next vertex
   };
   explicit ConstraintsFile(const std::string& path);
   ~ConstraintsFile();

@@ -125,16 +125,7 @@ const LineArrangement& LineIndex::choose(const CellSet& loaded) {
     const auto u = static_cast<std::uint32_t>(v);
     return static_cast<Index>(std::lower_bound(chosen_vertices_.begin(), chosen_vertices_.end(), u) - chosen_vertices_.begin());
   };
-  for (std::uint32_t v : chosen_vertices_) {
-    const ConstraintsFile::Vertex& r = vertices_.at(v);
-    a.points_at.push_back(r.line_points);
-    a.made.push_back(r.made);
-    a.vertices.push_back(r.p);
-    a.number.push_back(r.number);
-    a.kind.push_back(r.kind);
-    a.sets_z.push_back(r.sets_z);
-    a.z_spread.push_back(r.z_spread);
-  }
+  for (std::uint32_t v : chosen_vertices_) vertices_.at(v).append_to(a);
   for (std::uint32_t k : chosen_pieces_) {
     LineArrangement::Piece p = pieces_.at(k);
     p.a = local(p.a), p.b = local(p.b);
