@@ -360,15 +360,21 @@ LineArrangement::Piece ConstraintsFile::piece(std::uint32_t k) {
 
 std::vector<std::uint32_t> ConstraintsFile::cell_at(std::uint64_t i, std::int64_t& gx, std::int64_t& gy) {
   Reader& in = in_->in;
-  const std::uint64_t at = cell_at_ + i * sizeof(CellRecord);
-  in.seek(at);
+  in.seek(cell_at_ + i * sizeof(CellRecord));
   const auto r = in.get<CellRecord>("a cell");
-  const std::uint64_t end = i + 1 < cells_ ? in.get<CellRecord>("a cell").first : entries_;
-  if (r.first > end || end > entries_) in.fail(at, "a cell's entries run out of order or beyond the file");
   gx = r.gx, gy = r.gy;
-  const std::uint64_t entries = entry_at_ + r.first * 4;
+  return entries_of(i, r.first);
+}
+
+std::vector<std::uint32_t> ConstraintsFile::entries_of(std::uint64_t i, std::uint64_t first) {
+  Reader& in = in_->in;
+  const std::uint64_t at = cell_at_ + i * sizeof(CellRecord);
+  in.seek(at + sizeof(CellRecord));
+  const std::uint64_t end = i + 1 < cells_ ? in.get<CellRecord>("a cell").first : entries_;
+  if (first > end || end > entries_) in.fail(at, "a cell's entries run out of order or beyond the file");
+  const std::uint64_t entries = entry_at_ + first * 4;
   in.seek(entries);
-  std::vector<std::uint32_t> list = in.get_all<std::uint32_t>(end - r.first, "cell entries");
+  std::vector<std::uint32_t> list = in.get_all<std::uint32_t>(end - first, "cell entries");
   for (std::uint32_t e : list) check_entry(entries, e);
   return list;
 }
@@ -387,10 +393,7 @@ std::vector<std::uint32_t> ConstraintsFile::cell(std::int64_t gx, std::int64_t g
     const auto r = in.get<CellRecord>("a cell");
     const std::pair<std::int64_t, std::int64_t> key{r.gy, r.gx};
     if (!(low < key && key < high)) in.fail(at, "the cells are not in order");
-    if (key == want) {
-      std::int64_t x, y;
-      return cell_at(mid, x, y);
-    }
+    if (key == want) return entries_of(mid, r.first);
     if (key < want) lo = mid + 1, low = key;
     else hi = mid, high = key;
   }

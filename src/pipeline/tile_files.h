@@ -108,6 +108,7 @@ class ConstraintsFile {
   std::uint64_t vertex_at_ = 0, piece_at_ = 0, cell_at_ = 0, entry_at_ = 0;  // byte offsets of the sections
   std::vector<std::uint32_t> always_;
   void check_entry(std::uint64_t at, std::uint32_t e) const;
+  std::vector<std::uint32_t> entries_of(std::uint64_t i, std::uint64_t first);  // of the i-th cell, which starts at `first`
 };
 
 // The whole file as an arrangement, its line points by vertex only (points_at, made; no line_vertex), every

@@ -200,7 +200,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
       hull.sliver_ratio = 0;
       hull.trim_long = false;  // once the clusters of long triangles are final, below
       if (line_index) lines = &line_index->choose(loaded);
-      tr = triangulate(in.points, *lines, nullptr, hull);
+      tr = triangulate(in.points, *lines, hull);
     } catch (const Error& e) {
       // Too few or collinear points around an outlier: a wider neighbourhood, until there is nothing more.
       if (!everything) {

@@ -61,9 +61,9 @@ double drape(const Cdtp& t, const std::vector<Vec3>& points, double x, double y)
 // The lines come arranged (line_arrangement.h), or as Constraints, draped here and arranged.
 class Builder {
  public:
-  Builder(std::vector<Vec3>& points, const Constraints* c, const LineArrangement* a, const LineChoice* choice,
-          const TriangulateOptions& o, TriangulateResult& r)
-      : points_(points), c_(c), a_(a), choice_(choice), o_(o), r_(r) {}
+  Builder(std::vector<Vec3>& points, const Constraints* c, const LineArrangement* a, const TriangulateOptions& o,
+          TriangulateResult& r)
+      : points_(points), c_(c), a_(a), o_(o), r_(r) {}
 
   void run(const ProgressFn& progress) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -110,17 +110,13 @@ class Builder {
     }
   }
 
-  // The chosen vertices (a 3D line's z replaces a data point's at its XY), then the chosen pieces.
+  // The vertices (a 3D line's z replaces a data point's at its XY), then the pieces.
   void insert_lines() {
     const LineArrangement& a = *a_;
-    auto chosen = [](const std::vector<std::uint8_t>* c, std::size_t k) { return c == nullptr || (*c)[k]; };
-    const std::vector<std::uint8_t>* vertex = choice_ ? &choice_->vertex : nullptr;
-    const std::vector<std::uint8_t>* piece = choice_ ? &choice_->piece : nullptr;
     std::vector<Vertex> handle(a.vertices.size());
     r_.line_vertex_added.assign(a.vertices.size(), 0);
     Vertex last{};  // the last vertex: the start of the next search (a face kept as hint may be gone)
     for (std::size_t k = 0; k < a.vertices.size(); ++k) {
-      if (!chosen(vertex, k)) continue;
       const Vec3& p = a.vertices[k];
       const Vertex v = t_.insert(K::Point_2(p.x, p.y), last == Vertex{} ? Cdtp::Face_handle{} : last->face());
       last = handle[k] = v;
@@ -138,20 +134,16 @@ class Builder {
         vertices_[v->info().id].z = p.z;  // the surveyed line wins over the point it lands on
       }
     }
-    // Of the line points at a chosen vertex, the one that made it counts as inserted when the vertex is new.
+    // Of the line points at a vertex, the one that made it counts as inserted when the vertex is new.
     for (std::size_t k = 0; k < a.vertices.size(); ++k) {
       r_.line_points += a.points_at[k];
-      if (!chosen(vertex, k)) continue;
       const bool inserted = a.made[k] && r_.line_vertex_added[k];
       r_.constraint_vertices += inserted;
       r_.draped_vertices += inserted && a.kind[k] == LineArrangement::kPoint2d;
       r_.constraint_on_points += a.points_at[k] - inserted;
     }
-    for (std::size_t k = 0; k < a.pieces.size(); ++k) {
-      if (!chosen(piece, k)) continue;
-      const LineArrangement::Piece& p = a.pieces[k];
+    for (const LineArrangement::Piece& p : a.pieces)
       segments_.push_back({t_.insert_constraint(handle[p.a], handle[p.b]), p.ring, p.line});
-    }
     // No two pieces cross (they are edges of one triangulation): CGAL made no vertex of its own.
     for (auto v = t_.finite_vertices_begin(); v != t_.finite_vertices_end(); ++v)
       if (v->info().id == kNone)
@@ -277,7 +269,6 @@ class Builder {
   const Constraints* c_;
   const LineArrangement* a_;  // given, or own_
   LineArrangement own_;        // the arrangement of Constraints given as such
-  const LineChoice* choice_;
   const TriangulateOptions& o_;
   TriangulateResult& r_;
   Cdtp t_;
@@ -335,15 +326,15 @@ std::vector<DrapeHit> drape_points(std::vector<Vec3> points, const std::vector<V
 
 namespace {
 
-// The lines as Constraints (c) or arranged (a, of which `choice`), then trimmed.
+// The lines as Constraints (c) or arranged (a), then trimmed.
 TriangulateResult constrained(std::vector<Vec3> points, const Constraints* c, const LineArrangement* a,
-                              const LineChoice* choice, const TriangulateOptions& options, const ProgressFn& progress) {
+                              const TriangulateOptions& options, const ProgressFn& progress) {
   TriangulateResult r;
   if (c ? c->empty() : a->empty()) {
     r = triangulate(std::move(points), options, progress);
   } else {
     cgal_points::check_count(points.size());
-    Builder(points, c, a, choice, options, r).run(progress);
+    Builder(points, c, a, options, r).run(progress);
     if (progress) progress(1.0);
   }
   const TrimResult trim = trim_long_triangles(r.tin, options.trim_long ? options.max_edge : 0, &r.constrained_edges);
@@ -357,12 +348,12 @@ TriangulateResult constrained(std::vector<Vec3> points, const Constraints* c, co
 
 TriangulateResult triangulate(std::vector<Vec3> points, const Constraints& constraints,
                               const TriangulateOptions& options, const ProgressFn& progress) {
-  return constrained(std::move(points), &constraints, nullptr, nullptr, options, progress);
+  return constrained(std::move(points), &constraints, nullptr, options, progress);
 }
 
-TriangulateResult triangulate(std::vector<Vec3> points, const LineArrangement& lines, const LineChoice* choice,
-                              const TriangulateOptions& options, const ProgressFn& progress) {
-  return constrained(std::move(points), nullptr, &lines, choice, options, progress);
+TriangulateResult triangulate(std::vector<Vec3> points, const LineArrangement& lines, const TriangulateOptions& options,
+                              const ProgressFn& progress) {
+  return constrained(std::move(points), nullptr, &lines, options, progress);
 }
 
 }  // namespace tinopt

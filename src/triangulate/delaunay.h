@@ -86,10 +86,10 @@ std::vector<DrapeHit> drape_points(std::vector<Vec3> points, const std::vector<V
 TriangulateResult triangulate(std::vector<Vec3> points, const Constraints& constraints,
                               const TriangulateOptions& options = {}, const ProgressFn& progress = {});
 
-// As above, with the lines arranged already (their 2D lines draped), and of them only the pieces and
-// vertices `choice` names (nullptr: all): the same TIN where the chosen pieces are all those that reach it.
-// The counts cover the chosen vertices only.
-TriangulateResult triangulate(std::vector<Vec3> points, const LineArrangement& lines, const LineChoice* choice,
+// As above, with the lines arranged already (their 2D lines draped): the whole arrangement, or a tile's part
+// of it in the whole one's order (pipeline/tile_lines.h), which gives the same TIN where its pieces are all
+// those that reach it. The counts cover the vertices given.
+TriangulateResult triangulate(std::vector<Vec3> points, const LineArrangement& lines,
                               const TriangulateOptions& options = {}, const ProgressFn& progress = {});
 
 }  // namespace tinopt

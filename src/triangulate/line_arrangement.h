@@ -48,9 +48,4 @@ struct LineArrangement {
 // points.
 LineArrangement arrange_lines(const Constraints& c, double max_edge);
 
-// The pieces and vertices of an arrangement that a TIN inserts (1 each), e.g. the tile's (pipeline/tile_lines.h).
-struct LineChoice {
-  std::vector<std::uint8_t> piece, vertex;
-};
-
 }  // namespace tinopt

@@ -101,7 +101,7 @@ TEST(LineArrangement, PiecesMeetOnlyAtVerticesAndEveryVertexHasOneNumber) {
     TriangulateOptions o;
     o.max_edge = seed % 2 ? 7.5 : 0;
     o.trim_long = false;
-    const TriangulateResult x = triangulate(pts, c, o), y = triangulate(pts, a, nullptr, o);
+    const TriangulateResult x = triangulate(pts, c, o), y = triangulate(pts, a, o);
     EXPECT_EQ(x.tin.triangles, y.tin.triangles);
     EXPECT_TRUE(x.tin.vertices == y.tin.vertices);
     EXPECT_EQ(x.constraint_vertex_number, y.constraint_vertex_number);
@@ -110,19 +110,47 @@ TEST(LineArrangement, PiecesMeetOnlyAtVerticesAndEveryVertexHasOneNumber) {
 }
 
 // The numbers do not depend on which points are triangulated, nor on which pieces a TIN inserts.
+// The part of `a` that a tile inserts, built as LineIndex::choose builds it: the pieces where `take` says so
+// (and the vertices they use), in the whole arrangement's order, the pieces' ends renumbered.
+LineArrangement part_of(const LineArrangement& a, const std::vector<char>& take) {
+  std::vector<Index> local(a.vertices.size(), kNone);
+  for (std::size_t k = 0; k < a.pieces.size(); ++k)
+    if (take[k]) local[a.pieces[k].a] = local[a.pieces[k].b] = 0;
+  LineArrangement part;
+  part.breaklines = a.breaklines;
+  part.lines = a.lines;
+  for (std::size_t v = 0; v < a.vertices.size(); ++v) {
+    if (local[v] == kNone) continue;
+    local[v] = static_cast<Index>(part.vertices.size());
+    part.vertices.push_back(a.vertices[v]);
+    part.number.push_back(a.number[v]);
+    part.kind.push_back(a.kind[v]);
+    part.sets_z.push_back(a.sets_z[v]);
+    part.z_spread.push_back(a.z_spread[v]);
+    part.points_at.push_back(a.points_at[v]);
+    part.made.push_back(a.made[v]);
+  }
+  for (std::size_t k = 0; k < a.pieces.size(); ++k)
+    if (take[k]) {
+      LineArrangement::Piece p = a.pieces[k];
+      p.a = local[p.a], p.b = local[p.b];
+      part.pieces.push_back(p);
+    }
+  return part;
+}
+
 TEST(LineArrangement, AChosenPartNamesItsVerticesAsTheWholeDoes) {
   const Constraints c = tangle(7);
   const LineArrangement a = arrange_lines(c, 0);
-  LineChoice half;
-  half.piece.assign(a.pieces.size(), 0);
-  half.vertex.assign(a.vertices.size(), 0);
-  for (std::size_t k = 0; k < a.pieces.size(); ++k)
-    if (a.pieces[k].ring || a.vertices[a.pieces[k].a].x < kX0 + 50)
-      half.piece[k] = 1, half.vertex[a.pieces[k].a] = half.vertex[a.pieces[k].b] = 1;
+  std::vector<char> take(a.pieces.size(), 0);
+  for (std::size_t k = 0; k < a.pieces.size(); ++k) take[k] = a.pieces[k].ring || a.vertices[a.pieces[k].a].x < kX0 + 50;
+  const LineArrangement half = part_of(a, take);
+  ASSERT_LT(half.pieces.size(), a.pieces.size());
+  ASSERT_LT(half.vertices.size(), a.vertices.size());
   Rng rng(5);
   std::vector<Vec3> pts;
   for (int k = 0; k < 900; ++k) pts.push_back({kX0 + rng.uniform(0, 100), kY0 + rng.uniform(0, 100), 100});
-  const TriangulateResult whole = triangulate(pts, a, nullptr), part = triangulate(pts, a, &half);
+  const TriangulateResult whole = triangulate(pts, a), part = triangulate(pts, half);
   std::map<std::int64_t, Vec3> named;
   for (std::size_t v = 0; v < whole.tin.vertices.size(); ++v)
     if (whole.constraint_vertex_number[v] >= 0) named[whole.constraint_vertex_number[v]] = whole.tin.vertices[v];
