@@ -7,13 +7,15 @@
 # the tiles N at a time with GNU parallel (default 1, so each tile's time is its own). TINOPT_BENCH_KERBS=K
 # adds K short 2D breaklines (kerbs, 6-20 m, draped by the plan) spread over the job, N's share of them over
 # N points (4 K over 4 N), given to the plan and to `run` alike; each tile's line_pieces (inserted, and read
-# from constraints.bin) are then printed.
+# from constraints.bin) are then printed. TINOPT_BENCH_PONDS=P adds a --boundary: an outline 5 m inside the
+# points' box with P ponds cut out of it (holes of 4-10 m, 25 m apart at least; 4 P over 4 N).
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 N=${1:-250000}
 TILE=${2:-400}
 JOBS=${TINOPT_BENCH_JOBS:-1}
 KERBS=${TINOPT_BENCH_KERBS:-0}
+PONDS=${TINOPT_BENCH_PONDS:-0}
 T=${TINOPT:-$ROOT/build/apps/tinopt}
 MAKE_TESTDATA=${MAKE_TESTDATA:-$ROOT/build/tools/make_testdata}
 WORK=${TMPDIR:-/tmp}/tinopt-tiles-scale
@@ -28,25 +30,41 @@ for n in "$N" $((4 * N)); do
   [ -f "$f" ] || "$MAKE_TESTDATA" --road "$n" "$f" >/dev/null
   rm -rf "$WORK/job-$n" "$WORK/out-$n" "$WORK/run-$n"
   lines=()
-  if [ "$KERBS" -gt 0 ]; then
-    k=$((KERBS * n / N))
-    python3 - "$f" "$k" "$WORK/kerbs-$n.geojson" <<'PY'
+  if [ "$KERBS" -gt 0 ] || [ "$PONDS" -gt 0 ]; then
+    python3 - "$f" "$((KERBS * n / N))" "$((PONDS * n / N))" "$WORK/kerbs-$n.geojson" "$WORK/ponds-$n.geojson" <<'PY'
 import json, math, random, sys
 xs, ys = [], []
 for line in open(sys.argv[1]):
     v = line.split()
     if len(v) >= 3 and not line.startswith("#"):
         xs.append(float(v[0])), ys.append(float(v[1]))
-x0, x1, y0, y1 = min(xs) + 30, max(xs) - 30, min(ys) + 30, max(ys) - 30
+x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
+kerbs, ponds = int(sys.argv[2]), int(sys.argv[3])
+def collection(geometries):
+    return {"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {}, "geometry": g} for g in geometries]}
 rng = random.Random(7)
-features = []
-for _ in range(int(sys.argv[2])):
-    x, y, a, l = rng.uniform(x0, x1), rng.uniform(y0, y1), rng.uniform(0, math.pi), rng.uniform(6, 20)
-    pts = [[x + t * l / 2 * math.cos(a), y + t * l / 2 * math.sin(a)] for t in (0, 1, 2)]
-    features.append({"type": "Feature", "properties": {}, "geometry": {"type": "LineString", "coordinates": pts}})
-json.dump({"type": "FeatureCollection", "features": features}, open(sys.argv[3], "w"))
+lines = []
+for _ in range(kerbs):
+    x, y, a, l = rng.uniform(x0 + 30, x1 - 30), rng.uniform(y0 + 30, y1 - 30), rng.uniform(0, math.pi), rng.uniform(6, 20)
+    lines.append({"type": "LineString", "coordinates": [[x + t * l / 2 * math.cos(a), y + t * l / 2 * math.sin(a)] for t in (0, 1, 2)]})
+json.dump(collection(lines), open(sys.argv[4], "w"))
+rng = random.Random(5)
+rings = [[[x0 + 5, y0 + 5], [x1 - 5, y0 + 5], [x1 - 5, y1 - 5], [x0 + 5, y1 - 5], [x0 + 5, y0 + 5]]]
+taken = set()
+for _ in range(100 * ponds):
+    if len(rings) > ponds:
+        break
+    u, v = rng.uniform(x0 + 30, x1 - 30), rng.uniform(y0 + 30, y1 - 30)
+    cell = (int(u // 25), int(v // 25))
+    if any((cell[0] + i, cell[1] + j) in taken for i in (-1, 0, 1) for j in (-1, 0, 1)):
+        continue
+    taken.add(cell)
+    h = rng.uniform(2, 5)
+    rings.append([[u - h, v - h], [u + h, v - h], [u + h, v + h], [u, v + 1.6 * h], [u - h, v + h], [u - h, v - h]])
+json.dump(collection([{"type": "Polygon", "coordinates": rings}]), open(sys.argv[5], "w"))
 PY
-    lines=(--breaklines "$WORK/kerbs-$n.geojson")
+    if [ "$KERBS" -gt 0 ]; then lines+=(--breaklines "$WORK/kerbs-$n.geojson"); fi
+    if [ "$PONDS" -gt 0 ]; then lines+=(--boundary "$WORK/ponds-$n.geojson"); fi
   fi
   "$T" tiles plan "$f" -o "$WORK/job-$n" --tile-size "$TILE" --no-html -q "${lines[@]}"
   ids=$("$T" tiles list "$WORK/job-$n")

@@ -85,6 +85,7 @@ if(NOT TINOPT_SANITIZE)
   foreach(bench tiles_scale run_stages)
     add_test(NAME Bench.${bench}Smoke COMMAND ${CMAKE_COMMAND} -E env TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/bench-${bench}
              TINOPT=$<TARGET_FILE:tinopt> MAKE_TESTDATA=$<TARGET_FILE:make_testdata> TINOPT_BENCH_KERBS=20
+             TINOPT_BENCH_PONDS=6
              bash ${PROJECT_SOURCE_DIR}/bench/${bench}.sh 3000 100)
     set_tests_properties(Bench.${bench}Smoke PROPERTIES TIMEOUT 300)
   endforeach()

@@ -17,7 +17,7 @@ static_assert(std::endian::native == std::endian::little, "the tile files are wr
 
 constexpr char kPointsMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'P', '1'};
 constexpr char kShareMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'R', '3'};
-constexpr char kConstraintsMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'C', '3'};
+constexpr char kConstraintsMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'C', '4'};
 constexpr char kOriginalsMagic[8] = {'T', 'I', 'N', 'O', 'P', 'T', 'O', '1'};
 constexpr int kMaxCells = 4096;
 
@@ -254,7 +254,16 @@ struct CellRecord {
   std::uint64_t first;
 };
 static_assert(sizeof(CellRecord) == 24);
-constexpr std::uint64_t kConstraintsHeader = 8 + 7 * 8;
+struct RingRecord {
+  std::uint32_t first, count;
+};
+static_assert(sizeof(RingRecord) == 8);
+struct ReferenceRecord {
+  double x, y;
+  std::uint8_t inside, every_ring, zero[6];
+};
+static_assert(sizeof(ReferenceRecord) == 24);
+constexpr std::uint64_t kConstraintsHeader = 8 + 8 * 8;
 
 }  // namespace
 
@@ -265,13 +274,23 @@ void write_tile_constraints(const std::string& path, const LineArrangement& a, c
   std::ofstream out(file.temp_path(), std::ios::binary);
   out.write(kConstraintsMagic, 8);
   for (std::uint64_t n : {std::uint64_t{a.breaklines}, std::uint64_t{a.lines}, std::uint64_t{a.vertices.size()},
-                          std::uint64_t{a.pieces.size()}, std::uint64_t{cells.always.size()},
-                          std::uint64_t{cells.cells.size()}, entries})
+                          std::uint64_t{a.pieces.size()}, std::uint64_t{cells.references.size()},
+                          std::uint64_t{cells.always.size()}, std::uint64_t{cells.cells.size()}, entries})
     put(out, n);
   for (std::size_t v = 0; v < a.vertices.size(); ++v)
     put(out, VertexRecord{a.vertices[v], a.number[v], a.z_spread[v], a.kind[v], a.sets_z[v], a.made[v], 0, a.points_at[v]});
   for (const LineArrangement::Piece& p : a.pieces)
     put(out, PieceRecord{p.a, p.b, p.line, static_cast<std::uint8_t>(p.ring | p.has_z << 1), {0, 0, 0}});
+  // Each ring's pieces: the lines come in order, so a ring's pieces follow one another.
+  std::vector<RingRecord> rings(a.lines - a.breaklines, RingRecord{0, 0});
+  for (std::size_t k = a.pieces.size(); k-- > 0;)
+    if (a.pieces[k].ring) {
+      RingRecord& r = rings[a.pieces[k].line - a.breaklines];
+      r.first = static_cast<std::uint32_t>(k), ++r.count;
+    }
+  put_all(out, rings);
+  for (const RingReference& r : cells.references)
+    put(out, ReferenceRecord{r.p.x, r.p.y, static_cast<std::uint8_t>(r.inside), static_cast<std::uint8_t>(r.every_ring), {}});
   put_all(out, cells.always);
   std::uint64_t first = 0;
   for (const auto& [key, list] : cells.cells) {
@@ -293,6 +312,7 @@ ConstraintsFile::ConstraintsFile(const std::string& path) : in_(new Impl{Reader(
   lines_ = in.get<std::uint64_t>("the line count");
   vertices_ = in.get<std::uint64_t>("the vertex count");
   pieces_ = in.get<std::uint64_t>("the piece count");
+  references_ = in.get<std::uint64_t>("the count of tiles' reference points");
   const auto always = in.get<std::uint64_t>("the count of entries every tile inserts");
   cells_ = in.get<std::uint64_t>("the cell count");
   entries_ = in.get<std::uint64_t>("the cell entry count");
@@ -305,6 +325,8 @@ ConstraintsFile::ConstraintsFile(const std::string& path) : in_(new Impl{Reader(
   };
   section(vertices_, sizeof(VertexRecord), "vertices");
   section(pieces_, sizeof(PieceRecord), "pieces");
+  section(lines_ - breaklines_, sizeof(RingRecord), "rings");
+  section(references_, sizeof(ReferenceRecord), "reference points");
   section(always, 4, "entries every tile inserts");
   section(cells_, sizeof(CellRecord), "cells");
   section(entries_, 4, "cell entries");
@@ -313,7 +335,9 @@ ConstraintsFile::ConstraintsFile(const std::string& path) : in_(new Impl{Reader(
     in.fail(8, "claims more vertices or pieces than an entry can name");
   vertex_at_ = kConstraintsHeader;
   piece_at_ = vertex_at_ + vertices_ * sizeof(VertexRecord);
-  const std::uint64_t always_at = piece_at_ + pieces_ * sizeof(PieceRecord);
+  ring_at_ = piece_at_ + pieces_ * sizeof(PieceRecord);
+  reference_at_ = ring_at_ + (lines_ - breaklines_) * sizeof(RingRecord);
+  const std::uint64_t always_at = reference_at_ + references_ * sizeof(ReferenceRecord);
   cell_at_ = always_at + always * 4;
   entry_at_ = cell_at_ + cells_ * sizeof(CellRecord);
   in.seek(always_at);
@@ -356,6 +380,29 @@ LineArrangement::Piece ConstraintsFile::piece(std::uint32_t k) {
     in.fail(at, "a bad piece (vertices " + std::to_string(p.a) + " and " + std::to_string(p.b) + ", line " +
                     std::to_string(p.line) + ")");
   return p;
+}
+
+std::array<std::uint32_t, 2> ConstraintsFile::ring(std::uint64_t r) {
+  Reader& in = in_->in;
+  const std::uint64_t at = ring_at_ + r * sizeof(RingRecord);
+  if (r >= lines_ - breaklines_) in.fail(at, "no ring " + std::to_string(r));
+  in.seek(at);
+  const auto rec = in.get<RingRecord>("a ring");
+  if (rec.first > pieces_ || rec.count > pieces_ - rec.first)
+    in.fail(at, "ring " + std::to_string(r) + " names pieces beyond the file");
+  return {rec.first, rec.count};
+}
+
+RingReference ConstraintsFile::reference(std::uint64_t tile) {
+  Reader& in = in_->in;
+  const std::uint64_t at = reference_at_ + tile * sizeof(ReferenceRecord);
+  if (tile >= references_) in.fail(at, "no reference point for tile " + std::to_string(tile));
+  in.seek(at);
+  const auto r = in.get<ReferenceRecord>("a reference point");
+  if (!std::isfinite(r.x) || !std::isfinite(r.y) || r.inside > 1 || r.every_ring > 1 ||
+      std::any_of(std::begin(r.zero), std::end(r.zero), [](std::uint8_t b) { return b != 0; }))
+    in.fail(at, "tile " + std::to_string(tile) + "'s reference point is not finite or has a bad flag");
+  return {{r.x, r.y, 0}, r.inside == 1, r.every_ring == 1};
 }
 
 std::vector<std::uint32_t> ConstraintsFile::cell_at(std::uint64_t i, std::int64_t& gx, std::int64_t& gy) {
@@ -417,6 +464,12 @@ LineArrangement read_tile_constraints(const std::string& path) {
   a.lines = f.lines();
   for (std::uint32_t v = 0; v < f.vertices(); ++v) f.vertex(v).append_to(a);
   for (std::uint32_t k = 0; k < f.pieces(); ++k) a.pieces.push_back(f.piece(k));
+  for (std::uint64_t r = 0; r < a.lines - a.breaklines; ++r) {
+    const auto [first, count] = f.ring(r);
+    for (std::uint32_t k = first; k < first + count; ++k)
+      if (a.pieces[k].line != a.breaklines + r) throw Error(path + ": ring " + std::to_string(r) + " names a piece of another line");
+  }
+  for (std::uint64_t t = 0; t < f.references(); ++t) f.reference(t);
   std::pair<std::int64_t, std::int64_t> last{std::numeric_limits<std::int64_t>::min(), 0};
   for (std::uint64_t i = 0; i < f.cells(); ++i) {
     std::int64_t gx, gy;

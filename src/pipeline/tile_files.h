@@ -9,14 +9,16 @@
 // the optimised TIN: uint64 triangles, each 3 int32 into those vertices; then uint64 constrained edges, each 2
 // int32, and uint64 breakline edges, each 3 int32 (from, to, line).
 // Constraints (constraints.bin): the lines' arrangement (triangulate/line_arrangement.h), in the frame, the 2D
-// lines draped by the plan, indexed by cell so that a tile reads only what lies near it: "TINOPTC3", uint64
-// breaklines, lines, vertices V, pieces P, always-inserted entries A, cells C, cell entries E; then V vertices of
-// 48 bytes (x y z doubles, int64 number, double crossing spread, uint8 kind, uint8 z flag, uint8 1 when a line
-// point made it, a zero byte, uint32 line points there); P pieces of 16 bytes (int32 a, int32 b, uint32 line,
-// uint8 flags: 1 ring, 2 has z; 3 zero bytes); A uint32 entries; C cells of 24 bytes (int64 gx, int64 gy,
-// uint64 first entry), ordered by (gy, gx), each holding the entries up to the next cell's first; E uint32
-// entries. An entry names a piece, or with bit 31 set a vertex that no piece uses (pipeline/tile_lines.h says
-// which cells list what).
+// lines draped by the plan, indexed by cell so that a tile reads only what lies near it: "TINOPTC4", uint64
+// breaklines, lines, vertices V, pieces P, tiles' reference points T, always-inserted entries A, cells C, cell
+// entries E; then V vertices of 48 bytes (x y z doubles, int64 number, double crossing spread, uint8 kind, uint8
+// z flag, uint8 1 when a line point made it, a zero byte, uint32 line points there); P pieces of 16 bytes (int32
+// a, int32 b, uint32 line, uint8 flags: 1 ring, 2 has z; 3 zero bytes); lines - breaklines rings of 8 bytes
+// (uint32 first piece, uint32 pieces: a ring's pieces follow one another); T reference points of 24 bytes, one
+// per tile (x y doubles, uint8 1 when the rings put it inside, uint8 1 when it inserts every ring, 6 zero
+// bytes); A uint32 entries; C cells of 24 bytes (int64 gx, int64 gy, uint64 first entry), ordered by (gy, gx),
+// each holding the entries up to the next cell's first; E uint32 entries. An entry names a piece, or with bit
+// 31 set a vertex that no piece uses (pipeline/tile_lines.h says which cells list what).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -69,9 +71,16 @@ TileShare read_tile_share(const std::string& path);
 
 // Which entries (pieces, or kCellVertex | vertex) each cell (gy, gx) lists, and those every tile inserts.
 inline constexpr std::uint32_t kCellVertex = 0x80000000u;
+// A point of a tile's box on no ring, and whether the rings put it inside (even-odd): where a tile that leaves
+// rings out learns what those put it in (pipeline/tile_lines.h). every_ring: the tile inserts every ring.
+struct RingReference {
+  Vec3 p;
+  bool inside = false, every_ring = false;
+};
 struct LineCells {
   std::map<std::pair<std::int64_t, std::int64_t>, std::vector<std::uint32_t>> cells;  // (gy, gx)
   std::vector<std::uint32_t> always;
+  std::vector<RingReference> references;  // per tile of the job
 };
 void write_tile_constraints(const std::string& path, const LineArrangement& lines, const LineCells& cells);
 
@@ -94,9 +103,12 @@ class ConstraintsFile {
   std::uint64_t vertices() const { return vertices_; }
   std::uint64_t pieces() const { return pieces_; }
   std::uint64_t cells() const { return cells_; }
+  std::uint64_t references() const { return references_; }
   const std::vector<std::uint32_t>& always() const { return always_; }
   Vertex vertex(std::uint32_t v);
   LineArrangement::Piece piece(std::uint32_t k);
+  std::array<std::uint32_t, 2> ring(std::uint64_t r);  // ring r's first piece and its piece count
+  RingReference reference(std::uint64_t tile);
   // The entries of cell (gx, gy) (none when it lists none), found by bisection; cell_at reads the i-th cell.
   std::vector<std::uint32_t> cell(std::int64_t gx, std::int64_t gy);
   std::vector<std::uint32_t> cell_at(std::uint64_t i, std::int64_t& gx, std::int64_t& gy);
@@ -104,8 +116,8 @@ class ConstraintsFile {
  private:
   struct Impl;
   std::unique_ptr<Impl> in_;
-  std::uint64_t breaklines_ = 0, lines_ = 0, vertices_ = 0, pieces_ = 0, cells_ = 0, entries_ = 0;
-  std::uint64_t vertex_at_ = 0, piece_at_ = 0, cell_at_ = 0, entry_at_ = 0;  // byte offsets of the sections
+  std::uint64_t breaklines_ = 0, lines_ = 0, vertices_ = 0, pieces_ = 0, references_ = 0, cells_ = 0, entries_ = 0;
+  std::uint64_t vertex_at_ = 0, piece_at_ = 0, ring_at_ = 0, reference_at_ = 0, cell_at_ = 0, entry_at_ = 0;  // byte offsets
   std::vector<std::uint32_t> always_;
   void check_entry(std::uint64_t at, std::uint32_t e) const;
   std::vector<std::uint32_t> entries_of(std::uint64_t i, std::uint64_t first);  // of the i-th cell, which starts at `first`

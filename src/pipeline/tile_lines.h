@@ -1,9 +1,18 @@
 // Which pieces of the lines' arrangement (triangulate/line_arrangement.h) a tile inserts: those that pass
-// near its loaded cells, and the rings whole. The plan indexes the pieces by cell (index_line_cells) into
-// constraints.bin; a tile reads the cells it asks about and nothing else (LineIndex). The finality test
-// (tile_source.h) asks the index about what a tile left out, so that a tile loads the cells of every piece
-// that could change a triangle it keeps. Private to pipeline/.
+// near its loaded cells, and of the rings every one that passes near, whole. The plan indexes the pieces by cell
+// (index_line_cells) into constraints.bin; a tile reads the cells it asks about and nothing else (LineIndex). The
+// finality test (tile_source.h) asks the index about what a tile left out, so that a tile loads the cells of
+// every piece that could change a triangle it keeps. Private to pipeline/.
+//
+// Rings a tile leaves out pass through none of its loaded cells, so they meet neither the tile's box nor a
+// triangle it keeps (those are final, and the finality test asks about every piece that meets one). Each such
+// ring thus has the box and every kept triangle on one side. The plan gives each tile a point of its box on no
+// ring and its even-odd side among all rings (RingReference); the tile counts the side among the rings it
+// inserted at that point, and the difference is what the rings left out add everywhere it keeps triangles
+// (LineArrangement::beyond_inside). Tile 0 owns the triangles that only the lines' vertices make where no tile is
+// (tiles.h), wherever they lie: where the job can have such triangles, it inserts every ring.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -20,19 +29,30 @@ namespace tinopt {
 struct CellSet;
 struct CellBox;
 
-// Each breakline piece by the cells of points along it half a cell apart, each vertex that no piece uses by
-// its cell. Rings, and pieces with a vertex where no tile is (beyond the job's cells `all`, or in a tile
-// without points: tile 0 counts those vertices), are always inserted.
+// Each piece by the cells of points along it half a cell apart, each vertex that no piece uses by its cell, and
+// each tile's RingReference (with every_ring for tile 0 unless every line vertex lies in a tile and the tiles
+// fill their box). Pieces with a vertex where no tile is (beyond the job's cells `all`, or in a tile
+// without points: tile 0 counts those vertices), and every piece of a ring with such a piece, are always inserted.
 LineCells index_line_cells(const LineArrangement& lines, const TileJob& job, const TileGrid& g, const CellBox& all);
+
+// The ring pieces (u, v) that cross the ray from p towards +x, counted by exact predicates (a piece counts
+// when one end lies above p and the other not), so that the plan and a tile count alike: p is inside the rings
+// counted when `crossings` is odd. `on` counts the pieces p lies on; then the count says nothing.
+struct RayCrossings {
+  Vec3 p;
+  std::size_t crossings = 0, on = 0;
+  void add(const Vec3& u, const Vec3& v);
+};
 
 class LineIndex {
  public:
-  // Opens constraints.bin: its header and the entries every tile inserts now, each cell when first asked.
-  explicit LineIndex(const std::string& path);
+  // Opens constraints.bin for tile `tile`: its header and the entries every tile inserts now, each cell when
+  // first asked.
+  LineIndex(const std::string& path, int tile);
 
-  // The lines a TIN of the loaded cells inserts, all of them (triangulate() with no choice): the chosen
-  // vertices and pieces in the order of the whole arrangement, which is the order they are inserted in,
-  // with the numbers that name them in every tile. Valid until the next call.
+  // The lines a TIN of the loaded cells inserts: the chosen vertices and pieces in the order of the whole
+  // arrangement, which is the order they are inserted in, with the numbers that name them in every tile; the
+  // side the rings left out put the tile on. Valid until the next call.
   const LineArrangement& choose(const CellSet& loaded);
 
   // Whether something the last choice left out, indexed at cell (gx, gy), changes the triangle abc in the TIN
@@ -57,7 +77,14 @@ class LineIndex {
   void read_entry(std::uint32_t e);
   const Vec3& position(std::uint32_t v) const { return vertices_.at(v).p; }
 
+  // Ring r's pieces, each read once.
+  const std::array<std::uint32_t, 2>& ring_pieces(std::uint32_t r);
+
+  std::string path_;
+  int tile_;
   ConstraintsFile file_;
+  RingReference reference_;
+  std::unordered_map<std::uint32_t, std::array<std::uint32_t, 2>> rings_;  // first piece and count, by ring
   std::unordered_map<std::pair<std::int64_t, std::int64_t>, std::vector<std::uint32_t>, CellHash> listed_, cells_;  // (gx, gy)
   std::unordered_map<std::uint32_t, ConstraintsFile::Vertex> vertices_;  // by their index in the whole arrangement
   std::unordered_map<std::uint32_t, LineArrangement::Piece> pieces_;     // the same, ends named likewise

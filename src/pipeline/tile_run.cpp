@@ -181,7 +181,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
   const GeometryFrame& frame = job.frame;  // the tile files are in it already
   std::vector<std::uint64_t> vid;  // global id of each TIN vertex
   std::optional<LineIndex> line_index;
-  if (job.constraints) line_index.emplace((fs::path(job.dir) / "constraints.bin").string());
+  if (job.constraints) line_index.emplace((fs::path(job.dir) / "constraints.bin").string(), id);
   const LineArrangement no_lines;
   const LineArrangement* lines = &no_lines;  // the lines this round inserts
   std::vector<std::uint64_t> constrained_keys;  // of the TIN's constrained edges, sorted

@@ -152,7 +152,7 @@ class Builder {
   }
 
   // Faces inside the rings by the even-odd rule: a flood fill from outside that changes side across every
-  // ring segment (twice across an edge two rings share).
+  // ring segment (twice across an edge two rings share). Outside is inside when rings left out enclose it.
   std::vector<char> inside_faces() {
     std::unordered_map<std::uint64_t, int> ring_edges;
     for (const Segment& s : segments_) {
@@ -167,7 +167,7 @@ class Builder {
     for (auto f = t_.all_faces_begin(); f != t_.all_faces_end(); ++f) f->info().id = nf++;
     std::vector<char> side(static_cast<std::size_t>(nf), -1);
     std::vector<Cdtp::Face_handle> stack{t_.infinite_face()};
-    side[t_.infinite_face()->info().id] = 0;
+    side[t_.infinite_face()->info().id] = a_->beyond_inside;
     while (!stack.empty()) {
       const Cdtp::Face_handle f = stack.back();
       stack.pop_back();
@@ -188,7 +188,7 @@ class Builder {
 
   void convert() {
     std::vector<char> side;
-    const bool clip = a_->lines > a_->breaklines;  // rings: every tile inserts them whole
+    const bool clip = a_->lines > a_->breaklines;  // rings: a tile inserts those near it whole
     if (clip) side = inside_faces();
     std::vector<Cdtp::Face_handle> faces;
     for (auto f = t_.finite_faces_begin(); f != t_.finite_faces_end(); ++f)
@@ -207,7 +207,7 @@ class Builder {
         tin.vertices.push_back(vertices_[v]);
         r_.constraint_vertex_number.push_back(v < data_vertices_ ? -1 : number_[v - data_vertices_]);
       }
-    if (faces.empty()) throw Error("the boundary encloses none of the points' triangles: the TIN would be empty");
+    if (faces.empty() && !a_->part) throw Error("the boundary encloses none of the points' triangles: the TIN would be empty");
     tin.triangles.resize(faces.size());
     tin.neighbours.resize(faces.size());
     for (std::size_t k = 0; k < faces.size(); ++k) {

@@ -40,6 +40,10 @@ struct LineArrangement {
   std::vector<std::uint8_t> made;
   std::size_t breaklines = 0;            // lines [0, breaklines) are breaklines, the rest rings
   std::size_t lines = 0;
+  // A tile's part of the arrangement (pipeline/tile_lines.h) leaves out the rings far from the tile. Those put
+  // the whole tile on one side; beyond_inside says inside (an odd number of them enclose it), so that the TIN's
+  // outside counts as inside once more. Such a TIN may come out empty: the tile lies outside the rings.
+  bool part = false, beyond_inside = false;
   bool empty() const { return lines == 0; }
 };
 

@@ -44,6 +44,7 @@ LineCells some_cells(const LineArrangement& a, std::uint64_t seed) {
       cells.cells[{static_cast<std::int64_t>(rng.below(9)) - 4, static_cast<std::int64_t>(rng.below(9)) - 4}].push_back(k);
   }
   cells.cells[{7, -3}].push_back(kCellVertex | static_cast<std::uint32_t>(a.vertices.size() - 1));
+  for (int t = 0; t < 3; ++t) cells.references.push_back({{512000 + rng.uniform(0, 300), 5401000 + rng.uniform(0, 300), 0}, rng.below(2) == 1});
   return cells;
 }
 
@@ -97,6 +98,18 @@ TEST(TileConstraintsFile, EveryCellIsFoundAndTheWholeFileReadsBackAsTheArrangeme
     EXPECT_GE(at_shared, 1u);  // the shared point
     ConstraintsFile f(path.string());
     EXPECT_EQ(f.always(), cells.always);
+    ASSERT_EQ(f.references(), cells.references.size());
+    for (std::size_t t = 0; t < cells.references.size(); ++t) {
+      const RingReference r = f.reference(t);
+      EXPECT_TRUE(r.p.x == cells.references[t].p.x && r.p.y == cells.references[t].p.y) << t;
+      EXPECT_EQ(r.inside, cells.references[t].inside) << t;
+    }
+    // The ring's pieces, and only those, by the ring table.
+    const auto [first, count] = f.ring(0);
+    std::size_t ring_pieces = 0;
+    for (const LineArrangement::Piece& p : a.pieces) ring_pieces += p.ring;
+    EXPECT_EQ(count, ring_pieces);
+    for (std::uint32_t k = 0; k < a.pieces.size(); ++k) EXPECT_EQ(a.pieces[k].ring, k >= first && k < first + count) << k;
     for (const auto& [key, list] : cells.cells) EXPECT_EQ(f.cell(key.second, key.first), list) << key.second << " " << key.first;
     for (std::int64_t gy = -6; gy <= 8; ++gy)
       for (std::int64_t gx = -6; gx <= 6; ++gx)
@@ -113,11 +126,15 @@ TEST(TileConstraintsFile, ABadRecordIsRefusedWithTheFileAndItsByteOffset) {
   write_tile_constraints(good.string(), a, some_cells(a, 3));
   const std::string b = bytes_of(good);
   ASSERT_EQ(error_of(good), "");
-  const std::size_t vertices = 64, pieces = vertices + 48 * a.vertices.size();
+  const std::size_t vertices = 72, pieces = vertices + 48 * a.vertices.size();
   struct Case {
     std::string bytes, message;
   };
-  std::string nan = b, entry = b, order = b, piece = b;
+  std::string nan = b, entry = b, order = b, piece = b, ring = b, reference = b;
+  const std::size_t rings = pieces + 16 * a.pieces.size(), references = rings + 8 * (a.lines - a.breaklines);
+  const std::uint32_t too_many = static_cast<std::uint32_t>(a.pieces.size());
+  ring.replace(rings + 4, 4, reinterpret_cast<const char*>(&too_many), 4);  // ring 0's piece count
+  reference[references + 16] = 2;  // tile 0's inside flag
   const double not_a_number = std::nan("");
   nan.replace(vertices + 48 + 8, 8, reinterpret_cast<const char*>(&not_a_number), 8);  // vertex 1's y
   const std::uint32_t beyond = static_cast<std::uint32_t>(a.pieces.size());
@@ -127,17 +144,19 @@ TEST(TileConstraintsFile, ABadRecordIsRefusedWithTheFileAndItsByteOffset) {
     std::memcpy(&n, b.data() + at, 8);
     return n;
   };
-  const std::size_t cells_at = b.size() - 4 * count(56) - 24 * count(48);  // the cells, then their entries
+  const std::size_t cells_at = b.size() - 4 * count(64) - 24 * count(56);  // the cells, then their entries
   std::swap_ranges(order.begin() + cells_at, order.begin() + cells_at + 24, order.begin() + cells_at + 24);
   const std::int32_t itself = 0;
   piece.replace(pieces + 4, 4, reinterpret_cast<const char*>(&itself), 4);  // piece 0 from vertex 0 to vertex 0
   const Case cases[] = {{b.substr(0, b.size() - 4), "byte 8: claims more cell entries than the file holds"},
-                        {b + "x", "byte 64: its counts do not add up to its size"},
-                        {"TINOPTC2" + b.substr(8), "byte 0: not a tinopt tiles constraints file"},
+                        {b + "x", "byte 72: its counts do not add up to its size"},
+                        {"TINOPTC3" + b.substr(8), "byte 0: not a tinopt tiles constraints file"},
                         {nan, "byte " + std::to_string(vertices + 48) + ": vertex 1 is not finite"},
                         {entry, "which the file does not hold"},
                         {order, "out of order"},
-                        {piece, "byte " + std::to_string(pieces) + ": a bad piece (vertices 0 and 0"}};
+                        {piece, "byte " + std::to_string(pieces) + ": a bad piece (vertices 0 and 0"},
+                        {ring, "byte " + std::to_string(rings) + ": ring 0 names pieces beyond the file"},
+                        {reference, "byte " + std::to_string(references) + ": tile 0's reference point is not finite"}};
   for (const Case& c : cases) {
     write_bytes(bad, c.bytes);
     const std::string e = error_of(bad);

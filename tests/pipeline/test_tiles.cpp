@@ -694,6 +694,104 @@ TEST(TilesWithConstraints, LinesInAVoidReachEveryTileWhoseTrianglesTheyCross) {
   }
 }
 
+// An outline whose notch leaves the top right tile outside, and 30 ponds cut out of it: a tile inserts only the
+// rings that pass near it. The outline passes far from the inner tiles, which learn from the plan that it
+// encloses them; the tile outside it gets an empty TIN and owns nothing. Then the same with a lake around a
+// tile's square, which has no points, and two islands in it: their triangles have only the rings' vertices
+// and no tile, so tile 0 owns them, and inserts every ring (the lake passes far from it). Each merge is the
+// single run.
+TEST(TilesWithConstraints, EachTileInsertsOnlyTheRingsNearItAndTheMergeIsTheSingleRun) {
+  const terrains::RoadParams road{};
+  const terrains::Extent box = terrains::extent(road);
+  auto ground = [&](double x, double y) { return terrains::road_height(road, x, y); };
+  char buf[96];
+  auto ring = [&](const std::vector<std::array<double, 2>>& uv) {
+    std::string r;
+    for (std::size_t k = 0; k <= uv.size(); ++k) {
+      std::snprintf(buf, sizeof buf, "%s[%.17g, %.17g]", k ? ", " : "", box.x0 + uv[k % uv.size()][0], box.y0 + uv[k % uv.size()][1]);
+      r += buf;
+    }
+    return "[" + r + "]";
+  };
+  auto pond = [&](double u, double v, double h) {
+    return std::string(",").append(ring({{u - h, v - h}, {u + h, v - h}, {u + h, v + h}, {u, v + 1.6 * h}, {u - h, v + h}}));
+  };
+  auto in_empty = [](double u, double v) { return u >= 80 && u < 120 && v >= 80 && v < 120; };  // a 40 m tile
+  for (const bool empty_tile : {false, true}) {
+    TempDir tmp;
+    std::vector<Vec3> points;
+    for (const Vec3& p : terrains::sample_lidar(box, 20000, terrains::LidarPattern::Random, 4, ground))
+      if (!empty_tile || !in_empty(p.x - box.x0, p.y - box.y0)) points.push_back(p);
+    write_xyz(tmp / "p.xyz", points);
+    // The 40 m tiles' top right one, [160, 200]^2 here, lies 30 m beyond the notch: beyond its halo.
+    std::string polygon = ring({{5, 5}, {195, 5}, {195, 130}, {130, 130}, {130, 195}, {5, 195}});
+    test::Rng rng(8);
+    std::vector<std::array<double, 2>> ponds;
+    while (ponds.size() < 30) {
+      const double u = rng.uniform(15, 185), v = rng.uniform(15, 185);
+      bool clear = !(u > 120 && v > 120) && !(empty_tile && u > 70 && u < 130 && v > 70 && v < 130);
+      for (const auto& q : ponds) clear = clear && std::max(std::abs(q[0] - u), std::abs(q[1] - v)) > 12;
+      if (!clear) continue;
+      ponds.push_back({u, v});
+      polygon += pond(u, v, rng.uniform(2, 4));
+    }
+    // A lake around the empty tile, two islands in it where no tile is.
+    if (empty_tile) polygon += "," + ring({{75, 75}, {125, 75}, {125, 125}, {75, 125}}) + pond(92, 95, 3) + pond(108, 104, 3);
+    test::write_file(tmp / "area.geojson",
+                     R"({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {}, "geometry":
+                     {"type": "Polygon", "coordinates": [)" + polygon + "]}}]}");
+    RunOptions o = base_options(tmp / "p.xyz", Strategy::None);
+    o.constraints.boundary = {tmp / "area.geojson"};
+    const Tiled t = tiled_run(o, tmp / "job", tmp / "out", 40);
+    ASSERT_EQ(t.job.tiles.size(), empty_tile ? 24u : 25u);
+    single_run(o, tmp / "single");
+    std::size_t fewest = 1 << 30, most = 0, all = 0, outside = 0;
+    for (const json& st : t.merged.report["tiles"]["status"]) {
+      const std::size_t inserted = st["line_pieces"]["inserted"].get<std::size_t>();
+      all = st["line_pieces"]["of"].get<std::size_t>();
+      fewest = std::min(fewest, inserted);
+      if (st["tile"] != 0) most = std::max(most, inserted);
+      if (st["tile"] == 0) {
+        EXPECT_EQ(inserted == all, empty_tile) << inserted << " of " << all;
+      }
+      if (st["col"].get<std::int64_t>() * 40 >= box.x0 + 160 && st["row"].get<std::int64_t>() * 40 >= box.y0 + 160) {
+        ++outside;
+        // Its TIN is empty, unless rings every tile inserts (those with a vertex where no tile is) add theirs.
+        if (!empty_tile) {
+          EXPECT_EQ(st["tin_triangles"], 0) << st.dump();
+        }
+        EXPECT_EQ(st["owned_triangles"]["delaunay"], 0) << st["tile"];
+        EXPECT_EQ(st["constraints"]["points_outside_boundary"], st["points"]) << st["tile"];
+      }
+    }
+    EXPECT_EQ(outside, 1u);
+    EXPECT_GT(all, 150u);
+    EXPECT_LT(fewest, all / 5);  // an inner tile: a few ponds, no outline
+    EXPECT_LT(most, all * 2 / 3);
+    const Tin merged = read_tin(tmp / "out/delaunay.ply"), single = read_tin(tmp / "single/delaunay.ply");
+    EXPECT_EQ(merged.triangles.size(), single.triangles.size());
+    EXPECT_TRUE(triangle_set(merged) == triangle_set(single));
+    const json a = read_json(tmp / "out/report.json"), b = read_json(tmp / "single/report.json");
+    for (const char* k : {"constrained_edges", "vertices_inserted", "vertices_on_points", "points_outside_boundary"})
+      EXPECT_EQ(a["constraints"][k], b["constraints"][k]) << k;
+    EXPECT_GT(b["constraints"]["points_outside_boundary"].get<int>(), 1500);
+    EXPECT_EQ(a["tins"]["delaunay"]["validation"], b["tins"]["delaunay"]["validation"]);
+    // The outline and the ponds.
+    EXPECT_EQ(b["tins"]["delaunay"]["validation"]["boundary_loops"].get<std::size_t>(), empty_tile ? 34u : 31u);
+    for (const char* w : {"delaunay", "optimized"})
+      EXPECT_EQ(a["contours"][w]["features"], b["contours"][w]["features"]) << w;
+    EXPECT_EQ(ends_inside(merged, tmp / "out/contours-delaunay.geojson"), 0u);
+    if (empty_tile) continue;
+    // Annealed, the empty TIN too: the merge is valid, with the outline and every pond.
+    RunOptions annealed = o;
+    annealed.optimize.strategy = Strategy::Anneal;
+    tiled_run(annealed, tmp / "job-anneal", tmp / "out-anneal", 40);
+    const Validation v = validate(read_tin(tmp / "out-anneal/optimized.ply"), {.terrain = true});
+    EXPECT_TRUE(v.ok) << (v.problems.empty() ? "" : v.problems.front());
+    EXPECT_EQ(v.boundary_loops, 31u);
+  }
+}
+
 TEST(TilesWithConstraints, A2DLinePointOutsideThePointsIsRefusedByThePlan) {
   TempDir tmp;
   write_xyz(tmp / "p.xyz", test::random_points(200, 3));  // in a 100 m square
