@@ -105,14 +105,10 @@ LineCells index_line_cells(const LineArrangement& lines, const TileJob& job, con
       const auto it = rows.find(t.row);
       out.references.push_back(ring_reference(lines, it == rows.end() ? none : it->second, tile_box(g, t)));
     }
-    // Tile 0 owns the triangles that only the lines' vertices make where no tile is (tiles.h), wherever they
-    // lie, and inserts every ring for them. There are none when every vertex of the lines lies in a tile and
-    // the tiles fill their box, which then holds every triangle's centroid.
-    bool everywhere = std::all_of(lines.vertices.begin(), lines.vertices.end(), within);
-    const std::uint64_t box_tiles = static_cast<std::uint64_t>((all.x1 - all.x0) / kTileCells) *
-                                    static_cast<std::uint64_t>((all.y1 - all.y0) / kTileCells);
-    everywhere = everywhere && job.tiles.size() == box_tiles;
-    if (!out.references.empty()) out.references[0].every_ring = !everywhere;
+    // Tile 0 owns the triangles with no corner in a tile (tiles.h), wherever they lie, and inserts every ring
+    // for them. There are none when every vertex of the lines lies in a tile.
+    if (!out.references.empty())
+      out.references[0].every_ring = !std::all_of(lines.vertices.begin(), lines.vertices.end(), within);
   }
   return out;
 }
@@ -184,7 +180,8 @@ const LineArrangement& LineIndex::choose(const CellSet& loaded) {
   for (std::uint32_t e : file_.always()) take(e);
   for (const auto& [gy, gx] : loaded.cells)
     for (std::uint32_t e : cell(gx, gy)) take(e);
-  // The rings that pass near, whole; or every ring where the plan says so (tile 0, sometimes).
+  // The rings that pass near, whole; or every ring where the plan says so (tile 0, when a line vertex lies
+  // where no tile is).
   std::vector<std::uint32_t> rings;
   if (reference_.every_ring) {
     for (std::uint32_t r = 0; r < file_.lines() - file_.breaklines(); ++r) rings.push_back(r);

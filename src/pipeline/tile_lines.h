@@ -9,8 +9,10 @@
 // ring thus has the box and every kept triangle on one side. The plan gives each tile a point of its box on no
 // ring and its even-odd side among all rings (RingReference); the tile counts the side among the rings it
 // inserted at that point, and the difference is what the rings left out add everywhere it keeps triangles
-// (LineArrangement::beyond_inside). Tile 0 owns the triangles that only the lines' vertices make where no tile is
-// (tiles.h), wherever they lie: where the job can have such triangles, it inserts every ring.
+// (LineArrangement::beyond_inside). A triangle with a corner in a tile but none of its own, which only the lines'
+// vertices make where no tile is, goes to a tile that holds a corner (tiles.h): it meets that tile's box. Tile 0
+// owns those with no corner in any tile, wherever they lie: where a line vertex lies outside every tile, it
+// inserts every ring.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -30,8 +32,7 @@ struct CellSet;
 struct CellBox;
 
 // Each piece by the cells of points along it half a cell apart, each vertex that no piece uses by its cell, and
-// each tile's RingReference (with every_ring for tile 0 unless every line vertex lies in a tile and the tiles
-// fill their box). Pieces with a vertex where no tile is (beyond the job's cells `all`, or in a tile
+// each tile's RingReference (with every_ring for tile 0 unless every line vertex lies in a tile). Pieces with a vertex where no tile is (beyond the job's cells `all`, or in a tile
 // without points: tile 0 counts those vertices), and every piece of a ring with such a piece, are always inserted.
 LineCells index_line_cells(const LineArrangement& lines, const TileJob& job, const TileGrid& g, const CellBox& all);
 

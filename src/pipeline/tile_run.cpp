@@ -238,7 +238,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
         return std::max({a.x, b.x, c.x}) >= core.x0 && std::min({a.x, b.x, c.x}) <= core.x1 &&
                std::max({a.y, b.y, c.y}) >= core.y0 && std::min({a.y, b.y, c.y}) <= core.y1;
       };
-      // Those it owns too: tile 0 owns the triangles only lines made where no tile holds points (tile_share.cpp).
+      // Those it owns too: the triangles only lines made where no tile holds points (tile_share.cpp).
       const bool trims = o.triangulate.max_edge > 0;
       const std::vector<char> owns = job.constraints || trims ? owned_triangles(job, g, tin, vid, id) : std::vector<char>{};
       const Blockers blockers(tin, tr.constrained_edges, g);

@@ -18,7 +18,21 @@ std::vector<char> owned_triangles(const TileJob& job, const TileGrid& grid, cons
     int owner = job.tile_at(key.col, key.row);
     if (owner < 0) {
       const std::uint64_t first = std::min({vid[tri[0]], vid[tri[1]], vid[tri[2]]}) >> kTileIdShift;
-      owner = first == kConstraintTile ? 0 : static_cast<int>(first);  // corners the lines made only: tile 0
+      owner = first == kConstraintTile ? -1 : static_cast<int>(first);
+    }
+    // Corners the lines made only: the tile that holds the first of them that a tile holds, else tile 0. A
+    // tile that holds a corner meets the triangle, which is final there, and its rings' side holds there too.
+    if (owner < 0) {
+      std::array<Index, 3> corners = tri;
+      std::sort(corners.begin(), corners.end(), [&](Index a, Index b) { return vid[a] < vid[b]; });
+      owner = 0;
+      for (Index c : corners) {
+        const TileKey k = grid.tile_of(tin.vertices[c].x, tin.vertices[c].y);
+        if (const int holder = job.tile_at(k.col, k.row); holder >= 0) {
+          owner = holder;
+          break;
+        }
+      }
     }
     owned[t] = owner == tile;
   }

@@ -14,10 +14,11 @@
 //   the same way in every tile.
 // - Ownership: a triangle belongs to the tile that holds its centroid (computed from sorted coordinates, so
 //   both sides get the same bits), or, when no tile holds points there, to the tile of its first vertex
-//   (smallest global id), or to tile 0 when only lines made its corners.
+//   (smallest global id); when only lines made its corners, to the tile that holds the first corner a tile
+//   holds, or to tile 0 when none does.
 // - Constraints: the plan drapes the 2D lines and arranges all lines once (their vertices and crossings are
 //   the same everywhere). A tile inserts the pieces near the cells it loaded and every ring near them whole
-//   (tile 0 every ring); a triangle is final when no point or piece it left out could change it, and the
+//   (tile 0 every ring where a triangle can have no corner in a tile); a triangle is final when no point or piece it left out could change it, and the
 //   rings it left out put it inside or outside as a whole (tile_lines.h). Constrained edges stay locked.
 // - --max-edge: the peeling order is geometric (triangulate/trim.h), so a cluster of long triangles (joined
 //   by shared corners) peels the same in every TIN that holds it whole; a tile loads more cells until every

@@ -696,10 +696,12 @@ TEST(TilesWithConstraints, LinesInAVoidReachEveryTileWhoseTrianglesTheyCross) {
 
 // An outline whose notch leaves the top right tile outside, and 30 ponds cut out of it: a tile inserts only the
 // rings that pass near it. The outline passes far from the inner tiles, which learn from the plan that it
-// encloses them; the tile outside it gets an empty TIN and owns nothing. Then the same with a lake around a
-// tile's square, which has no points, and two islands in it: their triangles have only the rings' vertices
-// and no tile, so tile 0 owns them, and inserts every ring (the lake passes far from it). Each merge is the
-// single run.
+// encloses them; the tile outside it gets an empty TIN and owns nothing. Then the same with a tile's square
+// without points, in two ways. A lake around it with two islands in it: the islands' triangles have no corner
+// in a tile, so tile 0 owns them and inserts every ring (the lake passes far from it). Or a moat around it and
+// an island inside, their vertices in the tiles beside it: the island's triangles across the square, which only
+// its vertices make, go to a tile holding a corner, which inserts both rings; tile 0 inserts neither, and would
+// not make them. Each merge is the single run.
 TEST(TilesWithConstraints, EachTileInsertsOnlyTheRingsNearItAndTheMergeIsTheSingleRun) {
   const terrains::RoadParams road{};
   const terrains::Extent box = terrains::extent(road);
@@ -716,9 +718,13 @@ TEST(TilesWithConstraints, EachTileInsertsOnlyTheRingsNearItAndTheMergeIsTheSing
   auto pond = [&](double u, double v, double h) {
     return std::string(",").append(ring({{u - h, v - h}, {u + h, v - h}, {u + h, v + h}, {u, v + 1.6 * h}, {u - h, v + h}}));
   };
-  auto in_empty = [](double u, double v) { return u >= 80 && u < 120 && v >= 80 && v < 120; };  // a 40 m tile
-  for (const bool empty_tile : {false, true}) {
+  enum Case { kFull, kIslands, kNested };
+  for (const Case c : {kFull, kIslands, kNested}) {
+    const bool empty_tile = c != kFull;
     TempDir tmp;
+    // No points in a 40 m tile (with the moat, in the island, a little wider).
+    const double e0 = c == kNested ? 79 : 80, e1 = c == kNested ? 121 : 120;
+    auto in_empty = [&](double u, double v) { return u >= e0 && u < e1 && v >= e0 && v < e1; };
     std::vector<Vec3> points;
     for (const Vec3& p : terrains::sample_lidar(box, 20000, terrains::LidarPattern::Random, 4, ground))
       if (!empty_tile || !in_empty(p.x - box.x0, p.y - box.y0)) points.push_back(p);
@@ -735,8 +741,9 @@ TEST(TilesWithConstraints, EachTileInsertsOnlyTheRingsNearItAndTheMergeIsTheSing
       ponds.push_back({u, v});
       polygon += pond(u, v, rng.uniform(2, 4));
     }
-    // A lake around the empty tile, two islands in it where no tile is.
-    if (empty_tile) polygon += "," + ring({{75, 75}, {125, 75}, {125, 125}, {75, 125}}) + pond(92, 95, 3) + pond(108, 104, 3);
+    auto square = [&](double a, double b) { return std::string(",").append(ring({{a, a}, {b, a}, {b, b}, {a, b}})); };
+    if (c == kIslands) polygon += square(75, 125) + pond(92, 95, 3) + pond(108, 104, 3);
+    if (c == kNested) polygon += square(74, 126) + square(79, 121);
     test::write_file(tmp / "area.geojson",
                      R"({"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {}, "geometry":
                      {"type": "Polygon", "coordinates": [)" + polygon + "]}}]}");
@@ -752,7 +759,7 @@ TEST(TilesWithConstraints, EachTileInsertsOnlyTheRingsNearItAndTheMergeIsTheSing
       fewest = std::min(fewest, inserted);
       if (st["tile"] != 0) most = std::max(most, inserted);
       if (st["tile"] == 0) {
-        EXPECT_EQ(inserted == all, empty_tile) << inserted << " of " << all;
+        EXPECT_EQ(inserted == all, c == kIslands) << inserted << " of " << all;
       }
       if (st["col"].get<std::int64_t>() * 40 >= box.x0 + 160 && st["row"].get<std::int64_t>() * 40 >= box.y0 + 160) {
         ++outside;
@@ -777,7 +784,7 @@ TEST(TilesWithConstraints, EachTileInsertsOnlyTheRingsNearItAndTheMergeIsTheSing
     EXPECT_GT(b["constraints"]["points_outside_boundary"].get<int>(), 1500);
     EXPECT_EQ(a["tins"]["delaunay"]["validation"], b["tins"]["delaunay"]["validation"]);
     // The outline and the ponds.
-    EXPECT_EQ(b["tins"]["delaunay"]["validation"]["boundary_loops"].get<std::size_t>(), empty_tile ? 34u : 31u);
+    EXPECT_EQ(b["tins"]["delaunay"]["validation"]["boundary_loops"].get<std::size_t>(), c == kFull ? 31u : c == kIslands ? 34u : 33u);
     for (const char* w : {"delaunay", "optimized"})
       EXPECT_EQ(a["contours"][w]["features"], b["contours"][w]["features"]) << w;
     EXPECT_EQ(ends_inside(merged, tmp / "out/contours-delaunay.geojson"), 0u);
