@@ -31,6 +31,7 @@ template <class T>
 std::vector<DuplicatePair> insert_points(T& t, const std::vector<Vec3>& points, const ProgressFn& progress,
                                          double upto) {
   const std::size_t n = points.size();
+  if (n == 0) return {};  // make_property_map would take the address of an empty vector's first element
   std::vector<K::Point_2> xy;
   xy.reserve(n);
   for (const Vec3& p : points) xy.emplace_back(p.x, p.y);
