@@ -93,7 +93,7 @@ RasterSummary rasterize(const Tin& tin, const RasterGrid& r, float nodata, std::
         members[fill[b]++] = static_cast<Index>(t);
     }
   }
-  spans = {};
+  std::vector<RowSpan>().swap(spans);  // freed before the bands' values (`= {}` would keep its capacity)
 
   const bool nan_nodata = std::isnan(nodata);
   std::vector<float> values(band_rows * r.width);

@@ -102,7 +102,7 @@ Reordering reorder_for_locality(Tin& tin) {
     }
     if (k == 1 || !split) old_t = sorted_by(triangle_key);
   });
-  triangle_key = {};
+  std::vector<std::uint32_t>().swap(triangle_key);  // freed now (`= {}` would keep its capacity)
   // Both renumberings gather from random places: ask for the rows 16 steps ahead, and for the rows a row
   // points to 8 steps ahead.
   std::vector<Index> new_v(old_v.size());

@@ -105,7 +105,7 @@ PilotReport run_pilot(const Tin& tin, const std::vector<Index>& old_vertex, cons
   // would leave a thread idle for much of it. A window's chains do not depend on the thread count.
   // The windows' options: the run's, without its locked edges (each window gets its own below).
   OptimizeOptions base = o;
-  base.locked_edges = {};
+  std::vector<std::array<Index, 2>>().swap(base.locked_edges);  // not just emptied: `= {}` keeps the copy's capacity
   base.chains = 2;  // chain 0 starts hot, chain 1 cold (chain_start)
   base.hot_factor = kPilotHotStart;  // the start the whole TIN gets if hot wins
   base.threads = 1;

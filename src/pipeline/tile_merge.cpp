@@ -1,4 +1,6 @@
 // tiles merge: the shares joined into one TIN pair, the contour pieces joined by topology, then the outputs of run.
+#include <malloc.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -137,31 +139,53 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
   stages.end();
 
   stages.begin("join", "Joining tiles");
-  struct Vertex {
+  // Every vertex of every share by global id, as 16-byte references into the shares rather than copies of
+  // the points; a share's vertex then maps to its merged index in one step. Ties (a point two tiles' triangles
+  // use) go in tile order, so the merge keeps the same copy whatever the sort does with equal keys.
+  struct Use {
     std::uint64_t id;
-    Vec3 p, original;
+    std::uint32_t share, k;
   };
-  std::vector<Vertex> all;
-  for (const TileShare& s : shares)
-    for (std::size_t k = 0; k < s.ids.size(); ++k)
-      all.push_back({s.ids[k], s.vertices[k], s.original.empty() ? Vec3{} : s.original[k]});
-  std::sort(all.begin(), all.end(), [](const Vertex& a, const Vertex& b) { return a.id < b.id; });
+  std::vector<Use> uses;
+  std::size_t n_uses = 0, n_delaunay = 0, n_optimized = 0, n_constrained = 0, n_breakline = 0;
+  for (const TileShare& s : shares) {
+    n_uses += s.ids.size();
+    n_delaunay += s.delaunay.size();
+    n_optimized += s.optimized.size();
+    n_constrained += s.constrained.size();
+    n_breakline += s.breakline_edges.size();
+  }
+  uses.reserve(n_uses);
+  for (std::size_t i = 0; i < shares.size(); ++i)
+    for (std::size_t k = 0; k < shares[i].ids.size(); ++k)
+      uses.push_back({shares[i].ids[k], static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(k)});
+  std::sort(uses.begin(), uses.end(), [](const Use& a, const Use& b) { return a.id != b.id ? a.id < b.id : a.share < b.share; });
+  std::size_t n_distinct = 0;
+  for (std::size_t k = 0; k < uses.size(); ++k) n_distinct += k == 0 || uses[k].id != uses[k - 1].id;
   std::vector<std::uint64_t> ids;
   PointsTin points;
   Tin& del = points.triangulation.tin;
-  for (std::size_t k = 0; k < all.size(); ++k) {
-    if (k > 0 && all[k].id == all[k - 1].id) {
-      if (!(all[k].p == all[k - 1].p))
+  ids.reserve(n_distinct);
+  del.vertices.reserve(n_distinct);
+  if (job.frame.geographic) points.original.reserve(n_distinct);
+  std::vector<std::vector<Index>> merged(shares.size());  // per share: its vertices' merged indices
+  for (std::size_t i = 0; i < shares.size(); ++i) merged[i].resize(shares[i].ids.size());
+  for (std::size_t k = 0; k < uses.size(); ++k) {
+    const Use& u = uses[k];
+    const TileShare& s = shares[u.share];
+    if (k > 0 && u.id == uses[k - 1].id) {
+      if (!(s.vertices[u.k] == shares[uses[k - 1].share].vertices[uses[k - 1].k]))
         throw Error(job.dir + ": two tiles disagree on the coordinates of point " +
-                    std::to_string(all[k].id & ((std::uint64_t{1} << kTileIdShift) - 1)) + " of tile " +
-                    std::to_string(all[k].id >> kTileIdShift));
-      continue;
+                    std::to_string(u.id & ((std::uint64_t{1} << kTileIdShift) - 1)) + " of tile " +
+                    std::to_string(u.id >> kTileIdShift));
+    } else {
+      ids.push_back(u.id);
+      del.vertices.push_back(s.vertices[u.k]);
+      if (job.frame.geographic) points.original.push_back(s.original.empty() ? Vec3{} : s.original[u.k]);
     }
-    ids.push_back(all[k].id);
-    del.vertices.push_back(all[k].p);
-    if (job.frame.geographic) points.original.push_back(all[k].original);
+    merged[u.share][u.k] = static_cast<Index>(ids.size() - 1);
   }
-  all = {};
+  std::vector<Use>().swap(uses);  // (`uses = {}` would keep the capacity)
   // The lines' vertices sort last (kConstraintTile): the data points come first.
   const std::size_t data_vertices = static_cast<std::size_t>(
       std::lower_bound(ids.begin(), ids.end(), kConstraintTile << kTileIdShift) - ids.begin());
@@ -171,21 +195,26 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
   Tin optimized;
   std::vector<std::array<Index, 2>>& constrained = points.triangulation.constrained_edges;
   std::vector<std::array<Index, 3>> breakline_edges;
-  for (const TileShare& s : shares) {
-    auto global = [&](Index v) {
-      return static_cast<Index>(std::lower_bound(ids.begin(), ids.end(), s.ids[v]) - ids.begin());
-    };
-    for (const Triangle& t : s.delaunay) del.triangles.push_back({global(t[0]), global(t[1]), global(t[2])});
-    for (const Triangle& t : s.optimized) optimized.triangles.push_back({global(t[0]), global(t[1]), global(t[2])});
-    for (const auto& e : s.constrained)
-      constrained.push_back({std::min(global(e[0]), global(e[1])), std::max(global(e[0]), global(e[1]))});
-    for (const auto& e : s.breakline_edges) breakline_edges.push_back({e[2], global(e[0]), global(e[1])});
+  del.triangles.reserve(n_delaunay);
+  optimized.triangles.reserve(n_optimized);
+  constrained.reserve(n_constrained);
+  breakline_edges.reserve(n_breakline);
+  for (std::size_t i = 0; i < shares.size(); ++i) {
+    const std::vector<Index>& global = merged[i];
+    for (const Triangle& t : shares[i].delaunay) del.triangles.push_back({global[t[0]], global[t[1]], global[t[2]]});
+    for (const Triangle& t : shares[i].optimized) optimized.triangles.push_back({global[t[0]], global[t[1]], global[t[2]]});
+    for (const auto& e : shares[i].constrained)
+      constrained.push_back({std::min(global[e[0]], global[e[1]]), std::max(global[e[0]], global[e[1]])});
+    for (const auto& e : shares[i].breakline_edges) breakline_edges.push_back({e[2], global[e[0]], global[e[1]]});
+    shares[i] = TileShare{};  // each share goes as soon as it is joined
+    std::vector<Index>().swap(merged[i]);
   }
+  std::vector<TileShare>().swap(shares);
   // An edge two tiles' triangles share came from both.
   std::sort(constrained.begin(), constrained.end());
   constrained.erase(std::unique(constrained.begin(), constrained.end()), constrained.end());
   points.triangulation.breakline_vertices = link_breaklines(std::move(breakline_edges), points.triangulation.breakline_chain_lines);
-  shares = {};
+  malloc_trim(0);  // the shares' small blocks, before the neighbours take their place
   // A triangle claimed twice, or two tiles triangulating a seam differently, shows here as a non-manifold edge.
   build_neighbours(del, job.dir + ": merged Delaunay TIN");
   optimized.vertices = del.vertices;
@@ -206,7 +235,7 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
       oo.locked_edges = locked_edges(band.tin, in_band);
       lock_in_sub(band, constrained, oo.locked_edges);
       band_report = optimize(band.tin, oo, hooks.on_level);
-      optimized = put_back(optimized, band);
+      put_back_into(optimized, band);
       build_neighbours(optimized, job.dir + ": optimised TIN after the seam pass");
     }
   }

@@ -75,15 +75,20 @@ void lock_in_sub(const SubTin& sub, const std::vector<std::array<Index, 2>>& edg
   }
 }
 
+void put_back_into(Tin& tin, const SubTin& sub) {
+  for (std::size_t k = 0; k < sub.triangle.size(); ++k) {
+    const Triangle& t = sub.tin.triangles[k];
+    tin.triangles[sub.triangle[k]] = {sub.vertex[t[0]], sub.vertex[t[1]], sub.vertex[t[2]]};
+  }
+  std::vector<Triangle>().swap(tin.neighbours);
+}
+
 Tin put_back(const Tin& tin, const SubTin& sub) {
   Tin out;
   out.vertices = tin.vertices;
   out.triangles = tin.triangles;
   out.crs = tin.crs;
-  for (std::size_t k = 0; k < sub.triangle.size(); ++k) {
-    const Triangle& t = sub.tin.triangles[k];
-    out.triangles[sub.triangle[k]] = {sub.vertex[t[0]], sub.vertex[t[1]], sub.vertex[t[2]]};
-  }
+  put_back_into(out, sub);
   return out;
 }
 

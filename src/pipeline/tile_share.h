@@ -69,6 +69,8 @@ SubTin sub_tin(const Tin& tin, const VertexTest& free);
 void lock_in_sub(const SubTin& sub, const std::vector<std::array<Index, 2>>& edges, std::vector<std::array<Index, 2>>& locked);
 // `tin` with the triangles `sub` came from replaced by sub's (same count; neighbours not rebuilt).
 Tin put_back(const Tin& tin, const SubTin& sub);
+// The same in place, without a second copy of the TIN; its neighbours, no longer true, are dropped.
+void put_back_into(Tin& tin, const SubTin& sub);
 
 // The owned triangles of both TINs with the vertices they use, sorted by global id.
 TileShare make_share(const Tin& delaunay, const std::vector<char>& owned, const Tin& optimized,

@@ -21,6 +21,7 @@
 #include "pipeline/run_pipeline.h"
 #include "pipeline/stages.h"
 #include "pipeline/tile_files.h"
+#include "pipeline/tile_share.h"
 #include "pipeline/tiles.h"
 #include "terrains.h"
 #include "test_util.h"
@@ -945,6 +946,50 @@ TEST(TilesMerge, RefusesMissingAndFailedTilesAndNamesThem) {
   EXPECT_NE(e.find("tile 3 missing"), std::string::npos) << e;
   EXPECT_EQ(tile_states(job)[5].rfind("failed: ", 0), 0u);
   EXPECT_FALSE(fs::exists(tmp / "out/report.json"));
+}
+
+// Shares that cannot come from one TIN: a point two tiles use with two positions, or a tile that lost its
+// triangles. The merge names the point or the count, and writes nothing.
+TEST(TilesMerge, RefusesSharesThatDisagreeOnAPointOrLeaveOneOut) {
+  TempDir tmp;
+  write_xyz(tmp / "p.xyz", test::random_points(3000, 2, 100.0));
+  const RunOptions o = base_options(tmp / "p.xyz", Strategy::None);
+  TilePlanOptions p;
+  p.run = o;
+  p.job_dir = tmp / "job";
+  p.tile_size = 40;
+  const TileJob job = plan_tiles(p);
+  ASSERT_EQ(job.tiles.size(), 9u);
+  for (const TileInfo& t : job.tiles) run_tile(job, t.id, o);
+  RunOptions m = o;
+  m.outdir = tmp / "out";
+  ASSERT_NO_THROW(merge_tiles(job, m));  // as the tiles wrote them, they fit
+  m.overwrite = true;
+  const std::string centre = tmp / "job/results/4/tin.bin", west = tmp / "job/results/3/tin.bin";
+  const TileShare kept = read_tile_share(centre), beside = read_tile_share(west);
+  // A vertex of the centre tile's triangles that the western tile's triangles use too.
+  std::size_t k = 0;
+  while (k < kept.ids.size() && !std::binary_search(beside.ids.begin(), beside.ids.end(), kept.ids[k])) ++k;
+  ASSERT_LT(k, kept.ids.size());
+  TileShare moved = kept;
+  moved.vertices[k].z += 0.001;
+  write_tile_share(centre, moved);
+  fs::remove_all(tmp / "out");
+  std::string e = test::error_of([&] { merge_tiles(job, m); });
+  const std::uint64_t id = kept.ids[k];
+  EXPECT_NE(e.find("two tiles disagree on the coordinates of point " +
+                   std::to_string(id & ((std::uint64_t{1} << kTileIdShift) - 1)) + " of tile " +
+                   std::to_string(id >> kTileIdShift)), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(tmp / "out/report.json"));
+  // The centre tile's share without its triangles (and the points only they used).
+  TileShare empty;
+  write_tile_share(centre, empty);
+  e = test::error_of([&] { merge_tiles(job, m); });
+  EXPECT_NE(e.find("distinct points: the tiles do not fit together"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(tmp / "out/report.json"));
+  write_tile_share(centre, kept);
+  ASSERT_NO_THROW(merge_tiles(job, m));
+  EXPECT_TRUE(fs::exists(tmp / "out/report.json"));
 }
 
 // The commands as a user types them; the options given to plan reach every tile.
