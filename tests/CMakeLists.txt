@@ -19,6 +19,7 @@ add_executable(tinopt_tests
   core/test_grid_outline.cpp
   core/test_rasterize.cpp
   core/test_reorder.cpp
+  core/test_tin_stats.cpp
   core/test_tin.cpp
   core/test_validate.cpp
   core/test_validate_halves.cpp

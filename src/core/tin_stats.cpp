@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "core/energy.h"
+#include "core/fork_join.h"
 
 namespace tinopt {
 
@@ -45,15 +46,40 @@ DihedralHistogram dihedral_histogram(const Tin& tin) {
   // Terrain angles are mostly small: fine bins near 0, coarse ones beyond.
   h.edges_deg = {0, 0.5, 1, 2, 5, 10, 20, 45, 90, 180};
   h.counts.assign(h.edges_deg.size() - 1, 0);
-  const std::vector<Vec3> normals = triangle_normals(tin);
-  for_each_interior_edge(tin, [&](Index t, Index, Index n) {
-    ++h.interior_edges;
-    const double deg = angle_from_gap2(normal_gap2(normals[t], normals[n])) * 180 / std::numbers::pi;
-    h.flat += deg == 0;
-    h.max_deg = std::max(h.max_deg, deg);
-    std::size_t k = std::upper_bound(h.edges_deg.begin(), h.edges_deg.end(), deg) - h.edges_deg.begin() - 1;
-    h.counts[std::min(k, h.counts.size() - 1)]++;
+  // Each normal is computed where an edge needs it (triangle_normal: the bits triangle_normals gives), not kept
+  // for the whole TIN: 24 bytes a triangle that set the report's peak at 1 M points. Two halves of the
+  // triangles count into their own histograms; sums and a maximum do not depend on the split.
+  const std::size_t nt = tin.triangles.size();
+  const bool split = worth_two_threads(nt);
+  DihedralHistogram part[2] = {h, h};
+  in_halves(split, [&](int k) {
+    DihedralHistogram& p = part[k];
+    const HalfRange r = half_of(nt, k, split);
+    auto normal = [&](Index t) {
+      const Triangle& c = tin.triangles[t];
+      return triangle_normal(tin, c[0], c[1], c[2]);
+    };
+    for (std::size_t t = r.begin; t < r.end; ++t) {
+      bool have = false;
+      Vec3 a{};
+      for (const Index n : tin.neighbours[t]) {
+        if (n == kNone || n <= static_cast<Index>(t)) continue;  // each interior edge from its lower triangle
+        if (!have) a = normal(static_cast<Index>(t)), have = true;
+        ++p.interior_edges;
+        const double deg = angle_from_gap2(normal_gap2(a, normal(n))) * 180 / std::numbers::pi;
+        p.flat += deg == 0;
+        p.max_deg = std::max(p.max_deg, deg);
+        const std::size_t b = std::upper_bound(p.edges_deg.begin(), p.edges_deg.end(), deg) - p.edges_deg.begin() - 1;
+        p.counts[std::min(b, p.counts.size() - 1)]++;
+      }
+    }
   });
+  for (const DihedralHistogram& p : part) {
+    h.interior_edges += p.interior_edges;
+    h.flat += p.flat;
+    h.max_deg = std::max(h.max_deg, p.max_deg);
+    for (std::size_t b = 0; b < h.counts.size(); ++b) h.counts[b] += p.counts[b];
+  }
   return h;
 }
 

@@ -142,7 +142,7 @@ Pictures draw(const Tin& del, const Tin& opt, const FrameCurves& del_curves, con
   diff.size_px = px;
   diff.highlight = {inset};
   p.images.difference = render_difference_png(del, opt, diff);
-  // One after the other: each holds the normals of a whole TIN (24 bytes a triangle) and uses both cores.
+  // One after the other, each on both cores.
   const DihedralHistogram before = dihedral_histogram(del);
   p.images.histogram = render_histogram_chart_png(before, dihedral_histogram(opt), {});
   return p;
