@@ -920,15 +920,23 @@ TEST(TilesLonLat, FilesAcrossAZoneBorderAreTiledInTheFrameOfAllOfThem) {
   EXPECT_EQ(a["contours"]["delaunay"]["features"], b["contours"]["delaunay"]["features"]);
 }
 
-TEST(TilesMerge, RefusesMissingAndFailedTilesAndNamesThem) {
-  TempDir tmp;
+// 3000 random points on 100 m planned in 3 x 3 tiles of 40 m (tmp/job), with `o` the options for them.
+TileJob plan_nine_tiles(const TempDir& tmp, Strategy strategy, RunOptions& o) {
   write_xyz(tmp / "p.xyz", test::random_points(3000, 2, 100.0));
-  const RunOptions o = base_options(tmp / "p.xyz", Strategy::Greedy);
+  o = base_options(tmp / "p.xyz", strategy);
   TilePlanOptions p;
   p.run = o;
   p.job_dir = tmp / "job";
   p.tile_size = 40;
-  const TileJob job = plan_tiles(p);
+  TileJob job = plan_tiles(p);
+  EXPECT_EQ(job.tiles.size(), 9u);
+  return job;
+}
+
+TEST(TilesMerge, RefusesMissingAndFailedTilesAndNamesThem) {
+  TempDir tmp;
+  RunOptions o;
+  const TileJob job = plan_nine_tiles(tmp, Strategy::Greedy, o);
   ASSERT_EQ(job.tiles.size(), 9u);
   for (int id : {0, 1, 2, 4, 5, 6, 7, 8}) run_tile(job, id, o);
   RunOptions m = o;
@@ -952,13 +960,8 @@ TEST(TilesMerge, RefusesMissingAndFailedTilesAndNamesThem) {
 // triangles. The merge names the point or the count, and writes nothing.
 TEST(TilesMerge, RefusesSharesThatDisagreeOnAPointOrLeaveOneOut) {
   TempDir tmp;
-  write_xyz(tmp / "p.xyz", test::random_points(3000, 2, 100.0));
-  const RunOptions o = base_options(tmp / "p.xyz", Strategy::None);
-  TilePlanOptions p;
-  p.run = o;
-  p.job_dir = tmp / "job";
-  p.tile_size = 40;
-  const TileJob job = plan_tiles(p);
+  RunOptions o;
+  const TileJob job = plan_nine_tiles(tmp, Strategy::None, o);
   ASSERT_EQ(job.tiles.size(), 9u);
   for (const TileInfo& t : job.tiles) run_tile(job, t.id, o);
   RunOptions m = o;
