@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/fork_join.h"
 
 namespace tinopt {
 
@@ -31,28 +32,34 @@ void build_neighbours(Tin& tin, const std::string& source) {
   };
 
   tin.neighbours.assign(nt, Triangle{kNone, kNone, kNone});
-  for (std::size_t t = 0; t < nt; ++t) {
-    const Triangle& tri = tin.triangles[t];
-    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2])
-      throw Error(source + ": triangle " + std::to_string(t) + " repeats a vertex");
-    for (Index i = 0; i < 3; ++i) {
-      const Index a = tri[next3(i)], b = tri[prev3(i)];
-      for (Index k = first[a]; k < first[a + 1]; ++k) {
-        const Index h = half[k];
-        if (h != static_cast<Index>(3 * t + i) && target(h) == b)
-          throw Error(source + ": " + describe(a, b) +
-                      " is used twice in the same direction (non-manifold or inconsistently oriented faces)");
-      }
-      Index twin = kNone;
-      for (Index k = first[b]; k < first[b + 1]; ++k)
-        if (target(half[k]) == a) {
-          if (twin != kNone)
-            throw Error(source + ": " + describe(a, b) + " is shared by more than two triangles");
-          twin = half[k];
+  // Each triangle's row from shared read-only lists: a large TIN in two halves on two threads. in_halves
+  // rethrows the first half's error before the second's, so the message is the one-thread loop's.
+  const bool split = worth_two_threads(nt);
+  in_halves(split, [&](int part) {
+    const HalfRange range = half_of(nt, part, split);
+    for (std::size_t t = range.begin; t < range.end; ++t) {
+      const Triangle& tri = tin.triangles[t];
+      if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2])
+        throw Error(source + ": triangle " + std::to_string(t) + " repeats a vertex");
+      for (Index i = 0; i < 3; ++i) {
+        const Index a = tri[next3(i)], b = tri[prev3(i)];
+        for (Index k = first[a]; k < first[a + 1]; ++k) {
+          const Index h = half[k];
+          if (h != static_cast<Index>(3 * t + i) && target(h) == b)
+            throw Error(source + ": " + describe(a, b) +
+                        " is used twice in the same direction (non-manifold or inconsistently oriented faces)");
         }
-      if (twin != kNone) tin.neighbours[t][i] = twin / 3;
+        Index twin = kNone;
+        for (Index k = first[b]; k < first[b + 1]; ++k)
+          if (target(half[k]) == a) {
+            if (twin != kNone)
+              throw Error(source + ": " + describe(a, b) + " is shared by more than two triangles");
+            twin = half[k];
+          }
+        if (twin != kNone) tin.neighbours[t][i] = twin / 3;
+      }
     }
-  }
+  });
 }
 
 bool make_counter_clockwise(Tin& tin) {
