@@ -223,6 +223,11 @@ void draw_highlights(cairo_t* cr, const Frame& f, const std::vector<Window>& win
 }
 
 void draw_boundary(cairo_t* cr, const Frame& f, const Tin& tin, const Rgb& colour, double width) {
+  set_colour(cr, colour);
+  cairo_set_line_width(cr, width);
+  // Stroked in batches, as the wireframe is: Cairo's stroker holds about 2 KB per round-capped edge of one
+  // path, 66 MB a picture for the 30 000 shore edges of 6 000 ponds.
+  std::size_t in_path = 0;
   for (std::size_t t = 0; t < tin.triangles.size(); ++t)
     for (Index i = 0; i < 3; ++i)
       if (tin.neighbours[t][i] == kNone) {
@@ -230,9 +235,8 @@ void draw_boundary(cairo_t* cr, const Frame& f, const Tin& tin, const Rgb& colou
         const Vec3& q = tin.vertices[tin.triangles[t][prev3(i)]];
         cairo_move_to(cr, f.px(p.x), f.py(p.y));
         cairo_line_to(cr, f.px(q.x), f.py(q.y));
+        if (++in_path == 2000) cairo_stroke(cr), in_path = 0;
       }
-  set_colour(cr, colour);
-  cairo_set_line_width(cr, width);
   cairo_stroke(cr);
 }
 

@@ -389,6 +389,41 @@ TEST(RenderMap, BreaklinesAndTheBoundaryAreDrawnInTheirColours) {
   EXPECT_TRUE(same_colour(im.at(100, 100), kBackground));  // nothing else drawn
 }
 
+// A boundary of more edges than one stroke batch takes (2 202 along a strip 1100 m long and 1 m wide):
+// every batch is drawn, the last one too, from end to end of the strip.
+TEST(RenderMap, ALongBoundaryIsDrawnWholeInBatches) {
+  Tin tin;
+  constexpr int kCells = 1100;
+  for (int i = 0; i <= kCells; ++i) tin.vertices.push_back({double(i), 0, 0}), tin.vertices.push_back({double(i), 1, 0});
+  for (Index i = 0; i < kCells; ++i) {
+    const Index a = 2 * i, b = 2 * i + 1, c = 2 * i + 2, d = 2 * i + 3;  // (i, 0), (i, 1), (i + 1, 0), (i + 1, 1)
+    tin.triangles.push_back({a, c, d});
+    tin.triangles.push_back({a, d, b});
+  }
+  build_neighbours(tin);
+  MapOptions o;
+  o.window = {-10, -50, 1110, 51};
+  o.size_px = 560;  // half a pixel a metre: the strip is one line of the boundary's colour
+  o.hillshade = false;
+  o.scale_bar = false;
+  o.boundary = true;
+  const Image im = decode_png(render_map_png(tin, {}, o));
+  auto purple = [](const Rgb& c) { return c.r > c.g + 0.2 && c.b > c.g + 0.3; };
+  std::size_t drawn = 0, columns = 0;
+  for (int i = 0; i < im.width; ++i) {
+    const double x = -10 + (i + 0.5) * 1120.0 / im.width;
+    if (x < 1 || x > kCells - 1) continue;
+    ++columns;
+    for (int j = 0; j < im.height; ++j)
+      if (purple(im.at(i, j))) {
+        ++drawn;
+        break;
+      }
+  }
+  EXPECT_GT(columns, 500u);
+  EXPECT_EQ(drawn, columns);
+}
+
 TEST(RenderDifference, IdenticalTinsAreAllZeroColour) {
   const Tin a = test::random_terrain(1500, 9);
   Tin b = a;
