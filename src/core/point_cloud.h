@@ -1,6 +1,7 @@
 // Points as read from any source, with what the reader learnt about them.
 #pragma once
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -17,5 +18,11 @@ struct PointCloud {
   // empty: the TIN covers the points' hull.
   std::vector<ConstraintLine> outline;
 };
+
+// A reader that streams a file hands its points over in runs of about kPointRun, so that a caller that
+// spills them (tiles plan) holds a run, not a file. `run` carries the file's CRS and lonlat_named from the
+// first run on; the callee takes run.points, which the reader then clears.
+using PointRunFn = std::function<void(PointCloud& run)>;
+inline constexpr std::size_t kPointRun = std::size_t{1} << 20;
 
 }  // namespace tinopt

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -457,7 +458,7 @@ LasHeader read_las_header(const std::string& path) {
 }
 
 PointCloud read_las_points(const std::string& path, const LasReadOptions& options, LasReadStats* stats,
-                           const ProgressFn& progress) {
+                           const ProgressFn& progress, const PointRunFn& runs) {
   LasFile file(path);
   const LasHeader h = parse_header(file);
 
@@ -469,11 +470,20 @@ PointCloud read_las_points(const std::string& path, const LasReadOptions& option
   cloud.crs = crs.wkt;
   // A LAZ count cannot be checked against the file (its records are compressed): reserve at most one point per
   // compressed byte, so a lying header costs no allocation; the vector grows if the data really holds more.
-  cloud.points.reserve(static_cast<std::size_t>(
-      h.compressed ? std::min(h.point_count, h.file_size - h.point_data_offset) : h.point_count));
+  // In runs, a run and the block or chunk that ends it.
+  cloud.points.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(
+      h.compressed ? std::min(h.point_count, h.file_size - h.point_data_offset) : h.point_count,
+      runs ? 2 * kPointRun : UINT64_MAX)));
   advise_huge_pages(cloud.points.data(), cloud.points.capacity() * sizeof(Vec3));
   const Filter filter = make_filter(options);
   Counts counts;
+  std::uint64_t handed = 0;  // points already given to the runs
+  auto hand_over = [&] {
+    if (!runs || cloud.points.size() < kPointRun) return;
+    handed += cloud.points.size();
+    runs(cloud);
+    cloud.points.clear();
+  };
   const std::size_t length = h.record_length;
   const bool extended = h.point_format >= 6;
   if (h.compressed) {
@@ -482,6 +492,7 @@ PointCloud read_las_points(const std::string& path, const LasReadOptions& option
         decode<true>(records, n, length, h, filter, cloud.points, counts);
       else
         decode<false>(records, n, length, h, filter, cloud.points, counts);
+      hand_over();
       if (progress) progress(static_cast<double>(first + n) / static_cast<double>(h.point_count));
     });
   }
@@ -499,6 +510,7 @@ PointCloud read_las_points(const std::string& path, const LasReadOptions& option
       decode<true>(buffer.data(), n, length, h, filter, cloud.points, counts);
     else
       decode<false>(buffer.data(), n, length, h, filter, cloud.points, counts);
+    hand_over();
     done += n;
     if (progress) progress(static_cast<double>(done) / static_cast<double>(h.point_count));
   }
@@ -507,7 +519,7 @@ PointCloud read_las_points(const std::string& path, const LasReadOptions& option
   if (stats) {
     stats->header = h;
     stats->records = h.point_count;
-    stats->points = cloud.points.size();
+    stats->points = handed + cloud.points.size();
     stats->dropped_withheld = counts.withheld;
     stats->dropped_noise = counts.noise;
     stats->dropped_class = counts.cls;

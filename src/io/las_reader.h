@@ -85,8 +85,10 @@ LasHeader read_las_header(const std::string& path);
 // Reads the points that pass the filters, streaming the file in blocks of a few MiB (LAZ: chunk by chunk,
 // two chunks at a time on two threads, each decoded chunk going through the same record parsing).
 // Throws Error for corrupt or unsupported LAZ (naming the byte offset and the problem).
+// With `runs`, the points go there in runs as they are decoded (core/point_cloud.h), and the cloud returned
+// holds only the last ones; stats count them all.
 PointCloud read_las_points(const std::string& path, const LasReadOptions& options = {},
-                           LasReadStats* stats = nullptr, const ProgressFn& progress = {});
+                           LasReadStats* stats = nullptr, const ProgressFn& progress = {}, const PointRunFn& runs = {});
 
 // "2,9" -> {2, 9} (each 0–255); throws Error on anything else.
 std::vector<int> parse_class_list(const std::string& spec);

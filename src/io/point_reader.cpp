@@ -38,7 +38,7 @@ PointCloud read_raster(const std::string& path, const RasterReadOptions& options
 }  // namespace
 
 void for_each_point_file(const std::vector<std::string>& paths, const PointReadOptions& options,
-                         const PointFileSink& sink, PointReadReport* report, const ProgressFn& progress) {
+                         const PointFileSink& sink, PointReadReport* report, const ProgressFn& progress, bool in_runs) {
   if (paths.empty()) throw Error("no input files given");
   // --crs replaces whatever the files say.
   const std::string crs_override = options.crs.empty() ? std::string() : crs_from_user_input(options.crs);
@@ -54,13 +54,31 @@ void for_each_point_file(const std::vector<std::string>& paths, const PointReadO
     PointCloud cloud;
     InputFileReport file;
     file.path = path;
+    // Every run and the file's last points: --crs, then the check that the files agree, before any is handed on.
+    bool checked = false;
+    auto own_crs = [&](PointCloud& c) {
+      if (!crs_override.empty()) c.crs = crs_override;
+      if (checked) return;
+      checked = true;
+      if (k > 0 && !c.crs.empty() && !first_crs.empty() && c.crs != first_crs)
+        throw Error(path + ": its CRS differs from that of " + paths.front());
+      if (first_crs.empty()) first_crs = c.crs;
+    };
+    std::size_t handed = 0;
+    PointRunFn runs;
+    if (in_runs)
+      runs = [&](PointCloud& run) {
+        own_crs(run);
+        handed += run.points.size();
+        sink(k, std::move(run), file, false);
+      };
     if (is_text(ext)) {
-      cloud = read_text_points(path, options.text, nullptr, part);
       file.format = "text";
+      cloud = read_text_points(path, options.text, nullptr, part, runs);
     } else if (is_las(ext)) {
       LasReadStats las;
-      cloud = read_las_points(path, options.las, &las, part);
       file.format = "las";
+      cloud = read_las_points(path, options.las, &las, part, runs);
       file.records = static_cast<std::size_t>(las.records);
       for (const auto& [why, n] : {std::pair{"withheld", las.dropped_withheld}, std::pair{"noise", las.dropped_noise},
                                    std::pair{"class", las.dropped_class}, std::pair{"returns", las.dropped_returns}})
@@ -80,21 +98,18 @@ void for_each_point_file(const std::vector<std::string>& paths, const PointReadO
                   "' (supported: .xyz .txt .csv .pts .las, GDAL rasters such as .tif .asc, OGR point layers such as"
                   " .shp .gpkg .geojson)");
     }
-    if (!crs_override.empty()) cloud.crs = crs_override;
-    if (k > 0 && !cloud.crs.empty() && !first_crs.empty() && cloud.crs != first_crs)
-      throw Error(path + ": its CRS differs from that of " + paths.front());
-    if (first_crs.empty()) first_crs = cloud.crs;
+    own_crs(cloud);
     // One outline per input: the rings of several rasters could overlap, so only a single input keeps its own.
     if (paths.size() > 1 && !cloud.outline.empty()) {
       file.warnings.push_back("several inputs: the TIN covers the hull of all their points, not this raster's outline");
       cloud.outline.clear();
     }
-    file.points = cloud.points.size();
+    file.points = handed + cloud.points.size();
     if (file.records == 0) file.records = file.points;
     file.crs = cloud.crs;
     total += file.points;
     if (report) report->files.push_back(file);
-    sink(k, std::move(cloud), file);
+    sink(k, std::move(cloud), file, true);
   }
   if (report) report->points = total;
 }
@@ -104,7 +119,7 @@ PointCloud read_points(const std::vector<std::string>& paths, const PointReadOpt
   PointCloud all;
   for_each_point_file(
       paths, options,
-      [&](std::size_t, PointCloud&& cloud, const InputFileReport&) {
+      [&](std::size_t, PointCloud&& cloud, const InputFileReport&, bool) {
         if (all.crs.empty()) all.crs = cloud.crs;
         all.lonlat_named = all.lonlat_named || cloud.lonlat_named;
         if (paths.size() == 1) all.outline = std::move(cloud.outline);

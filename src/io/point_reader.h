@@ -44,9 +44,14 @@ PointCloud read_points(const std::vector<std::string>& paths, const PointReadOpt
                        PointReadReport* report = nullptr, const ProgressFn& progress = {});
 
 // The same, one file at a time: `sink` gets each file's points (with its CRS, after --crs) and its report
-// entry as soon as it is read, so a caller that spills them (tiles plan) never holds more than one file.
-using PointFileSink = std::function<void(std::size_t file_index, PointCloud&& cloud, const InputFileReport& file)>;
+// entry as soon as it is read, `last` true. With `in_runs`, text and LAS/LAZ files come in runs of about
+// kPointRun points as they are read (rasters and OGR layers still whole), so a caller that spills them (tiles
+// plan) holds a run, not a file: `last` is then false on all but a file's final run, and only the final run's
+// report entry is complete (before it: the path and the format).
+using PointFileSink =
+    std::function<void(std::size_t file_index, PointCloud&& cloud, const InputFileReport& file, bool last)>;
 void for_each_point_file(const std::vector<std::string>& paths, const PointReadOptions& options,
-                         const PointFileSink& sink, PointReadReport* report = nullptr, const ProgressFn& progress = {});
+                         const PointFileSink& sink, PointReadReport* report = nullptr, const ProgressFn& progress = {},
+                         bool in_runs = false);
 
 }  // namespace tinopt

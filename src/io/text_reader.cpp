@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -171,22 +172,30 @@ class LineParser {
 
   // Reserves for `total_bytes` of text as dense in lines as `sample`, so a big vector is not regrown repeatedly;
   // never more points than the file can hold (a file of blank lines is not a promise of points).
-  void reserve_like(std::string_view sample, double total_bytes) {
+  void reserve_like(std::string_view sample, double total_bytes, std::size_t at_most) {
     if (sample.empty()) return;
     const double lines = static_cast<double>(std::count(sample.begin(), sample.end(), '\n')) + 1;
     const double estimate = 1.02 * lines * total_bytes / static_cast<double>(sample.size());
-    cloud_.points.reserve(static_cast<std::size_t>(std::min(estimate, total_bytes / kMinPointLine + 1)));
+    cloud_.points.reserve(std::min(at_most, static_cast<std::size_t>(std::min(estimate, total_bytes / kMinPointLine + 1))));
+  }
+
+  // The points so far to `runs` once there are a run's worth (after a block, so a run may hold a few more).
+  void hand_over(const PointRunFn& runs) {
+    if (!runs || cloud_.points.size() < kPointRun) return;
+    handed_ += cloud_.points.size();
+    runs(cloud_);
+    cloud_.points.clear();
   }
 
   PointCloud finish(TextReadStats* stats) {
     if (stats) {
       stats->lines = line_;
-      stats->points = cloud_.points.size();
+      stats->points = handed_ + cloud_.points.size();
       stats->skipped_lines = skipped_;
       stats->header = header_;
       stats->columns = columns_;
     }
-    if (cloud_.points.empty()) throw Error(name_ + ": no points found");
+    if (handed_ + cloud_.points.size() == 0) throw Error(name_ + ": no points found");
     return std::move(cloud_);
   }
 
@@ -388,6 +397,7 @@ class LineParser {
   int max_column_ = 0;
   std::vector<signed char> role_of_;     // 0-based column -> 0/1/2 for x/y/z, -1 ignored
   PointCloud cloud_;
+  std::size_t handed_ = 0;  // points already given to the runs
 };
 
 // Feeds every complete line of [data, data+size) and returns the bytes used; `last` also feeds an unterminated tail.
@@ -415,13 +425,13 @@ struct FileCloser {
 PointCloud parse_text_points(std::string_view text, const std::string& name, const TextReadOptions& options,
                              TextReadStats* stats) {
   LineParser parser(name, options);
-  parser.reserve_like(text.substr(0, kBlockSize), static_cast<double>(text.size()));
+  parser.reserve_like(text.substr(0, kBlockSize), static_cast<double>(text.size()), SIZE_MAX);
   feed_lines(parser, text.data(), text.size(), true);
   return parser.finish(stats);
 }
 
 PointCloud read_text_points(const std::string& path, const TextReadOptions& options, TextReadStats* stats,
-                            const ProgressFn& progress) {
+                            const ProgressFn& progress, const PointRunFn& runs) {
   const std::unique_ptr<std::FILE, FileCloser> file(std::fopen(path.c_str(), "rb"));
   if (!file) throw Error(path + ": cannot open: " + std::strerror(errno));
   std::error_code ec;
@@ -438,8 +448,11 @@ PointCloud read_text_points(const std::string& path, const TextReadOptions& opti
     if (std::ferror(file.get())) throw Error(path + ": cannot read: " + std::strerror(errno));
     const bool last = got < wanted;  // fread is only short at end of file (errors are caught above)
     const std::size_t size = carried + got;
-    if (first) parser.reserve_like(std::string_view(buffer.data(), size), std::max(total, static_cast<double>(size)));
+    if (first)
+      parser.reserve_like(std::string_view(buffer.data(), size), std::max(total, static_cast<double>(size)),
+                          runs ? 2 * kPointRun : SIZE_MAX);
     const std::size_t used = feed_lines(parser, buffer.data(), size, last);
+    parser.hand_over(runs);
     carried = size - used;
     if (carried > kMaxLine) parser.feed(buffer.data() + used, buffer.data() + size);  // throws: line too long
     std::memmove(buffer.data(), buffer.data() + used, carried);

@@ -34,8 +34,10 @@ PointCloud parse_text_points(std::string_view text, const std::string& name, con
                              TextReadStats* stats = nullptr);
 
 // Streams a file in large blocks (never the whole file in memory at once beyond the points themselves).
+// With `runs`, the points go there in runs as they are read (core/point_cloud.h), and the cloud returned holds
+// only the last ones; stats count them all.
 PointCloud read_text_points(const std::string& path, const TextReadOptions& options,
-                            TextReadStats* stats = nullptr, const ProgressFn& progress = {});
+                            TextReadStats* stats = nullptr, const ProgressFn& progress = {}, const PointRunFn& runs = {});
 
 // "2,3,4" -> {2,3,4}; throws Error on anything else.
 std::array<int, 3> parse_column_list(const std::string& spec);

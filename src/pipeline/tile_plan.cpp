@@ -138,7 +138,8 @@ void add_framed(Spill& s, std::ofstream& out, const fs::path& spill_path, const 
   if (!out) throw Error(spill_path.string() + ": cannot write (disk full?)");
 }
 
-// Pass 1: every input once, appended to one spill file; bounds and the CRS on the way. The frame is `run`'s:
+// Pass 1: every input once, appended to one spill file in runs of about 1 M points as it is read (text, LAS and
+// LAZ; a raster or an OGR layer whole), so that no file is held whole; bounds and the CRS on the way. The frame is `run`'s:
 // that of the first CRS any input has (a file without one is taken to be in it). Until a file names one, the
 // points go to the spill as read (the frame of no CRS); a CRS that changes them (lon/lat, or a z unit to
 // scale) sends those points back to wait beside it. Lon/lat points all wait there, since their metric
@@ -201,8 +202,8 @@ Spill spill_inputs(const TilePlanOptions& o, const fs::path& spill_path, const S
   };
   for_each_point_file(
       o.run.inputs, o.run.read,
-      [&](std::size_t, PointCloud&& cloud, const InputFileReport& file) {
-        s.outline = std::move(cloud.outline);  // for_each_point_file keeps it only for a single input
+      [&](std::size_t, PointCloud&& cloud, const InputFileReport& file, bool last) {
+        if (last) s.outline = std::move(cloud.outline);  // for_each_point_file keeps it only for a single input
         // z in the inputs' unit, for the contour levels; x, y, z then in the geometry frame, where the tiles work.
         for (const Vec3& p : cloud.points) s.zmin = std::min(s.zmin, p.z), s.zmax = std::max(s.zmax, p.z);
         if (first_with_points.empty() && !cloud.points.empty()) first_with_points = file.path;
@@ -230,11 +231,12 @@ Spill spill_inputs(const TilePlanOptions& o, const fs::path& spill_path, const S
           if (!decided) before.push_back({file.path, cloud.points.size()});
         }
         s.points += cloud.points.size();
+        if (!last) return;
         for (const std::string& w : file.warnings)
           if (hooks.warning) hooks.warning(file.path + ": " + w);
         s.files.push_back(input_file_json(file));
       },
-      &report, bar);
+      &report, bar, true);
   if (hooks.step_done) hooks.step_done();
   if (s.points < 3) throw Error(o.run.inputs.front() + (o.run.inputs.size() > 1 ? " and the other inputs" : "") +
                                 ": need at least 3 points to triangulate, got " + std::to_string(s.points));
@@ -264,13 +266,18 @@ std::map<TileKey, std::size_t> cut_spill(const fs::path& spill_path, const fs::p
     part.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size() * sizeof(Vec3)));
     if (!part) throw Error(path.string() + ": cannot write (disk full?)");
   };
+  // Emptied; a large buffer also freed, so that the cap below holds for the memory and not only the points.
+  auto empty = [](std::vector<Vec3>& b) {
+    if (b.capacity() > (std::size_t{1} << 16)) std::vector<Vec3>().swap(b);
+    else b.clear();
+  };
   auto flush = [&](const TileKey& key) {
     std::vector<Vec3>& b = buffers[key];
     if (b.empty()) return;
     append(parts / part_name(key), b);
-    if (geographic) append(lonlat_path(parts / part_name(key)), buffers_ll[key]), buffers_ll[key].clear();
+    if (geographic) append(lonlat_path(parts / part_name(key)), buffers_ll[key]), empty(buffers_ll[key]);
     buffered -= b.size();
-    b.clear();
+    empty(b);
   };
   const ProgressFn bar = hooks.progress ? hooks.progress("Cutting into tiles") : ProgressFn{};
   std::vector<Vec3> chunk(std::size_t{1} << 20), chunk_ll(geographic ? chunk.size() : 0);
@@ -286,10 +293,10 @@ std::map<TileKey, std::size_t> cut_spill(const fs::path& spill_path, const fs::p
       buffers[key].push_back(chunk[k]);
       if (geographic) buffers_ll[key].push_back(chunk_ll[k]);
       ++counts[key];
-      // Keep at most 16 M points (384 MB) in the buffers: flush the fullest tiles.
-      if (++buffered >= (std::size_t{1} << 24))
+      // Keep at most 4 M points (96 MB) in the buffers, as pass 1 keeps a run: flush the fullest tiles.
+      if (++buffered >= (std::size_t{1} << 22))
         for (auto& [k2, b] : buffers)
-          if (b.size() >= (std::size_t{1} << 12) || buffered >= (std::size_t{1} << 23)) flush(k2);
+          if (b.size() >= (std::size_t{1} << 12) || buffered >= (std::size_t{1} << 21)) flush(k2);
     }
     done += n;
     if (bar && total) bar(static_cast<double>(done) / static_cast<double>(total));

@@ -462,6 +462,81 @@ TEST(LasCrs, WktPreferredOverGeoKeys) {
   EXPECT_THAT(cloud.crs, Not(HasSubstr("32N")));
 }
 
+// In runs (tiles plan): the runs carry the file's CRS from the first on, and with the rest they are the points
+// and counts of one read.
+TEST(LasReader, InRunsTheRunsAndTheRestAreTheWholeRead) {
+  TempDir tmp;
+  TestLas las;
+  las.points = random_test_points(1600000, 9, 6);  // a quarter withheld, some noise
+  las.vlrs = {{"LASF_Projection", 34735, u16_payload(projected_keys(32632))}};
+  const std::string path = write_las(tmp, "big.las", las);
+  LasReadStats whole_stats, run_stats;
+  const PointCloud whole = tinopt::read_las_points(path, {}, &whole_stats);
+  ASSERT_GT(whole.points.size(), tinopt::kPointRun);
+  std::vector<Vec3> got;
+  std::size_t runs = 0;
+  const PointCloud rest = tinopt::read_las_points(path, {}, &run_stats, {}, [&](PointCloud& run) {
+    ++runs;
+    EXPECT_GE(run.points.size(), tinopt::kPointRun);
+    EXPECT_THAT(run.crs, HasSubstr("UTM zone 32N"));
+    got.insert(got.end(), run.points.begin(), run.points.end());
+  });
+  EXPECT_EQ(runs, 1u);
+  got.insert(got.end(), rest.points.begin(), rest.points.end());
+  EXPECT_TRUE(got == whole.points);
+  EXPECT_EQ(rest.crs, whole.crs);
+  EXPECT_EQ(run_stats.points, whole_stats.points);
+  EXPECT_EQ(run_stats.dropped_withheld, whole_stats.dropped_withheld);
+  EXPECT_GT(run_stats.dropped_withheld, 0u);
+
+  // Through for_each_point_file: a file's runs, then its last points with the report complete. A second file
+  // in another CRS is refused before any of its points is handed on.
+  TestLas small;
+  small.points = random_test_points(1000, 10, 6);
+  small.vlrs = {{"LASF_Projection", 34735, u16_payload(projected_keys(32633))}};
+  const std::string other = write_las(tmp, "small.las", small);
+  struct Call {
+    std::size_t file, points;
+    bool last;
+    std::size_t reported;
+  };
+  std::vector<Call> calls;
+  std::vector<Vec3> handed;
+  tinopt::PointReadReport report;
+  const tinopt::PointFileSink sink = [&](std::size_t k, PointCloud&& c, const tinopt::InputFileReport& f, bool last) {
+    calls.push_back({k, c.points.size(), last, f.points});
+    EXPECT_EQ(f.format, "las");
+    EXPECT_THAT(c.crs, HasSubstr("UTM zone 32N"));
+    handed.insert(handed.end(), c.points.begin(), c.points.end());
+  };
+  tinopt::for_each_point_file({path, path}, {}, sink, &report, {}, true);
+  ASSERT_EQ(calls.size(), 4u);
+  for (const std::size_t k : {std::size_t{0}, std::size_t{2}}) {
+    EXPECT_EQ(calls[k].file, k / 2);
+    EXPECT_FALSE(calls[k].last);
+    EXPECT_TRUE(calls[k + 1].last);
+    EXPECT_EQ(calls[k + 1].reported, whole.points.size());
+    EXPECT_EQ(calls[k].points + calls[k + 1].points, whole.points.size());
+  }
+  EXPECT_EQ(report.points, 2 * whole.points.size());
+  EXPECT_EQ(report.files[1].dropped.at("withheld"), whole_stats.dropped_withheld);
+  EXPECT_TRUE(std::equal(whole.points.begin(), whole.points.end(), handed.begin()));
+  calls.clear();
+  const std::string e = [&] {
+    try {
+      tinopt::for_each_point_file({other, path}, {}, [&](std::size_t k, PointCloud&&, const tinopt::InputFileReport&,
+                                                          bool last) { calls.push_back({k, 0, last, 0}); },
+                                  nullptr, {}, true);
+    } catch (const tinopt::Error& err) {
+      return std::string(err.what());
+    }
+    return std::string("(no error)");
+  }();
+  EXPECT_THAT(e, HasSubstr("big.las: its CRS differs from that of"));
+  ASSERT_EQ(calls.size(), 1u);  // the small file alone
+  EXPECT_EQ(calls[0].file, 0u);
+}
+
 TEST(LasCrs, GeoKeyInterpretations) {
   EXPECT_THAT(tinopt::crs_from_geotiff_keys(projected_keys(32632), {}, ""), HasSubstr("UTM zone 32N"));
   EXPECT_THAT(tinopt::crs_from_epsg_geokeys(projected_keys(32632)), HasSubstr("UTM zone 32N"));

@@ -462,6 +462,29 @@ TEST(TextReaderFile, StreamedFileMatchesInMemoryParse) {
   EXPECT_TRUE(file_stats.header);
 }
 
+// In runs (tiles plan): each run at least a run's worth, the cloud returned the rest; together the points of
+// one read, in its order, with its stats.
+TEST(TextReaderFile, InRunsTheRunsAndTheRestAreTheWholeRead) {
+  const TempFile file(varied_text(1400000));
+  TextReadStats whole_stats, run_stats;
+  const PointCloud whole = read_text_points(file.path(), {}, &whole_stats);
+  ASSERT_GT(whole.points.size(), tinopt::kPointRun);
+  Points got;
+  std::size_t runs = 0;
+  const PointCloud rest = read_text_points(file.path(), {}, &run_stats, {}, [&](PointCloud& run) {
+    ++runs;
+    EXPECT_GE(run.points.size(), tinopt::kPointRun);
+    got.insert(got.end(), run.points.begin(), run.points.end());
+  });
+  EXPECT_EQ(runs, whole.points.size() / tinopt::kPointRun);
+  EXPECT_LT(rest.points.size(), tinopt::kPointRun);
+  got.insert(got.end(), rest.points.begin(), rest.points.end());
+  EXPECT_TRUE(got == whole.points);
+  EXPECT_EQ(run_stats.points, whole_stats.points);
+  EXPECT_EQ(run_stats.lines, whole_stats.lines);
+  EXPECT_EQ(run_stats.skipped_lines, whole_stats.skipped_lines);
+}
+
 TEST(TextReaderFile, ErrorLineNumberIsRightAfterManyBlocks) {
   std::string text;
   for (int i = 0; i < 400000; ++i) text += "512345.125 5412345.5 " + std::to_string(i) + ".25\n";
