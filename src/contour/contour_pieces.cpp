@@ -149,6 +149,7 @@ std::vector<ContourLine> join_pieces(std::vector<ContourPiece> pieces, JoinRepor
     const auto it = starting.find(EndKey{p.level_index, p.to});
     if (it == starting.end()) {
       ++rep.loose_ends;
+      rep.loose.push_back({p.level_index, p.level, p.to, p.points.back()});
       continue;
     }
     const ContourPiece& q = pieces[it->second];
@@ -197,6 +198,7 @@ std::vector<ContourLine> join_pieces(std::vector<ContourPiece> pieces, JoinRepor
       out.push_back(std::move(line));
     } else if (!has_prev[i]) {
       ++rep.loose_ends;  // its start
+      rep.loose.push_back({pieces[i].level_index, pieces[i].level, pieces[i].from, pieces[i].points.front()});
       emit(i, false);
     }
   }

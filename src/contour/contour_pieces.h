@@ -40,10 +40,19 @@ struct ContourPiece {
 std::vector<ContourPiece> contour_pieces(const Tin& part, const std::vector<double>& levels,
                                          const std::vector<std::uint64_t>& vertex_ids, int threads = 1);
 
+// A piece end that matched nothing: where its line stops, and on which edge.
+struct LooseEnd {
+  std::size_t level_index = 0;
+  double level = 0;
+  std::array<std::uint64_t, 2> edge{};  // sorted global vertex ids, as in ContourPiece
+  Vec3 at{};                            // the crossing on that edge
+};
+
 struct JoinReport {
   std::size_t pieces = 0;      // pieces passed in
   std::size_t joins = 0;       // piece ends joined to the start of another (or the same) piece
   std::size_t loose_ends = 0;  // piece ends that match nothing: fine on the boundary of the whole TIN
+  std::vector<LooseEnd> loose; // those ends, for the caller to check against the boundary
 };
 
 // Joins pieces whose end edge and level match (piece A's `to` == piece B's `from`, same level_index): the

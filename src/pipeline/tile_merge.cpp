@@ -10,6 +10,7 @@
 #include "contour/contour_pieces.h"
 #include "core/energy.h"
 #include "core/error.h"
+#include "core/number_list.h"
 #include "io/tin_io.h"
 #include "io/vector_writer.h"
 #include "crs/crs.h"
@@ -17,6 +18,7 @@
 #include "pipeline/json_integer.h"
 #include "pipeline/run_outputs.h"
 #include "pipeline/tile_files.h"
+#include "pipeline/tile_grid.h"
 #include "pipeline/tile_share.h"
 #include "pipeline/tiles.h"
 
@@ -86,6 +88,35 @@ std::vector<std::vector<Index>> link_breaklines(std::vector<std::array<Index, 3>
     begin = end;
   }
   return chains;
+}
+
+// A curve may stop only on the TIN's boundary (outline, lakes, voids). An end that matched nothing on an
+// interior edge is a seam where a tile's pieces are missing or come from another run: the merged contours
+// would break there, so nothing is written.
+void check_loose_ends(const JoinReport& jr, const Tin& tin, const std::vector<std::uint64_t>& ids, const TileJob& job,
+                      const std::string& which) {
+  if (jr.loose.empty()) return;
+  std::vector<std::array<std::uint64_t, 2>> boundary;
+  for (std::size_t t = 0; t < tin.triangles.size(); ++t)
+    for (Index k = 0; k < 3; ++k)
+      if (tin.neighbours[t][k] == kNone) {
+        const std::uint64_t a = ids[tin.triangles[t][next3(k)]], b = ids[tin.triangles[t][prev3(k)]];
+        boundary.push_back({std::min(a, b), std::max(a, b)});
+      }
+  std::sort(boundary.begin(), boundary.end());
+  std::size_t inside = 0;
+  const LooseEnd* first = nullptr;
+  for (const LooseEnd& l : jr.loose)
+    if (!std::binary_search(boundary.begin(), boundary.end(), l.edge) && inside++ == 0) first = &l;
+  if (inside == 0) return;
+  const TileKey key = TileGrid(job.tile_size).tile_of(first->at.x, first->at.y);
+  std::string tile;
+  for (const TileInfo& t : job.tiles)
+    if (t.col == key.col && t.row == key.row) tile = " in tile " + std::to_string(t.id);
+  throw Error(job.dir + ": " + std::to_string(inside) + " ends of the " + which + " contours stop inside the TIN, the first at level " +
+              format_number(first->level) + ", " + format_number(first->at.x) + " " + format_number(first->at.y) +
+              (job.frame.geographic ? " (in the job's metric frame)" : "") + tile +
+              ": the tiles' contour pieces do not fit together (missing, or from another run of a tile); nothing merged");
 }
 
 }  // namespace
@@ -269,6 +300,8 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
     }
     JoinReport jr;
     std::vector<ContourLine> lines = join_pieces(std::move(pieces), &jr);
+    const bool is_delaunay = std::string(which) == "delaunay";
+    check_loose_ends(jr, is_delaunay ? del : optimized, ids, job, is_delaunay ? "Delaunay" : "optimised");
     joins[which] = {{"pieces", jr.pieces}, {"joins", jr.joins}, {"loose_ends", jr.loose_ends}};
     FrameCurves fc = curves_in_frame(std::move(lines), points.frame, job.levels, o.simplify, target_crs);
     (std::string(which) == "delaunay" ? curves.delaunay : curves.optimized) = std::move(fc);
@@ -327,10 +360,18 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
     peak = std::max(peak, json_integer<std::size_t>(timing, "peak_memory_bytes", "timings.json of tile " + std::to_string(tile)));
     tiles_json.push_back(s);
   }
+  stages.begin("energies", "");
   rep.before = energy_table(del, o.optimize.energy.gamma);
   rep.after = energy_table(optimized, o.optimize.energy.gamma);
-  rep.energy_before = total_energy(del, o.optimize.energy);
-  rep.energy_after = total_energy(optimized, o.optimize.energy);
+  // Table 1 holds F of the c and alpha energies at the chosen gamma, to the bit (the same terms, summed
+  // exactly: core/energy.h); only the curvature energy needs a pass of its own.
+  const auto chosen_f = [&](const Tin& tin, const EnergyTable& table) {
+    const EnergyKind kind = o.optimize.energy.kind;
+    return kind == EnergyKind::Cosine ? table.Fc : kind == EnergyKind::Angle ? table.Fa : total_energy(tin, o.optimize.energy);
+  };
+  rep.energy_before = chosen_f(del, rep.before);
+  rep.energy_after = chosen_f(optimized, rep.after);
+  stages.end();
   json extra;
   extra["tiles"] = {{"job", job.dir},
                     {"count", job.tiles.size()},

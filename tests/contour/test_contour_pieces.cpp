@@ -218,6 +218,12 @@ std::vector<ContourPiece> expect_joins_to_whole(const Tin& tin, const std::vecto
       EXPECT_TRUE(boundary.count(e.second)) << "loose end off the boundary";
     }
   EXPECT_EQ(rep.loose_ends, loose);
+  // The report lists each of them, with the crossing where its line stops.
+  EXPECT_EQ(rep.loose.size(), loose);
+  for (const LooseEnd& l : rep.loose) {
+    EXPECT_TRUE(boundary.count(l.edge)) << "listed loose end off the boundary";
+    EXPECT_TRUE(starts.count({l.level_index, l.edge}) != ends.count({l.level_index, l.edge}));
+  }
   std::size_t matched = 0;
   for (const auto& e : ends) matched += starts.count(e);
   EXPECT_EQ(rep.joins, matched);

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "contour/contour_pieces.h"
 #include "core/energy.h"
 #include "core/tin_sample.h"
 #include "core/tin_stats.h"
@@ -211,6 +212,9 @@ TEST_F(RoadTiles, OptimisedMergeIsValidAndWithinTheTolerancesOfTheSingleRun) {
               std::max(1.0, 0.01 * b["contours"]["optimized"]["features"].get<double>()));
     EXPECT_LT(rel(a["contours"]["optimized"]["total_length"], b["contours"]["optimized"]["total_length"]), 0.01);
     EXPECT_TRUE(a["tins"]["optimized"]["validation"]["ok"].get<bool>());
+    // The report's F, taken from Table 1, is the functional of the TINs written, to the bit.
+    EXPECT_EQ(a["optimize"]["F_after"].get<double>(), f_merged);
+    EXPECT_EQ(a["optimize"]["F_before"].get<double>(), total_energy(read_tin(*tmp_ / ("tiled-80-" + k + "/delaunay.ply")), {}));
     EXPECT_GT(a["tiles"]["seam_pass"]["swaps"].get<std::size_t>(), 0u);
     EXPECT_EQ(ends_inside(merged, *tmp_ / ("tiled-80-" + k + "/contours-optimized.geojson")), 0u);
   }
@@ -956,18 +960,28 @@ TEST(TilesMerge, RefusesMissingAndFailedTilesAndNamesThem) {
   EXPECT_FALSE(fs::exists(tmp / "out/report.json"));
 }
 
+// Nine Delaunay tiles, every one run and merged once into tmp/out (as the tiles wrote them, they fit); `merge`
+// then writes over it.
+struct MergedNine {
+  TileJob job;
+  RunOptions merge;
+};
+MergedNine merged_nine_tiles(const TempDir& tmp) {
+  RunOptions o;
+  MergedNine n{plan_nine_tiles(tmp, Strategy::None, o), o};
+  for (const TileInfo& t : n.job.tiles) run_tile(n.job, t.id, o);
+  n.merge.outdir = tmp / "out";
+  EXPECT_NO_THROW(merge_tiles(n.job, n.merge));
+  n.merge.overwrite = true;
+  return n;
+}
+
 // Shares that cannot come from one TIN: a point two tiles use with two positions, or a tile that lost its
 // triangles. The merge names the point or the count, and writes nothing.
 TEST(TilesMerge, RefusesSharesThatDisagreeOnAPointOrLeaveOneOut) {
   TempDir tmp;
-  RunOptions o;
-  const TileJob job = plan_nine_tiles(tmp, Strategy::None, o);
+  const auto [job, m] = merged_nine_tiles(tmp);
   ASSERT_EQ(job.tiles.size(), 9u);
-  for (const TileInfo& t : job.tiles) run_tile(job, t.id, o);
-  RunOptions m = o;
-  m.outdir = tmp / "out";
-  ASSERT_NO_THROW(merge_tiles(job, m));  // as the tiles wrote them, they fit
-  m.overwrite = true;
   const std::string centre = tmp / "job/results/4/tin.bin", west = tmp / "job/results/3/tin.bin";
   const TileShare kept = read_tile_share(centre), beside = read_tile_share(west);
   // A vertex of the centre tile's triangles that the western tile's triangles use too.
@@ -993,6 +1007,40 @@ TEST(TilesMerge, RefusesSharesThatDisagreeOnAPointOrLeaveOneOut) {
   write_tile_share(centre, kept);
   ASSERT_NO_THROW(merge_tiles(job, m));
   EXPECT_TRUE(fs::exists(tmp / "out/report.json"));
+}
+
+// Contour pieces that do not fit: a tile's piece left out breaks its neighbours' curves inside the TIN. The
+// merge names the contours, a place and the tile, and writes nothing; the true pieces merge again.
+TEST(TilesMerge, RefusesContourPiecesThatLeaveACurveOpenInsideTheTin) {
+  TempDir tmp;
+  const auto [job, m] = merged_nine_tiles(tmp);
+  ASSERT_EQ(job.tiles.size(), 9u);
+  for (const std::string which : {"delaunay", "optimized"}) {
+    const std::string path = tmp / ("job/results/4/" + which + ".pieces");
+    std::ifstream in(path, std::ios::binary);
+    const std::vector<ContourPiece> kept = read_pieces(in, path);
+    in.close();
+    // The centre tile meets no outline: each of its open pieces ends on seams with its neighbours.
+    std::vector<ContourPiece> less = kept;
+    const auto open = std::find_if(less.begin(), less.end(), [](const ContourPiece& p) { return !p.closed; });
+    ASSERT_NE(open, less.end());
+    less.erase(open);
+    auto write = [&](const std::vector<ContourPiece>& pieces) {
+      std::ofstream out(path, std::ios::binary | std::ios::trunc);
+      write_pieces(out, pieces);
+    };
+    write(less);
+    fs::remove_all(tmp / "out");
+    const std::string e = test::error_of([&] { merge_tiles(job, m); });
+    EXPECT_NE(e.find(std::string("ends of the ") + (which == "delaunay" ? "Delaunay" : "optimised") +
+                     " contours stop inside the TIN, the first at level "), std::string::npos) << e;
+    EXPECT_NE(e.find(" in tile "), std::string::npos) << e;
+    EXPECT_NE(e.find("nothing merged"), std::string::npos) << e;
+    EXPECT_FALSE(fs::exists(tmp / "out/report.json"));
+    write(kept);
+    ASSERT_NO_THROW(merge_tiles(job, m));
+    EXPECT_TRUE(fs::exists(tmp / "out/report.json"));
+  }
 }
 
 // The commands as a user types them; the options given to plan reach every tile.
