@@ -92,6 +92,12 @@ if(NOT TINOPT_SANITIZE)
   endforeach()
   set_tests_properties(Bench.tiles_scaleSmoke PROPERTIES PASS_REGULAR_EXPRESSION "F tiles .* contour lines [0-9]+ vs [0-9]+.*line pieces per tile: most [0-9]+, mean [0-9]+, read at most [0-9]+")
   set_tests_properties(Bench.run_stagesSmoke PROPERTIES PASS_REGULAR_EXPRESSION "Maximum resident.*total +[0-9.]+ s")
+  # One job through scripts/tiles-parallel.sh and its seams checked against `tinopt run` (GNU parallel needed).
+  add_test(NAME Bench.tiles_jobSmoke COMMAND ${CMAKE_COMMAND} -E env TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/bench-tiles_job
+           TINOPT=$<TARGET_FILE:tinopt> MAKE_TESTDATA=$<TARGET_FILE:make_testdata>
+           bash ${PROJECT_SOURCE_DIR}/bench/tiles_job.sh 20000 150)
+  set_tests_properties(Bench.tiles_jobSmoke PROPERTIES TIMEOUT 300
+                       PASS_REGULAR_EXPRESSION "peak of one tile at most.*seams checked: .*against run: .*: OK")
 endif()
 
 # scripts/fuzz.sh end to end (clang build of fuzz/, 5 s per target), so the fuzz harness cannot rot. Skipped
