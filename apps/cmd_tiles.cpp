@@ -108,10 +108,13 @@ void add_tiles_command(CLI::App& app, int argc, char** argv) {
     RunHooks hooks;
     static_cast<StageHooks&>(hooks) = terminal_hooks(r->quiet, bar);
     const auto status = run_tile(job, r->tile, recorded_run_options(job), hooks);
-    if (!r->quiet)
-      std::fprintf(stderr, "tinopt: tile %d: %zu points with its halo, %zu triangles kept\n", r->tile,
-                   status["points_loaded"].get<std::size_t>(),
-                   status["owned_triangles"]["optimized"].get<std::size_t>());
+    if (r->quiet) return;
+    // The job's progress, whichever engine runs the tiles: the results folder is shared.
+    std::size_t done = 0;
+    for (const std::string& s : tile_states(job)) done += s == "done";
+    std::fprintf(stderr, "tinopt: tile %d: %zu points with its halo, %zu triangles kept; %zu of %zu tiles done\n", r->tile,
+                 status["points_loaded"].get<std::size_t>(), status["owned_triangles"]["optimized"].get<std::size_t>(),
+                 done, job.tiles.size());
   });
 
   struct Merge {

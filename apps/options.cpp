@@ -236,13 +236,15 @@ void print_run_summary(const RunResult& r, const std::string& outdir, bool level
   if (levels_shown && r.report["optimize"]["levels"].get<int>() > 0) std::fputc('\n', stderr);
   const auto& opt = r.report["optimize"];
   const auto& c = r.report["contours"];
-  std::fprintf(stderr, "tinopt: %zu points, %zu triangles; F^%s %.6g -> %.6g (%+.1f %%) in %.2f s\n",
+  // A merge's optimisation time is the tiles', summed over processes that may have run side by side.
+  const bool tiled = r.report.contains("tiles");
+  std::fprintf(stderr, "tinopt: %zu points, %zu triangles; F^%s %.6g -> %.6g (%+.1f %%) in %.2f s%s\n",
                r.report["input"]["points_read"].get<std::size_t>(), opt["faces"].get<std::size_t>(),
                opt["energy"].get<std::string>().c_str(), opt["F_before"].get<double>(), opt["F_after"].get<double>(),
                opt["F_before"].get<double>() != 0
                    ? 100 * (opt["F_after"].get<double>() / opt["F_before"].get<double>() - 1)
                    : 0.0,
-               opt["seconds"].get<double>());
+               opt["seconds"].get<double>(), tiled ? " (the tiles' and the seam pass's, summed)" : "");
   if (opt.contains("pilot") && opt["pilot"].is_object()) {
     const std::string start = opt["pilot"]["start"].get<std::string>();
     const int windows = opt["pilot"]["windows"].get<int>();

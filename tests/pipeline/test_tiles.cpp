@@ -1057,9 +1057,15 @@ TEST(TilesCli, PlanRunListMergeRecordTheOptionsAndWriteTheRunOutputs) {
   EXPECT_EQ(m["options"], json({"--keep-noise=true", "--strategy", "greedy", "--seed", "3", "--interval", "2", "--no-html=true"}));
   const std::string ids = run("tiles list '" + tmp / "job" + "'").out;
   EXPECT_EQ(ids, "0\n1\n2\n3\n4\n5\n6\n7\n8\n");
-  for (int id = 0; id < 9; ++id) run("tiles run '" + tmp / "job" + "' --tile " + std::to_string(id) + " -q");
+  // Each tile says how far the job is; the merge says whose optimisation time it sums.
+  for (int id = 0; id < 9; ++id) {
+    const std::string err = run("tiles run '" + tmp / "job" + "' --tile " + std::to_string(id)).err;
+    EXPECT_NE(err.find("tile " + std::to_string(id) + ": "), std::string::npos) << err;
+    EXPECT_NE(err.find("; " + std::to_string(id + 1) + " of 9 tiles done\n"), std::string::npos) << err;
+  }
   EXPECT_NE(run("tiles list --state '" + tmp / "job" + "'").out.find("8\tdone"), std::string::npos);
-  run("tiles merge '" + tmp / "job" + "' -o '" + tmp / "out" + "' -q");
+  const std::string merged = run("tiles merge '" + tmp / "job" + "' -o '" + tmp / "out" + "'").err;
+  EXPECT_NE(merged.find(" s (the tiles' and the seam pass's, summed)\n"), std::string::npos) << merged;
   const json r = read_json(tmp / "out/report.json");
   EXPECT_EQ(r["optimize"]["strategy"], "greedy");
   EXPECT_EQ(r["contours"]["interval"], 2.0);
