@@ -266,8 +266,7 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
       oo.locked_edges = locked_edges(band.tin, in_band);
       lock_in_sub(band, constrained, oo.locked_edges);
       band_report = optimize(band.tin, oo, hooks.on_level);
-      put_back_into(optimized, band);
-      build_neighbours(optimized, job.dir + ": optimised TIN after the seam pass");
+      put_back_into(optimized, band);  // with its neighbours
     }
   }
   stages.end();

@@ -76,11 +76,49 @@ void lock_in_sub(const SubTin& sub, const std::vector<std::array<Index, 2>>& edg
 }
 
 void put_back_into(Tin& tin, const SubTin& sub) {
+  const bool keep = tin.neighbours.size() == tin.triangles.size() && sub.tin.neighbours.size() == sub.triangle.size();
+  using Edge = std::array<Index, 2>;
+  auto edge = [](const Triangle& t, Index i) { return Edge{std::min(t[next3(i)], t[prev3(i)]), std::max(t[next3(i)], t[prev3(i)])}; };
+  // Before: the triangle outside sub across each of sub's boundary edges (sub.triangle is increasing).
+  std::vector<std::pair<Edge, Index>> across;
+  if (keep)
+    for (const std::size_t t : sub.triangle)
+      for (Index i = 0; i < 3; ++i)
+        if (const Index o = tin.neighbours[t][i];
+            o != kNone && !std::binary_search(sub.triangle.begin(), sub.triangle.end(), static_cast<std::size_t>(o)))
+          across.push_back({edge(tin.triangles[t], i), o});
+  std::sort(across.begin(), across.end());
   for (std::size_t k = 0; k < sub.triangle.size(); ++k) {
     const Triangle& t = sub.tin.triangles[k];
     tin.triangles[sub.triangle[k]] = {sub.vertex[t[0]], sub.vertex[t[1]], sub.vertex[t[2]]};
   }
-  std::vector<Triangle>().swap(tin.neighbours);
+  if (!keep) {
+    std::vector<Triangle>().swap(tin.neighbours);
+    return;
+  }
+  std::size_t found = 0;
+  for (std::size_t k = 0; k < sub.triangle.size(); ++k) {
+    const auto t = static_cast<Index>(sub.triangle[k]);
+    for (Index i = 0; i < 3; ++i) {
+      const Index n = sub.tin.neighbours[k][i];
+      Index& to = tin.neighbours[t][i];
+      if (n != kNone) {
+        to = static_cast<Index>(sub.triangle[static_cast<std::size_t>(n)]);
+        continue;
+      }
+      const Edge e = edge(tin.triangles[t], i);
+      const auto it = std::lower_bound(across.begin(), across.end(), std::pair<Edge, Index>{e, kNone});
+      to = kNone;
+      if (it == across.end() || it->first != e) continue;  // on the whole TIN's boundary
+      to = it->second;
+      const Triangle& o = tin.triangles[it->second];
+      for (Index j = 0; j < 3; ++j)
+        if (edge(o, j) == e) tin.neighbours[it->second][j] = t;
+      ++found;
+    }
+  }
+  // Each edge across must have come back once; else (never seen) the table is built again from the triangles.
+  if (found != across.size()) build_neighbours(tin, "the TIN after putting back a part of it");
 }
 
 Tin put_back(const Tin& tin, const SubTin& sub) {

@@ -69,7 +69,9 @@ SubTin sub_tin(const Tin& tin, const VertexTest& free);
 void lock_in_sub(const SubTin& sub, const std::vector<std::array<Index, 2>>& edges, std::vector<std::array<Index, 2>>& locked);
 // `tin` with the triangles `sub` came from replaced by sub's (same count; neighbours not rebuilt).
 Tin put_back(const Tin& tin, const SubTin& sub);
-// The same in place, without a second copy of the TIN; its neighbours, no longer true, are dropped.
+// The same in place, without a second copy of the TIN. When both `tin` and `sub` have their neighbours, so
+// does the result: sub's own inside it, and across sub's boundary the triangles that were there (found by the
+// edge, whatever slot or triangle of sub now holds it); else the neighbours are dropped.
 void put_back_into(Tin& tin, const SubTin& sub);
 
 // The owned triangles of both TINs with the vertices they use, sorted by global id.

@@ -24,6 +24,7 @@
 #include "pipeline/tile_files.h"
 #include "pipeline/tile_share.h"
 #include "pipeline/tiles.h"
+#include "triangulate/delaunay.h"
 #include "terrains.h"
 #include "test_util.h"
 #include "tiled_run.h"
@@ -958,6 +959,48 @@ TEST(TilesMerge, RefusesMissingAndFailedTilesAndNamesThem) {
   EXPECT_NE(e.find("tile 3 missing"), std::string::npos) << e;
   EXPECT_EQ(tile_states(job)[5].rfind("failed: ", 0), 0u);
   EXPECT_FALSE(fs::exists(tmp / "out/report.json"));
+}
+
+// The seam pass puts the band back in place and keeps the neighbour table true: sub's own inside it, the
+// outside triangles across its boundary found by the edge. It must be the table built from the triangles.
+TEST(TilesShare, PuttingABandBackKeepsTheNeighboursTheTrianglesHave) {
+  const terrains::RoadParams road{};
+  const terrains::Extent e = terrains::extent(road);
+  const std::vector<Vec3> points = terrains::sample_lidar(e, 6000, terrains::LidarPattern::Random, 3,
+                                                          [&](double x, double y) { return terrains::road_height(road, x, y); });
+  Tin tin = triangulate(points).tin;
+  ASSERT_EQ(tin.neighbours.size(), tin.triangles.size());
+  // A cross of two bands, as the seams of four tiles.
+  const double cx = (e.x0 + e.x1) / 2, cy = (e.y0 + e.y1) / 2;
+  const VertexTest in_band = [&](const Vec3& p) { return std::abs(p.x - cx) < 15 || std::abs(p.y - cy) < 15; };
+  SubTin band = sub_tin(tin, in_band);
+  OptimizeOptions oo;
+  oo.strategy = Strategy::Greedy;
+  oo.locked_edges = locked_edges(band.tin, in_band);
+  const Tin before = tin;
+  ASSERT_GT(optimize(band.tin, oo).swaps, 20u);
+  put_back_into(tin, band);
+  Tin rebuilt = tin;
+  build_neighbours(rebuilt, "test");
+  EXPECT_FALSE(tin.triangles == before.triangles);
+  EXPECT_TRUE(tin.neighbours == rebuilt.neighbours);
+  EXPECT_TRUE(validate(tin).ok);
+  // Nothing locked: triangles on the band's boundary swap too, and the triangles outside must point at
+  // whichever triangle of the band now holds their edge.
+  Tin loose = before;
+  SubTin free_band = sub_tin(loose, in_band);
+  oo.locked_edges.clear();
+  ASSERT_GT(optimize(free_band.tin, oo).swaps, 20u);
+  put_back_into(loose, free_band);
+  Tin loose_rebuilt = loose;
+  build_neighbours(loose_rebuilt, "test");
+  EXPECT_TRUE(loose.neighbours == loose_rebuilt.neighbours);
+  // Without the whole TIN's neighbours there is nothing to keep.
+  Tin bare = before;
+  bare.neighbours.clear();
+  put_back_into(bare, band);
+  EXPECT_TRUE(bare.neighbours.empty());
+  EXPECT_TRUE(bare.triangles == tin.triangles);
 }
 
 // Nine Delaunay tiles, every one run and merged once into tmp/out (as the tiles wrote them, they fit); `merge`
