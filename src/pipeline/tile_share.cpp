@@ -77,10 +77,9 @@ void lock_in_sub(const SubTin& sub, const std::vector<std::array<Index, 2>>& edg
 
 void put_back_into(Tin& tin, const SubTin& sub) {
   const bool keep = tin.neighbours.size() == tin.triangles.size() && sub.tin.neighbours.size() == sub.triangle.size();
-  using Edge = std::array<Index, 2>;
-  auto edge = [](const Triangle& t, Index i) { return Edge{std::min(t[next3(i)], t[prev3(i)]), std::max(t[next3(i)], t[prev3(i)])}; };
+  auto edge = [](const Triangle& t, Index i) { return undirected_edge_key(t[next3(i)], t[prev3(i)]); };
   // Before: the triangle outside sub across each of sub's boundary edges (sub.triangle is increasing).
-  std::vector<std::pair<Edge, Index>> across;
+  std::vector<std::pair<std::uint64_t, Index>> across;
   if (keep)
     for (const std::size_t t : sub.triangle)
       for (Index i = 0; i < 3; ++i)
@@ -106,8 +105,8 @@ void put_back_into(Tin& tin, const SubTin& sub) {
         to = static_cast<Index>(sub.triangle[static_cast<std::size_t>(n)]);
         continue;
       }
-      const Edge e = edge(tin.triangles[t], i);
-      const auto it = std::lower_bound(across.begin(), across.end(), std::pair<Edge, Index>{e, kNone});
+      const std::uint64_t e = edge(tin.triangles[t], i);
+      const auto it = std::lower_bound(across.begin(), across.end(), std::pair<std::uint64_t, Index>{e, kNone});
       to = kNone;
       if (it == across.end() || it->first != e) continue;  // on the whole TIN's boundary
       to = it->second;
