@@ -25,4 +25,13 @@ struct PointCloud {
 using PointRunFn = std::function<void(PointCloud& run)>;
 inline constexpr std::size_t kPointRun = std::size_t{1} << 20;
 
+// What a streaming reader calls after each block: the points so far go to `runs` once there are a run's
+// worth (so a run may hold a block more), counted in `handed`.
+inline void hand_over_run(PointCloud& cloud, const PointRunFn& runs, std::size_t& handed) {
+  if (!runs || cloud.points.size() < kPointRun) return;
+  handed += cloud.points.size();
+  runs(cloud);
+  cloud.points.clear();
+}
+
 }  // namespace tinopt

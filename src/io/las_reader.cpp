@@ -477,13 +477,8 @@ PointCloud read_las_points(const std::string& path, const LasReadOptions& option
   advise_huge_pages(cloud.points.data(), cloud.points.capacity() * sizeof(Vec3));
   const Filter filter = make_filter(options);
   Counts counts;
-  std::uint64_t handed = 0;  // points already given to the runs
-  auto hand_over = [&] {
-    if (!runs || cloud.points.size() < kPointRun) return;
-    handed += cloud.points.size();
-    runs(cloud);
-    cloud.points.clear();
-  };
+  std::size_t handed = 0;  // points already given to the runs
+  auto hand_over = [&] { hand_over_run(cloud, runs, handed); };
   const std::size_t length = h.record_length;
   const bool extended = h.point_format >= 6;
   if (h.compressed) {

@@ -179,13 +179,7 @@ class LineParser {
     cloud_.points.reserve(std::min(at_most, static_cast<std::size_t>(std::min(estimate, total_bytes / kMinPointLine + 1))));
   }
 
-  // The points so far to `runs` once there are a run's worth (after a block, so a run may hold a few more).
-  void hand_over(const PointRunFn& runs) {
-    if (!runs || cloud_.points.size() < kPointRun) return;
-    handed_ += cloud_.points.size();
-    runs(cloud_);
-    cloud_.points.clear();
-  }
+  void hand_over(const PointRunFn& runs) { hand_over_run(cloud_, runs, handed_); }
 
   PointCloud finish(TextReadStats* stats) {
     if (stats) {

@@ -167,7 +167,7 @@ Spill spill_inputs(const TilePlanOptions& o, const fs::path& spill_path, const S
     std::vector<Vec3> run;
     for (const auto& [path, n] : waiting)
       for (std::size_t done = 0; done < n; done += run.size()) {
-        run.resize(std::min<std::size_t>(n - done, 1 << 20));
+        run.resize(std::min(n - done, kPointRun));
         in.read(reinterpret_cast<char*>(run.data()), static_cast<std::streamsize>(run.size() * sizeof(Vec3)));
         if (!in) throw Error(lonlat_path(spill_path).string() + ": cannot read back what was written");
         use(run, path);
