@@ -61,24 +61,17 @@ double signed_dihedral(const Tin& tin, const Vec3& np, const Vec3& nq, Index p, 
   return dot(np, tin.vertices[s] - tin.vertices[p]) < 0 ? a : -a;
 }
 
-namespace {
-
-std::vector<Vec3> triangle_normals(const Tin& tin, const std::vector<Index>* number) {
+std::vector<Vec3> triangle_normals(const Tin& tin) {
   const std::size_t nt = tin.triangles.size();
   std::vector<Vec3> normals(nt);
   for_halves(nt, [&](std::size_t lo, std::size_t hi) {
     for (std::size_t t = lo; t < hi; ++t) {
       const Triangle& tri = tin.triangles[t];
-      normals[t] = number ? triangle_normal(tin, tri[0], tri[1], tri[2], *number)
-                          : triangle_normal(tin, tri[0], tri[1], tri[2]);
+      normals[t] = triangle_normal(tin, tri[0], tri[1], tri[2]);
     }
   });
   return normals;
 }
-
-}  // namespace
-
-std::vector<Vec3> triangle_normals(const Tin& tin) { return triangle_normals(tin, nullptr); }
 
 double total_energy(const Tin& tin, const EnergyParams& params) {
   const std::vector<Vec3> normals = triangle_normals(tin);
@@ -104,30 +97,43 @@ double total_energy(const Tin& tin, const EnergyParams& params) {
 }
 
 EnergyTable energy_table(const Tin& tin, double gamma, const std::vector<Index>* number) {
-  // One pass for all four: normals and lengths once. Large TINs sum two halves on two threads; the sums
-  // are exact, so the cut does not show in the result.
-  const std::vector<Vec3> normals = triangle_normals(tin, number);
+  // One pass for all four. The normals come a block of triangles at a time, not as a table of the whole TIN
+  // (24 bytes a triangle at the merge's peak); a neighbour past the block gets its normal computed, with the
+  // same bits. Large TINs sum two halves on two threads; the sums are exact, so neither cut shows.
+  constexpr std::size_t kBlock = std::size_t{1} << 13;
   const std::size_t nt = tin.triangles.size();
   const bool split = worth_two_threads(nt);
+  auto normal_of = [&](std::size_t t) {
+    const Triangle& tri = tin.triangles[t];
+    return number ? triangle_normal(tin, tri[0], tri[1], tri[2], *number) : triangle_normal(tin, tri[0], tri[1], tri[2]);
+  };
   std::array<ExactSum, 4> partial[2];  // Fc_g1, Fc, Fa_g1, Fa
   in_halves(split, [&](int k) {
     std::array<ExactSum, 4>& e = partial[k];
     const HalfRange half = half_of(nt, k, split);
-    for_each_interior_edge(
-        tin,
-        [&](Index t, Index i, Index n) {
-          // edge_length and edge_energy are symmetric to the bit, so the term does not depend on which
-          // of the two triangles comes first.
-          const double l = edge_length(tin, tin.triangles[t][next3(i)], tin.triangles[t][prev3(i)]);
-          const Vec3 &a = normals[t], &b = normals[n];
-          const double c1 = edge_energy(EnergyKind::Cosine, 1.0, l, a, b);
-          const double a1 = edge_energy(EnergyKind::Angle, 1.0, l, a, b);
-          e[0].add(c1);
-          e[1].add(bias(c1, gamma));  // [l x]^(1/gamma) = bias of the gamma = 1 energy
-          e[2].add(a1);
-          e[3].add(bias(a1, gamma));
-        },
-        half.begin, half.end);
+    std::vector<Vec3> block;
+    for (std::size_t lo = half.begin; lo < half.end; lo += kBlock) {
+      const std::size_t hi = std::min(half.end, lo + kBlock);
+      block.resize(hi - lo);
+      for (std::size_t t = lo; t < hi; ++t) block[t - lo] = normal_of(t);
+      for_each_interior_edge(
+          tin,
+          [&](Index t, Index i, Index n) {
+            // edge_length and edge_energy are symmetric to the bit, so the term does not depend on which
+            // of the two triangles comes first.
+            const double l = edge_length(tin, tin.triangles[t][next3(i)], tin.triangles[t][prev3(i)]);
+            const auto un = static_cast<std::size_t>(n);
+            const Vec3& a = block[static_cast<std::size_t>(t) - lo];
+            const Vec3 b = un < hi ? block[un - lo] : normal_of(un);
+            const double c1 = edge_energy(EnergyKind::Cosine, 1.0, l, a, b);
+            const double a1 = edge_energy(EnergyKind::Angle, 1.0, l, a, b);
+            e[0].add(c1);
+            e[1].add(bias(c1, gamma));  // [l x]^(1/gamma) = bias of the gamma = 1 energy
+            e[2].add(a1);
+            e[3].add(bias(a1, gamma));
+          },
+          lo, hi);
+    }
   });
   if (split)
     for (int c = 0; c < 4; ++c) partial[0][c].add(partial[1][c]);

@@ -69,4 +69,24 @@ void SpillFile::read(std::size_t offset, void* data, std::size_t n) const {
   }
 }
 
+namespace {
+const std::vector<Vec3> kNoVertices;
+}
+
+ParkedTin::ParkedTin(Tin& tin, bool with_vertices)
+    : with_vertices_(with_vertices),
+      vertices_(with_vertices ? tin.vertices : kNoVertices),
+      triangles_(tin.triangles),
+      neighbours_(tin.neighbours) {
+  if (with_vertices) std::vector<Vec3>().swap(tin.vertices);  // (`= {}` would keep the capacity)
+  std::vector<Triangle>().swap(tin.triangles);
+  std::vector<Triangle>().swap(tin.neighbours);
+}
+
+void ParkedTin::put_back(Tin& tin) {
+  if (with_vertices_) tin.vertices = vertices_.take();
+  tin.triangles = triangles_.take();
+  tin.neighbours = neighbours_.take();
+}
+
 }  // namespace tinopt

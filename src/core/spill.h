@@ -7,6 +7,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "core/tin.h"
+
 namespace tinopt {
 
 class SpillFile {
@@ -52,6 +54,19 @@ class Parked {
   SpillFile file_;
   std::size_t size_ = 0;
   std::vector<T> kept_;
+};
+
+// A TIN's triangles and neighbours, and its vertices when asked, parked and freed until they are put back:
+// for a stage that needs the memory and not that TIN.
+class ParkedTin {
+ public:
+  ParkedTin(Tin& tin, bool with_vertices);
+  void put_back(Tin& tin);
+
+ private:
+  bool with_vertices_;
+  Parked<Vec3> vertices_;
+  Parked<Triangle> triangles_, neighbours_;
 };
 
 }  // namespace tinopt

@@ -25,6 +25,7 @@ void build_neighbours(Tin& tin, const std::string& source) {
   std::vector<Index> half(3 * nt);  // half-edge id = 3*t + i, its origin is triangles[t][(i+1)%3]
   for (std::size_t t = 0; t < nt; ++t)
     for (Index i = 0; i < 3; ++i) half[fill[tin.triangles[t][next3(i)]]++] = static_cast<Index>(3 * t + i);
+  std::vector<Index>().swap(fill);  // before the table it would share the peak with
 
   auto target = [&](Index h) { return tin.triangles[h / 3][prev3(h % 3)]; };
   auto describe = [&](Index a, Index b) {

@@ -1,8 +1,10 @@
 #include "core/validate.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 
 #include "core/fork_join.h"
@@ -136,45 +138,81 @@ class Checker {
   // Every directed half-edge once; a boundary half-edge has no reversed twin anywhere. The half-edges
   // a -> b are grouped by a (counting sort: an offset per vertex, then each b), so a twin is looked for
   // among the few edges leaving one vertex. Sorting 64-bit keys of all half-edges took three times as
-  // long, with twice the memory.
+  // long, with twice the memory. The grouping is done in two rounds, each for the edges leaving one half of
+  // the vertices: half the lists at a time (6 bytes a triangle) at the peak of the merge's statistics.
   void check_edges() {
     const std::size_t nt = tin_.triangles.size(), nv = tin_.vertices.size();
-    std::vector<std::size_t> first(nv + 1, 0);
-    for (const Triangle& tri : tin_.triangles)
-      for (Index i = 0; i < 3; ++i) ++first[tri[next3(i)] + 1];
-    for (std::size_t v = 0; v < nv; ++v) first[v + 1] += first[v];
-    std::vector<Index> to(3 * nt);
-    {
-      std::vector<std::size_t> fill(first.begin(), first.end() - 1);
+    const std::size_t cut[3] = {0, nv / 2, nv};
+    // The boundary findings of both rounds as (triangle, slot), so that they can be listed in triangle order.
+    struct Found {
+      std::vector<std::array<std::size_t, 2>> at;
+      std::size_t count = 0;
+    };
+    std::vector<std::array<std::size_t, 2>> boundary_at[2];
+    std::size_t boundary_problems = 0, boundary[2] = {0, 0};
+    for (int round = 0; round < 2; ++round) {
+      const std::size_t v0 = cut[round], v1 = cut[round + 1];
+      auto mine = [&](Index v) { return static_cast<std::size_t>(v) >= v0 && static_cast<std::size_t>(v) < v1; };
+      std::vector<std::size_t> first(v1 - v0 + 1, 0);
       for (const Triangle& tri : tin_.triangles)
-        for (Index i = 0; i < 3; ++i) to[fill[tri[next3(i)]]++] = tri[prev3(i)];
-    }
-    // In order of (a, b), as the listing of a sort of all half-edges would give them.
-    in_order(nv, [&](int, std::size_t lo, std::size_t hi, Problems& found) {
-      for (std::size_t a = lo; a < hi; ++a) {
-        Index* out = to.data() + first[a];
-        const std::size_t n = first[a + 1] - first[a];
-        std::sort(out, out + n);
-        for (std::size_t k = 1; k < n; ++k)
-          if (out[k] == out[k - 1])
-            found.add("edge (" + std::to_string(a) + ", " + std::to_string(out[k]) +
-                      ") is used twice in the same direction (non-manifold or inconsistently oriented)");
-      }
-    });
-    std::size_t boundary[2] = {0, 0};
-    in_order(nt, [&](int k, std::size_t lo, std::size_t hi, Problems& found) {
-      std::size_t& count = boundary[k];
-      for (std::size_t t = lo; t < hi; ++t)
-        for (Index i = 0; i < 3; ++i) {
-          if (tin_.neighbours[t][i] != kNone) continue;
-          ++count;
-          const Index a = tin_.triangles[t][next3(i)], b = tin_.triangles[t][prev3(i)];
-          if (std::binary_search(to.begin() + static_cast<std::ptrdiff_t>(first[b]),
-                                 to.begin() + static_cast<std::ptrdiff_t>(first[b + 1]), a))
-            found.add("edge (" + std::to_string(a) + ", " + std::to_string(b) + ") of " + tri_name(t) +
-                      " is marked boundary but another triangle shares it");
+        for (Index i = 0; i < 3; ++i)
+          if (mine(tri[next3(i)])) ++first[static_cast<std::size_t>(tri[next3(i)]) - v0 + 1];
+      for (std::size_t v = 0; v + 1 < first.size(); ++v) first[v + 1] += first[v];
+      std::vector<Index> to(first.back());
+      // first[a] is list a's cursor while filling and then holds where list a + 1 starts; one shift puts every
+      // start back. No second offset array.
+      for (const Triangle& tri : tin_.triangles)
+        for (Index i = 0; i < 3; ++i)
+          if (mine(tri[next3(i)])) to[first[static_cast<std::size_t>(tri[next3(i)]) - v0]++] = tri[prev3(i)];
+      for (std::size_t v = first.size() - 1; v > 0; --v) first[v] = first[v - 1];
+      first[0] = 0;
+      // In order of (a, b), as the listing of a sort of all half-edges would give them.
+      in_order(v1 - v0, [&](int, std::size_t lo, std::size_t hi, Problems& found) {
+        for (std::size_t k = lo; k < hi; ++k) {
+          Index* out = to.data() + first[k];
+          const std::size_t n = first[k + 1] - first[k];
+          std::sort(out, out + n);
+          for (std::size_t j = 1; j < n; ++j)
+            if (out[j] == out[j - 1])
+              found.add("edge (" + std::to_string(v0 + k) + ", " + std::to_string(out[j]) +
+                        ") is used twice in the same direction (non-manifold or inconsistently oriented)");
         }
-    });
+      });
+      // A boundary edge a -> b is looked for in the round that holds b's list.
+      Found part[2];
+      in_halves(split_, [&](int k) {
+        const HalfRange r = half_of(nt, k, split_);
+        for (std::size_t t = r.begin; t < r.end; ++t)
+          for (Index i = 0; i < 3; ++i) {
+            if (tin_.neighbours[t][i] != kNone) continue;
+            boundary[k] += round == 0;
+            const Index a = tin_.triangles[t][next3(i)], b = tin_.triangles[t][prev3(i)];
+            if (!mine(b)) continue;
+            const std::size_t lb = static_cast<std::size_t>(b) - v0;
+            if (std::binary_search(to.begin() + static_cast<std::ptrdiff_t>(first[lb]),
+                                   to.begin() + static_cast<std::ptrdiff_t>(first[lb + 1]), a)) {
+              if (part[k].at.size() < kMaxListed) part[k].at.push_back({t, static_cast<std::size_t>(i)});
+              ++part[k].count;
+            }
+          }
+      });
+      for (const Found& f : part) {
+        boundary_at[round].insert(boundary_at[round].end(), f.at.begin(), f.at.end());
+        boundary_problems += f.count;
+      }
+    }
+    std::vector<std::array<std::size_t, 2>> at;
+    std::merge(boundary_at[0].begin(), boundary_at[0].end(), boundary_at[1].begin(), boundary_at[1].end(),
+               std::back_inserter(at));
+    Problems found;
+    for (std::size_t k = 0; k < at.size() && k < kMaxListed; ++k) {
+      const auto [t, i] = at[k];
+      const Index a = tin_.triangles[t][next3(static_cast<Index>(i))], b = tin_.triangles[t][prev3(static_cast<Index>(i))];
+      found.add("edge (" + std::to_string(a) + ", " + std::to_string(b) + ") of " + tri_name(t) +
+                " is marked boundary but another triangle shares it");
+    }
+    found.count = boundary_problems;
+    add(found);
     v_.boundary_edges = boundary[0] + boundary[1];
   }
 

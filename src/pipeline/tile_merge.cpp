@@ -11,6 +11,7 @@
 #include "core/energy.h"
 #include "core/error.h"
 #include "core/number_list.h"
+#include "core/spill.h"
 #include "io/tin_io.h"
 #include "io/vector_writer.h"
 #include "crs/crs.h"
@@ -248,8 +249,14 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
   malloc_trim(0);  // the shares' small blocks, before the neighbours take their place
   // A triangle claimed twice, or two tiles triangulating a seam differently, shows here as a non-manifold edge.
   build_neighbours(del, job.dir + ": merged Delaunay TIN");
-  optimized.vertices = del.vertices;
-  build_neighbours(optimized, job.dir + ": merged optimised TIN");
+  {
+    // The Delaunay TIN's triangles wait on disk while the optimised TIN's neighbours are found: two tables
+    // and the search's lists at once were the merge's peak (48 bytes a point).
+    optimized.vertices = del.vertices;
+    ParkedTin parked(del, false);
+    build_neighbours(optimized, job.dir + ": merged optimised TIN");
+    parked.put_back(del);
+  }
   stages.end();
 
   // The seam pass: the band around the seams optimised with everything else locked.
@@ -305,6 +312,7 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
     FrameCurves fc = curves_in_frame(std::move(lines), points.frame, job.levels, o.simplify, target_crs);
     (std::string(which) == "delaunay" ? curves.delaunay : curves.optimized) = std::move(fc);
   }
+  std::vector<std::uint64_t>().swap(ids);  // the pieces were its last use
   stages.end();
 
   // The report's input and optimiser sections, summed over the tiles.

@@ -13,6 +13,7 @@
 #include "contour/contour_pieces.h"
 #include "core/error.h"
 #include "core/predicates.h"
+#include "core/spill.h"
 #include "crs/frame.h"
 #include "io/atomic_file.h"
 #include "io/output_dir.h"
@@ -308,7 +309,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
   // Hull slivers go as in `run`: peeling starts at the TIN's boundary, which meets the tile only on the hull
   // of all points (checked above); where the halo cut the TIN, the peeling stays in the halo.
   if (o.triangulate.sliver_ratio > 0) trim_hull_slivers(tr.tin, o.triangulate.sliver_ratio, &tr.constrained_edges);
-  const std::vector<char> owned = owned_triangles(job, g, tr.tin, vid, id);
+  std::vector<char> owned = owned_triangles(job, g, tr.tin, vid, id);
 
   // The optimiser may move only what lies wholly inside the tile. It gets the triangles with a corner in the
   // tile, not the halo: its stopping rule compares F's changes with F, which the locked halo would dilute.
@@ -318,15 +319,29 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
   OptimizeOptions oo = o.optimize;
   oo.locked_edges = locked_edges(sub.tin, in_tile);
   lock_in_sub(sub, tr.constrained_edges, oo.locked_edges);
+  // The whole TIN waits on disk while the optimiser works on the tile's part of it (72 bytes a point).
+  const std::size_t tin_triangles = tr.tin.triangles.size();
+  ParkedTin parked(tr.tin, true);
   const OptimizeReport rep = optimize(sub.tin, oo, hooks.on_level);
+  parked.put_back(tr.tin);
   Tin optimized = put_back(tr.tin, sub);
+  sub = SubTin{};
   timings["optimize"] = seconds_since(t3);
-  const std::vector<char> owned_opt = owned_triangles(job, g, optimized, vid, id);
+  std::vector<char> owned_opt = owned_triangles(job, g, optimized, vid, id);
 
   // The share: owned triangles of both TINs, their vertices (in the frame), their contour pieces.
   const auto t4 = std::chrono::steady_clock::now();
   TileShare share = make_share(tr.tin, owned, optimized, owned_opt, vid);
   const json line_counts = share_constraints(tr, owned, vid, *lines, job, g, id, input_ids, share);
+  std::size_t distinct = 0;
+  for (std::uint64_t v : vid) distinct += (v >> kTileIdShift) == static_cast<std::uint64_t>(id);
+  // From here on only the share is needed: both whole TINs go before the contour pieces are made.
+  tr = TriangulateResult{};
+  optimized = Tin{};
+  std::vector<std::uint64_t>().swap(vid);
+  std::vector<std::uint64_t>().swap(input_ids);
+  std::vector<char>().swap(owned);
+  std::vector<char>().swap(owned_opt);
   if (frame.geographic) {
     // The lon/lat as read, from each point's own tile: the outputs give them back bit for bit.
     share.original.resize(share.ids.size());
@@ -359,8 +374,6 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
       share.optimized, [&](const Triangle& t) { return !in_seam_band(share.vertices, t, g, job.seam_band); });
   timings["contour"] = seconds_since(t4);
 
-  std::size_t distinct = 0;
-  for (std::uint64_t v : vid) distinct += (v >> kTileIdShift) == static_cast<std::uint64_t>(id);
   json status = {{"tile", id},
                  {"col", tile.col},
                  {"row", tile.row},
@@ -372,7 +385,7 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
                  {"points_loaded", loaded_points},
                  {"points", tile.points},
                  {"distinct_points", distinct},
-                 {"tin_triangles", tr.tin.triangles.size()},
+                 {"tin_triangles", tin_triangles},
                  {"owned_triangles", {{"delaunay", share.delaunay.size()}, {"optimized", share.optimized.size()}}},
                  {"locked_edges", oo.locked_edges.size()},
                  {"constraints", line_counts},

@@ -41,10 +41,26 @@ std::vector<char> owned_triangles(const TileJob& job, const TileGrid& grid, cons
 
 SubTin sub_tin(const Tin& tin, const VertexTest& free) {
   SubTin s;
-  std::vector<Index> local(tin.vertices.size(), kNone);
+  // Counted first, so that every array has its final size: the sub-TIN is made at a tile's peak.
+  std::vector<char> is_free(tin.vertices.size()), kept(tin.triangles.size()), used(tin.vertices.size());
+  for (std::size_t v = 0; v < tin.vertices.size(); ++v) is_free[v] = free(tin.vertices[v]);
   for (std::size_t t = 0; t < tin.triangles.size(); ++t) {
     const Triangle& tri = tin.triangles[t];
-    if (!free(tin.vertices[tri[0]]) && !free(tin.vertices[tri[1]]) && !free(tin.vertices[tri[2]])) continue;
+    if ((kept[t] = is_free[tri[0]] || is_free[tri[1]] || is_free[tri[2]]))
+      for (Index v : tri) used[v] = 1;
+  }
+  std::vector<char>().swap(is_free);
+  const auto n_used = static_cast<std::size_t>(std::count(used.begin(), used.end(), 1));
+  std::vector<char>().swap(used);
+  const auto n_kept = static_cast<std::size_t>(std::count(kept.begin(), kept.end(), 1));
+  s.vertex.reserve(n_used);
+  s.tin.vertices.reserve(n_used);
+  s.tin.triangles.reserve(n_kept);
+  s.triangle.reserve(n_kept);
+  std::vector<Index> local(tin.vertices.size(), kNone);
+  for (std::size_t t = 0; t < tin.triangles.size(); ++t) {
+    if (!kept[t]) continue;
+    const Triangle& tri = tin.triangles[t];
     Triangle mapped{};
     for (int k = 0; k < 3; ++k) {
       if (local[tri[k]] == kNone) {
@@ -55,7 +71,7 @@ SubTin sub_tin(const Tin& tin, const VertexTest& free) {
       mapped[k] = local[tri[k]];
     }
     s.tin.triangles.push_back(mapped);
-    s.triangle.push_back(t);
+    s.triangle.push_back(static_cast<Index>(t));
   }
   s.tin.crs = tin.crs;
   if (!s.tin.triangles.empty()) build_neighbours(s.tin, "tile");
@@ -81,10 +97,10 @@ void put_back_into(Tin& tin, const SubTin& sub) {
   // Before: the triangle outside sub across each of sub's boundary edges (sub.triangle is increasing).
   std::vector<std::pair<std::uint64_t, Index>> across;
   if (keep)
-    for (const std::size_t t : sub.triangle)
+    for (const Index t : sub.triangle)
       for (Index i = 0; i < 3; ++i)
         if (const Index o = tin.neighbours[t][i];
-            o != kNone && !std::binary_search(sub.triangle.begin(), sub.triangle.end(), static_cast<std::size_t>(o)))
+            o != kNone && !std::binary_search(sub.triangle.begin(), sub.triangle.end(), o))
           across.push_back({edge(tin.triangles[t], i), o});
   std::sort(across.begin(), across.end());
   for (std::size_t k = 0; k < sub.triangle.size(); ++k) {
@@ -97,12 +113,12 @@ void put_back_into(Tin& tin, const SubTin& sub) {
   }
   std::size_t found = 0;
   for (std::size_t k = 0; k < sub.triangle.size(); ++k) {
-    const auto t = static_cast<Index>(sub.triangle[k]);
+    const Index t = sub.triangle[k];
     for (Index i = 0; i < 3; ++i) {
       const Index n = sub.tin.neighbours[k][i];
       Index& to = tin.neighbours[t][i];
       if (n != kNone) {
-        to = static_cast<Index>(sub.triangle[static_cast<std::size_t>(n)]);
+        to = sub.triangle[static_cast<std::size_t>(n)];
         continue;
       }
       const std::uint64_t e = edge(tin.triangles[t], i);
@@ -142,19 +158,31 @@ std::vector<std::array<Index, 2>> locked_edges(const Tin& tin, const VertexTest&
 
 TileShare make_share(const Tin& delaunay, const std::vector<char>& owned, const Tin& optimized,
                      const std::vector<char>& owned_optimized, const std::vector<std::uint64_t>& vid) {
-  std::vector<Index> used;
-  for (const auto& [tin, keep] : {std::pair{&delaunay, &owned}, std::pair{&optimized, &owned_optimized}})
-    for (std::size_t t = 0; t < tin->triangles.size(); ++t)
-      if ((*keep)[t]) used.insert(used.end(), tin->triangles[t].begin(), tin->triangles[t].end());
-  std::sort(used.begin(), used.end(), [&](Index a, Index b) { return vid[a] < vid[b]; });
-  used.erase(std::unique(used.begin(), used.end()), used.end());
+  // Marks rather than a list of every corner, and every array at its final size: this runs at a tile's peak.
   std::vector<Index> local(delaunay.vertices.size(), kNone);
+  std::size_t n_delaunay = 0, n_optimized = 0;
+  for (const auto& [tin, keep, count] : {std::tuple{&delaunay, &owned, &n_delaunay},
+                                         std::tuple{&optimized, &owned_optimized, &n_optimized}})
+    for (std::size_t t = 0; t < tin->triangles.size(); ++t)
+      if ((*keep)[t]) {
+        ++*count;
+        for (Index v : tin->triangles[t]) local[v] = 0;
+      }
+  std::vector<Index> used;
+  used.reserve(static_cast<std::size_t>(std::count(local.begin(), local.end(), 0)));
+  for (std::size_t v = 0; v < local.size(); ++v)
+    if (local[v] == 0) used.push_back(static_cast<Index>(v));
+  std::sort(used.begin(), used.end(), [&](Index a, Index b) { return vid[a] < vid[b]; });
   TileShare s;
+  s.ids.reserve(used.size());
+  s.vertices.reserve(used.size());
   for (Index v : used) {
     local[v] = static_cast<Index>(s.ids.size());
     s.ids.push_back(vid[v]);
     s.vertices.push_back(delaunay.vertices[v]);
   }
+  s.delaunay.reserve(n_delaunay);
+  s.optimized.reserve(n_optimized);
   for (const auto& [tin, keep, to] : {std::tuple{&delaunay, &owned, &s.delaunay},
                                       std::tuple{&optimized, &owned_optimized, &s.optimized}})
     for (std::size_t t = 0; t < tin->triangles.size(); ++t)
@@ -168,9 +196,20 @@ TileShare make_share(const Tin& delaunay, const std::vector<char>& owned, const 
 PartTin part_tin(const std::vector<Vec3>& vertices, const std::vector<std::uint64_t>& ids,
                  const std::vector<Triangle>& triangles, const std::function<bool(const Triangle&)>& keep) {
   PartTin part;
+  // Every array at its final size (counted first): the contour pieces are made at a tile's peak.
+  std::vector<char> kept(triangles.size()), used(vertices.size());
+  for (std::size_t i = 0; i < triangles.size(); ++i)
+    if ((kept[i] = keep(triangles[i])))
+      for (Index v : triangles[i]) used[v] = 1;
+  const auto n_used = static_cast<std::size_t>(std::count(used.begin(), used.end(), 1));
+  std::vector<char>().swap(used);
+  part.tin.triangles.reserve(static_cast<std::size_t>(std::count(kept.begin(), kept.end(), 1)));
+  part.ids.reserve(n_used);
+  part.tin.vertices.reserve(n_used);
   std::vector<Index> local(vertices.size(), kNone);
-  for (const Triangle& t : triangles) {
-    if (!keep(t)) continue;
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    if (!kept[i]) continue;
+    const Triangle& t = triangles[i];
     Triangle& mapped = part.tin.triangles.emplace_back();
     for (int k = 0; k < 3; ++k) {
       if (local[t[k]] == kNone) {

@@ -61,7 +61,7 @@ std::vector<std::array<Index, 2>> locked_edges(const Tin& tin, const VertexTest&
 struct SubTin {
   Tin tin;
   std::vector<Index> vertex;         // sub vertex -> vertex of the whole TIN
-  std::vector<std::size_t> triangle; // sub triangle -> triangle of the whole TIN it was
+  std::vector<Index> triangle;       // sub triangle -> triangle of the whole TIN it was
 };
 SubTin sub_tin(const Tin& tin, const VertexTest& free);
 // Appends the edges (vertex pairs of the whole TIN, e.g. its constrained edges) that lie in `sub` to `locked`,

@@ -46,7 +46,7 @@ inline constexpr int kTileCells = 16;  // cells per tile side in a tile file's i
 inline constexpr std::size_t kTileBudgetBytes = std::size_t{2} << 30;  // default peak memory of one tiles run
 // Peak memory of `tiles run` per point it loads (tile plus halo), the basis of the default tile size and of
 // memory_per_tile_bytes: measured by bench/tiles_scale.sh (docs/scale.md).
-inline constexpr std::size_t kTileBytesPerPoint = 450;
+inline constexpr std::size_t kTileBytesPerPoint = 300;
 
 struct TileInfo {
   int id = 0;

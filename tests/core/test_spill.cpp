@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -67,6 +68,32 @@ TEST(Parked, StaysInMemoryWhenTheDiskIsFull) {
 TEST(Parked, AnEmptyArrayComesBackEmpty) {
   Parked<Triangle> parked(std::vector<Triangle>{});
   EXPECT_TRUE(parked.take().empty());
+}
+
+TEST(ParkedTin, FreesTheArraysAndPutsTheSameOnesBack) {
+  const tinopt::test::TempDir dir;
+  const TmpdirVariable tmp(dir.path.string());
+  tinopt::Tin tin;
+  tin.triangles = triangles(200'000);
+  tin.neighbours = triangles(200'000);
+  std::reverse(tin.neighbours.begin(), tin.neighbours.end());
+  for (int i = 0; i < 100'000; ++i) tin.vertices.push_back({i * 0.5, -i * 0.25, i * 1e-3});
+  tin.crs = "EPSG:25832";
+  const tinopt::Tin original = tin;
+  for (bool with_vertices : {true, false}) {
+    SCOPED_TRACE(with_vertices);
+    tinopt::ParkedTin parked(tin, with_vertices);
+    // Freed, not only emptied: the memory is what parking is for.
+    EXPECT_EQ(tin.triangles.capacity(), 0u);
+    EXPECT_EQ(tin.neighbours.capacity(), 0u);
+    if (with_vertices) EXPECT_EQ(tin.vertices.capacity(), 0u);
+    else EXPECT_EQ(tin.vertices, original.vertices);
+    EXPECT_EQ(tin.crs, original.crs);
+    parked.put_back(tin);
+    EXPECT_EQ(tin.vertices, original.vertices);
+    EXPECT_EQ(tin.triangles, original.triangles);
+    EXPECT_EQ(tin.neighbours, original.neighbours);
+  }
 }
 
 }  // namespace

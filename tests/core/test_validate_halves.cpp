@@ -2,7 +2,9 @@
 // result must be the one-thread result, field by field, with defects planted where the second half looks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "core/fork_join.h"
 #include "core/validate.h"
@@ -85,6 +87,25 @@ TEST(ValidateHalves, NeighbourDefectsInBothHalvesInOrder) {
   EXPECT_TRUE(mentions(v, "is marked boundary but another triangle shares it"));
   EXPECT_TRUE(mentions(v, "triangle " + std::to_string(nt - 300)));
   EXPECT_EQ(v.problem_count, 6u);  // each forgotten side: once as asymmetric, once as a false boundary
+
+  // The false boundaries are listed in triangle order, also when the vertex numbers run against the
+  // triangles' (the edges are grouped by vertex, one half of the vertices at a time).
+  Tin reversed = tin;
+  const auto nv = static_cast<Index>(tin.vertices.size());
+  std::reverse(reversed.vertices.begin(), reversed.vertices.end());
+  for (Triangle& t : reversed.triangles)
+    for (Index& c : t) c = nv - 1 - c;
+  for (const Tin* which : {&tin, &reversed}) {
+    const Validation w = same_on_one_and_two_threads(*which);
+    std::vector<std::string> false_boundaries;
+    for (const std::string& p : w.problems)
+      if (p.find("is marked boundary") != std::string::npos) false_boundaries.push_back(p.substr(p.find(" of triangle ")));
+    EXPECT_EQ(false_boundaries, (std::vector<std::string>{" of triangle 500 is marked boundary but another triangle shares it",
+                                                          " of triangle " + std::to_string(nt / 2 + 500) +
+                                                              " is marked boundary but another triangle shares it",
+                                                          " of triangle " + std::to_string(nt - 300) +
+                                                              " is marked boundary but another triangle shares it"}));
+  }
 }
 
 TEST(ValidateHalves, SameDirectionEdgeInTheSecondHalf) {
