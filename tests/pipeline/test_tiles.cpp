@@ -1095,7 +1095,13 @@ TEST(TilesCli, PlanRunListMergeRecordTheOptionsAndWriteTheRunOutputs) {
     EXPECT_EQ(r.status, 0) << args << "\n" << r.err;
     return r;
   };
-  run("tiles plan '" + tmp / "p.xyz" + "' -o '" + tmp / "job" + "' --tile-size 34 --keep-noise --strategy greedy --seed 3 -i 2 --no-html -q");
+  const std::string planned =
+      run("tiles plan '" + tmp / "p.xyz" + "' -o '" + tmp / "job" + "' --tile-size 34 --keep-noise --strategy greedy --seed 3 -i 2 --no-html").err;
+  EXPECT_NE(planned.find("tinopt: 4000 points in 9 tiles of 34 x 34 (halo "), std::string::npos) << planned;
+  EXPECT_NE(planned.find(" GiB per tile run\n"), std::string::npos) << planned;
+  // The default tile of so few points is the whole job: one tile, said so.
+  const std::string one = run("tiles plan '" + tmp / "p.xyz" + "' -o '" + tmp / "job1" + "'").err;
+  EXPECT_NE(one.find("tinopt: 4000 points in 1 tile of "), std::string::npos) << one;
   const json m = read_json(tmp / "job/manifest.json");
   EXPECT_EQ(m["options"], json({"--keep-noise=true", "--strategy", "greedy", "--seed", "3", "--interval", "2", "--no-html=true"}));
   const std::string ids = run("tiles list '" + tmp / "job" + "'").out;
