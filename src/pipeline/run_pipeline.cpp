@@ -153,44 +153,11 @@ bool output_moves_vertices(const GeometryFrame& frame, const std::string& target
   return frame.geographic || frame.z_scale != 1 || !target_crs.empty();
 }
 
-// The two TINs as they are written: the same vertices, bit for bit; only the connectivity differs. When the
-// output CRS moves nothing they are the frame's own TINs (with its CRS), not copies: 72 bytes a point each.
-struct OutputTins {
-  Tin moved_delaunay, moved_optimized;  // only when output_moves_vertices
-  const Tin* delaunay = nullptr;
-  const Tin* optimized = nullptr;
-  std::string delaunay_name, optimized_name;
-};
-
-OutputTins write_tins(const PointsTin& points, Tin& delaunay, Tin& optimized, const std::string& target_crs,
-                      const std::string& extension, OutputDir& out) {
-  OutputTins t;
-  if (output_moves_vertices(points.frame, target_crs)) {
-    t.moved_delaunay = tin_for_output(points, delaunay, target_crs);
-    t.moved_optimized.vertices = t.moved_delaunay.vertices;
-    t.moved_optimized.triangles = optimized.triangles;
-    t.moved_optimized.neighbours = optimized.neighbours;
-    t.moved_optimized.crs = t.moved_delaunay.crs;
-    t.delaunay = &t.moved_delaunay;
-    t.optimized = &t.moved_optimized;
-  } else {
-    delaunay.crs = optimized.crs = points.frame.crs;  // what restore() would set
-    t.delaunay = &delaunay;
-    t.optimized = &optimized;
-  }
-  t.delaunay_name = "delaunay" + extension;
-  t.optimized_name = "optimized" + extension;
-  const TinWriteOptions options{.overwrite = true, .source = source_lines(points)};
-  write_tin(*t.delaunay, out.staged(t.delaunay_name), options);
-  write_tin(*t.optimized, out.staged(t.optimized_name), options);
-  return t;
-}
-
-RunCurves contour_both(const Tin& delaunay_frame, const Tin& optimized_frame, const Tin& delaunay_out,
-                    const GeometryFrame& frame, const RunOptions& o, const std::string& target_crs,
-                    const ProgressFn& bar) {
+// zmin and zmax: the heights as written, which set the levels.
+RunCurves contour_both(const Tin& delaunay_frame, const Tin& optimized_frame, double zmin, double zmax,
+                       const GeometryFrame& frame, const RunOptions& o, const std::string& target_crs,
+                       const ProgressFn& bar) {
   RunCurves c;
-  const auto [zmin, zmax] = height_range(delaunay_out);
   c.spec = o.levels;
   if (c.spec.fixed.empty() && c.spec.interval == 0) c.spec.interval = auto_contour_interval(zmin, zmax);
   c.levels = contour_levels(zmin, zmax, c.spec);
@@ -334,18 +301,51 @@ RunResult finish_run(const RunOptions& o, PointsTin& points, Tin& optimized, con
   const std::string tin_ext = kTinFormats.at(o.tin_format).extension;
   const std::string contour_ext = kVectorFormats.at(o.contour_format).extensions[0];
   Tin& delaunay = points.triangulation.tin;
-  stages.begin("write_tins", "Writing TINs");
-  const OutputTins tins = write_tins(points, delaunay, optimized, target_crs, tin_ext, out);
-  stages.end();
+  // The TINs as written, and their statistics, one TIN at a time. Both have the same vertices, bit for bit.
+  // When the output CRS moves them (lon/lat, a vertical unit, --t_srs), they are moved once, and each TIN
+  // lends its triangles to the moved copy while it is written and checked: 24 bytes a point more instead of
+  // two whole TINs in the output CRS (144).
+  const bool moved = output_moves_vertices(points.frame, target_crs);
+  Tin written;
+  if (moved) {
+    written.vertices = delaunay.vertices;
+    written = tin_for_output(points, std::move(written), target_crs);
+  }
+  const std::string out_crs = moved ? written.crs : points.frame.crs;
+  delaunay.crs = optimized.crs = points.frame.crs;  // what restore() would set
+  const auto [zmin, zmax] = height_range(moved ? written : delaunay);
+  const TinWriteOptions write_options{.overwrite = true, .source = source_lines(points)};
+  const double gamma = o.optimize.energy.gamma;
+  json tins_json;
+  for (const auto& [key, tin, table] : {std::tuple{"delaunay", &delaunay, &opt_report.before},
+                                        std::tuple{"optimized", &optimized, &opt_report.after}}) {
+    const std::string name = std::string(key) + tin_ext;
+    if (moved) {
+      written.triangles.swap(tin->triangles);
+      written.neighbours.swap(tin->neighbours);
+    }
+    const Tin& as_written = moved ? written : *tin;
+    stages.begin("write_tins", "Writing TINs");
+    write_tin(as_written, out.staged(name), write_options);
+    stages.end();
+    stages.begin("stats", "Checking");
+    // The optimiser's Table 1 is of these very TINs unless the output CRS moved the vertices.
+    tins_json[key] = tin_json(as_written, name, moved ? energy_table(as_written, gamma) : *table);
+    stages.end();
+    if (moved) {
+      written.triangles.swap(tin->triangles);
+      written.neighbours.swap(tin->neighbours);
+    }
+  }
+  std::vector<Vec3>().swap(written.vertices);
 
   const ProgressFn contour_bar = stages.begin("contour", "Contouring");
   RunCurves computed;
-  if (!given_curves)
-    computed = contour_both(delaunay, optimized, *tins.delaunay, points.frame, o, target_crs, contour_bar);
+  if (!given_curves) computed = contour_both(delaunay, optimized, zmin, zmax, points.frame, o, target_crs, contour_bar);
   const RunCurves& curves = given_curves ? *given_curves : computed;
   stages.end();
   stages.begin("write_contours", "Writing contours");
-  const auto curve_files = write_curves(curves, o, tins.delaunay->crs, contour_ext, out);
+  const auto curve_files = write_curves(curves, o, out_crs, contour_ext, out);
   stages.end();
 
   stages.begin("difference", "Comparing");
@@ -358,18 +358,9 @@ RunResult finish_run(const RunOptions& o, PointsTin& points, Tin& optimized, con
   r["input"] = input_json(points.read, points.triangulation, o.triangulate, points.crs, points.frame);
   if (!points.breaklines.empty() || !points.boundary.empty() || o.triangulate.max_edge > 0)
     r["constraints"] = constraints_json(points, o.triangulate);
-  stages.begin("stats", "Checking");
-  // The optimiser's Table 1 is of these very TINs unless the output CRS moved the vertices.
-  const bool moved = output_moves_vertices(points.frame, target_crs);
-  const double gamma = o.optimize.energy.gamma;
-  r["tins"] = {
-      {"delaunay", tin_json(*tins.delaunay, tins.delaunay_name,
-                            moved ? energy_table(*tins.delaunay, gamma) : opt_report.before)},
-      {"optimized", tin_json(*tins.optimized, tins.optimized_name,
-                             moved ? energy_table(*tins.optimized, gamma) : opt_report.after)}};
-  stages.end();
+  r["tins"] = std::move(tins_json);
   r["optimize"] = to_json(opt_report);
-  r["contours"] = contours_json(curves, o, tins.delaunay->crs, curve_files);
+  r["contours"] = contours_json(curves, o, out_crs, curve_files);
   r["difference"] = difference_json(diff, points.frame.z_scale);
   for (const auto& [key, value] : extra.items()) r[key] = value;
 

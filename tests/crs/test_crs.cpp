@@ -17,6 +17,7 @@
 #include "crs/crs.h"
 #include "triangulate/delaunay.h"
 #include "core/error.h"
+#include "core/exact_sum.h"
 #include "core/fork_join.h"
 #include "core/rng.h"
 #include "crs/frame.h"
@@ -388,6 +389,36 @@ TEST(Geodesic, TinAreasAndSlopeFactor) {
   for (Vec3& v : tin.vertices) v.z /= kUsFoot;
   const auto areas = tinopt::geodesic_tin_areas(tin, kUsFoot);
   EXPECT_NEAR(areas.surface_area / areas.xy_area, 1.25, 2e-5);
+}
+
+TEST(Geodesic, TinAreasAreTheExactSumsOfTheTrianglesInAnyOrder) {
+  // 224 x 224 cells of 1e-4 degrees, two triangles each: above the size that splits over two threads.
+  constexpr int kCells = 224;
+  tinopt::Tin tin;
+  for (int j = 0; j <= kCells; ++j)
+    for (int i = 0; i <= kCells; ++i)
+      tin.vertices.push_back({9.0 + 1e-4 * i, 48.0 + 1e-4 * j, 300 + 20 * std::sin(0.05 * i) * std::cos(0.07 * j)});
+  auto id = [](int i, int j) { return static_cast<tinopt::Index>(j * (kCells + 1) + i); };
+  for (int j = 0; j < kCells; ++j)
+    for (int i = 0; i < kCells; ++i) {
+      tin.triangles.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      tin.triangles.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  ASSERT_TRUE(tinopt::worth_two_threads(tin.triangles.size()));
+  const auto areas = tinopt::geodesic_tin_areas(tin);
+  tinopt::ExactSum plan;
+  for (const tinopt::Triangle& t : tin.triangles)
+    plan.add(tinopt::geodesic_polygon_area({tin.vertices[t[0]], tin.vertices[t[1]], tin.vertices[t[2]]}));
+  EXPECT_EQ(areas.xy_area, plan.value());  // every triangle once, from both halves
+  EXPECT_GT(areas.surface_area, areas.xy_area);
+  // Shuffled, the halves hold other triangles: the same bits.
+  tinopt::Tin shuffled = tin;
+  tinopt::Rng rng(5);
+  for (std::size_t k = shuffled.triangles.size() - 1; k > 0; --k)
+    std::swap(shuffled.triangles[k], shuffled.triangles[rng.next() % (k + 1)]);
+  const auto again = tinopt::geodesic_tin_areas(shuffled);
+  EXPECT_EQ(again.xy_area, areas.xy_area);
+  EXPECT_EQ(again.surface_area, areas.surface_area);
 }
 
 // ---- frame.h and the CLI

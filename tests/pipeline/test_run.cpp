@@ -126,8 +126,8 @@ TEST_F(RunOnRoad, ReportAgreesWithStatsOfTheWrittenTins) {
   EXPECT_GT(r["peak_memory_bytes"].get<double>(), 1e6);
   // The peak after each stage never falls, and the last one is the run's (report.json is written after).
   double before = 0;
-  for (const char* stage : {"read", "triangulate", "optimize", "write_tins", "contour", "write_contours", "difference",
-                            "stats", "render"}) {
+  for (const char* stage : {"read", "triangulate", "optimize", "write_tins", "stats", "contour", "write_contours",
+                            "difference", "render"}) {
     const double after = r["peak_memory_after"][stage].get<double>();
     EXPECT_GE(after, before) << stage;
     before = after;
@@ -274,12 +274,17 @@ TEST(Run, UnwritableOutdirFailsBeforeTheWork) {
 
 // Points in UTM zone 32N and the same points in lon/lat: triangulated and contoured in WGS 84, the curves
 // land on the same ground as those of the UTM data, to well under a millimetre.
-TEST(LonLatRoundTrip, CurvesLandWhereTheUtmCurvesDo) {
-  test::TempDir tmp;
-  const std::vector<Vec3> local = read_text_points(kRoad, {}).points;
+// The testdata road stretched from 200 m to about 5 km in UTM zone 32N, so the projection's curvature matters,
+// as UTM and as lon/lat CSV text.
+struct UtmAndLonLat {
   std::string utm = "x,y,z\n", lonlat = "lon,lat,z\n";
+};
+UtmAndLonLat stretched_road() {
+  UtmAndLonLat out;
+  std::string& utm = out.utm;
+  std::string& lonlat = out.lonlat;
   char line[128];
-  for (const Vec3& p : local) {
+  for (const Vec3& p : read_text_points(kRoad, {}).points) {
     // Points on the straight sides of the square would be collinear in UTM but not quite after the trip
     // through lon/lat, and the hull would differ by slivers: keep the corners and the inside only.
     const bool on_side = p.x == 500000 || p.x == 500200 || p.y == 5400000 || p.y == 5400200;
@@ -294,8 +299,14 @@ TEST(LonLatRoundTrip, CurvesLandWhereTheUtmCurvesDo) {
     std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g\n", lon, lat, p.z);
     lonlat += line;
   }
-  test::write_file(tmp / "utm.csv", utm);
-  test::write_file(tmp / "lonlat.csv", lonlat);
+  return out;
+}
+
+TEST(LonLatRoundTrip, CurvesLandWhereTheUtmCurvesDo) {
+  test::TempDir tmp;
+  const UtmAndLonLat road = stretched_road();
+  test::write_file(tmp / "utm.csv", road.utm);
+  test::write_file(tmp / "lonlat.csv", road.lonlat);
   for (const auto& [name, crs] : {std::pair{"utm", "EPSG:32632"}, std::pair{"lonlat", "EPSG:4326"}}) {
     const std::string base = tmp / name;
     test::RunResult r = test::run_tinopt("triangulate '" + base + ".csv' --crs " + crs + " -o '" + base + ".ply'", tmp);
@@ -338,6 +349,37 @@ TEST(LonLatRoundTrip, CurvesLandWhereTheUtmCurvesDo) {
     worst = std::max(worst, best);
   }
   EXPECT_LT(worst, 1e-3) << "metres";
+}
+
+// `run` on lon/lat points writes both TINs in lon/lat, one at a time, each lending its triangles to the one
+// copy of the vertices in lon/lat: the report's figures are those of the written files, and the TINs keep
+// their triangles for the contours, the difference and the pictures that come after.
+TEST(LonLatRoundTrip, RunReportsTheLonLatTinsItWrote) {
+  test::TempDir tmp;
+  test::write_file(tmp / "lonlat.csv", stretched_road().lonlat);
+  const test::RunResult r = test::run_tinopt("run '" + tmp / "lonlat.csv" + "' --crs EPSG:4326 -o '" + tmp / "out" + "' --strategy greedy", tmp);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json rep = read_json(tmp / "out/report.json");
+  for (const char* which : {"delaunay", "optimized"}) {
+    SCOPED_TRACE(which);
+    const test::RunResult s = test::run_tinopt("stats --json '" + tmp / ("out/" + std::string(which) + ".ply") + "'", tmp);
+    ASSERT_EQ(s.status, 0) << s.err;
+    const json st = json::parse(s.out);
+    const json& t = rep["tins"][which];
+    EXPECT_EQ(t["faces"], st["faces"]);
+    EXPECT_EQ(t["xy_area"], st["xy_area"]);
+    EXPECT_EQ(t["energies"], st["energies"]);
+    EXPECT_EQ(t["validation"], st["validation"]);
+    EXPECT_EQ(t["metres"], st["metres"]);
+    EXPECT_TRUE(st["validation"]["ok"].get<bool>());
+    const Layer curves = read_layer(tmp / ("out/contours-" + std::string(which) + ".shp"));
+    EXPECT_GT(curves.features, 10u);
+    EXPECT_EQ(rep["contours"][which]["features"].get<std::size_t>(), curves.features);
+  }
+  // Square metres on the ellipsoid: the 5 km square (UTM shrinks distances by about 0.9996 there).
+  EXPECT_NEAR(rep["tins"]["optimized"]["metres"]["xy_area"].get<double>(), 25e6, 0.005 * 25e6);
+  EXPECT_GT(rep["difference"]["max_abs"].get<double>(), 0);
+  EXPECT_LT(rep["difference"]["changed_fraction"].get<double>(), 0.5);
 }
 
 // --t_srs on optimize and contour: the outputs land in the target CRS (here UTM -> lon/lat).
