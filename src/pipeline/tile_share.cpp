@@ -39,40 +39,61 @@ std::vector<char> owned_triangles(const TileJob& job, const TileGrid& grid, cons
   return owned;
 }
 
+namespace {
+
+// The triangles flagged in `kept`, renumbered over the vertices they use in order of first use; `used` gives
+// each new vertex's old index. Counted first, so that every array has its final size: sub-TINs and contour
+// parts are made at a tile's peak.
+struct Renumbered {
+  std::vector<Triangle> triangles;
+  std::vector<Index> used;
+};
+Renumbered renumber(std::size_t n_vertices, const std::vector<Triangle>& triangles, const std::vector<char>& kept) {
+  Renumbered r;
+  std::vector<Index> local(n_vertices, kNone);
+  std::size_t n_kept = 0, n_used = 0;
+  for (std::size_t t = 0; t < triangles.size(); ++t)
+    if (kept[t]) {
+      ++n_kept;
+      for (Index v : triangles[t]) n_used += local[v] == kNone ? (local[v] = 0, 1) : 0;
+    }
+  r.triangles.reserve(n_kept);
+  r.used.reserve(n_used);
+  std::fill(local.begin(), local.end(), kNone);
+  for (std::size_t t = 0; t < triangles.size(); ++t) {
+    if (!kept[t]) continue;
+    Triangle& mapped = r.triangles.emplace_back();
+    for (int k = 0; k < 3; ++k) {
+      const Index v = triangles[t][k];
+      if (local[v] == kNone) {
+        local[v] = static_cast<Index>(r.used.size());
+        r.used.push_back(v);
+      }
+      mapped[k] = local[v];
+    }
+  }
+  return r;
+}
+
+}  // namespace
+
 SubTin sub_tin(const Tin& tin, const VertexTest& free) {
-  SubTin s;
-  // Counted first, so that every array has its final size: the sub-TIN is made at a tile's peak.
-  std::vector<char> is_free(tin.vertices.size()), kept(tin.triangles.size()), used(tin.vertices.size());
+  std::vector<char> is_free(tin.vertices.size()), kept(tin.triangles.size());
   for (std::size_t v = 0; v < tin.vertices.size(); ++v) is_free[v] = free(tin.vertices[v]);
   for (std::size_t t = 0; t < tin.triangles.size(); ++t) {
     const Triangle& tri = tin.triangles[t];
-    if ((kept[t] = is_free[tri[0]] || is_free[tri[1]] || is_free[tri[2]]))
-      for (Index v : tri) used[v] = 1;
+    kept[t] = is_free[tri[0]] || is_free[tri[1]] || is_free[tri[2]];
   }
   std::vector<char>().swap(is_free);
-  const auto n_used = static_cast<std::size_t>(std::count(used.begin(), used.end(), 1));
-  std::vector<char>().swap(used);
-  const auto n_kept = static_cast<std::size_t>(std::count(kept.begin(), kept.end(), 1));
-  s.vertex.reserve(n_used);
-  s.tin.vertices.reserve(n_used);
-  s.tin.triangles.reserve(n_kept);
-  s.triangle.reserve(n_kept);
-  std::vector<Index> local(tin.vertices.size(), kNone);
-  for (std::size_t t = 0; t < tin.triangles.size(); ++t) {
-    if (!kept[t]) continue;
-    const Triangle& tri = tin.triangles[t];
-    Triangle mapped{};
-    for (int k = 0; k < 3; ++k) {
-      if (local[tri[k]] == kNone) {
-        local[tri[k]] = static_cast<Index>(s.vertex.size());
-        s.vertex.push_back(tri[k]);
-        s.tin.vertices.push_back(tin.vertices[tri[k]]);
-      }
-      mapped[k] = local[tri[k]];
-    }
-    s.tin.triangles.push_back(mapped);
-    s.triangle.push_back(static_cast<Index>(t));
-  }
+  Renumbered r = renumber(tin.vertices.size(), tin.triangles, kept);
+  SubTin s;
+  s.tin.vertices.reserve(r.used.size());
+  for (Index v : r.used) s.tin.vertices.push_back(tin.vertices[v]);
+  s.vertex = std::move(r.used);
+  s.tin.triangles = std::move(r.triangles);
+  s.triangle.reserve(s.tin.triangles.size());
+  for (std::size_t t = 0; t < kept.size(); ++t)
+    if (kept[t]) s.triangle.push_back(static_cast<Index>(t));
   s.tin.crs = tin.crs;
   if (!s.tin.triangles.empty()) build_neighbours(s.tin, "tile");
   return s;
@@ -195,30 +216,16 @@ TileShare make_share(const Tin& delaunay, const std::vector<char>& owned, const 
 
 PartTin part_tin(const std::vector<Vec3>& vertices, const std::vector<std::uint64_t>& ids,
                  const std::vector<Triangle>& triangles, const std::function<bool(const Triangle&)>& keep) {
+  std::vector<char> kept(triangles.size());
+  for (std::size_t t = 0; t < triangles.size(); ++t) kept[t] = keep(triangles[t]);
+  Renumbered r = renumber(vertices.size(), triangles, kept);
   PartTin part;
-  // Every array at its final size (counted first): the contour pieces are made at a tile's peak.
-  std::vector<char> kept(triangles.size()), used(vertices.size());
-  for (std::size_t i = 0; i < triangles.size(); ++i)
-    if ((kept[i] = keep(triangles[i])))
-      for (Index v : triangles[i]) used[v] = 1;
-  const auto n_used = static_cast<std::size_t>(std::count(used.begin(), used.end(), 1));
-  std::vector<char>().swap(used);
-  part.tin.triangles.reserve(static_cast<std::size_t>(std::count(kept.begin(), kept.end(), 1)));
-  part.ids.reserve(n_used);
-  part.tin.vertices.reserve(n_used);
-  std::vector<Index> local(vertices.size(), kNone);
-  for (std::size_t i = 0; i < triangles.size(); ++i) {
-    if (!kept[i]) continue;
-    const Triangle& t = triangles[i];
-    Triangle& mapped = part.tin.triangles.emplace_back();
-    for (int k = 0; k < 3; ++k) {
-      if (local[t[k]] == kNone) {
-        local[t[k]] = static_cast<Index>(part.ids.size());
-        part.ids.push_back(ids[t[k]]);
-        part.tin.vertices.push_back(vertices[t[k]]);
-      }
-      mapped[k] = local[t[k]];
-    }
+  part.tin.triangles = std::move(r.triangles);
+  part.ids.reserve(r.used.size());
+  part.tin.vertices.reserve(r.used.size());
+  for (Index v : r.used) {
+    part.ids.push_back(ids[v]);
+    part.tin.vertices.push_back(vertices[v]);
   }
   build_neighbours(part.tin, "contour part");
   return part;
