@@ -65,9 +65,10 @@ void run_plan(const PlanArgs& a, const CLI::App* cmd) {
   const StageHooks hooks = terminal_hooks(a.run.quiet, bar);
   const TileJob job = plan_tiles(o, hooks);
   if (a.run.quiet) return;
-  std::fprintf(stderr, "tinopt: %zu points in %zu %s of %g x %g (halo %g); about %.2f GiB per tile run\n", job.points,
-               job.tiles.size(), job.tiles.size() == 1 ? "tile" : "tiles", job.tile_size, job.tile_size, job.halo,
-               job.manifest["memory_per_tile_bytes"].get<double>() / (1 << 30));
+  std::fprintf(stderr, "tinopt: %zu points in %zu %s of %g x %g (halo %g); about %.2f GiB per tile run, %.2f GiB for the merge\n",
+               job.points, job.tiles.size(), job.tiles.size() == 1 ? "tile" : "tiles", job.tile_size, job.tile_size,
+               job.halo, job.manifest["memory_per_tile_bytes"].get<double>() / (1 << 30),
+               job.manifest["memory_merge_bytes"].get<double>() / (1 << 30));
   std::fprintf(stderr, "tinopt: next: scripts/tiles-parallel.sh %s OUTDIR, or tinopt tiles slurm %s -o OUTDIR\n",
                job.dir.c_str(), job.dir.c_str());
 }

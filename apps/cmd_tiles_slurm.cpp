@@ -1,5 +1,5 @@
-// tinopt tiles slurm JOB -o OUTDIR [--partition P] [--time T] [--mem MiB] [--cpus N] [--max-parallel N]
-//   [--account A] [--tinopt PATH] [--overwrite] [--submit]
+// tinopt tiles slurm JOB -o OUTDIR [--partition P] [--time T] [--mem MiB] [--merge-mem MiB] [--cpus N]
+//   [--max-parallel N] [--account A] [--tinopt PATH] [--overwrite] [--submit]
 // Writes the Slurm scripts of a planned tiled job (pipeline/tiles_slurm.h); --submit runs JOB/slurm/submit.sh.
 #include <sys/wait.h>
 #include <unistd.h>
@@ -22,6 +22,7 @@ struct TilesSlurmArgs {
   std::string job;
   SlurmOptions slurm;
   std::size_t mem_mib = slurm.mem_bytes / (1024 * 1024);
+  std::size_t merge_mem_mib = slurm.merge_mem_bytes / (1024 * 1024);
   bool submit = false;
 };
 
@@ -50,6 +51,7 @@ void run_tiles_slurm(TilesSlurmArgs a) {
     throw Error("--submit: sbatch is not on PATH; run on a machine with Slurm's commands, or leave out --submit "
                 "to write the scripts only");
   a.slurm.mem_bytes = a.mem_mib * 1024 * 1024;
+  a.slurm.merge_mem_bytes = a.merge_mem_mib * 1024 * 1024;
   const std::vector<std::string> paths = write_slurm_scripts(a.job, a.slurm);
   for (const std::string& p : paths) std::printf("%s\n", p.c_str());
   if (!a.submit) {
@@ -77,7 +79,9 @@ void add_tiles_slurm_command(CLI::App* tiles) {
   cmd->add_option("--partition", a->slurm.partition, "Slurm partition (default: the cluster's)");
   cmd->add_option("--account", a->slurm.account, "Slurm account (default: yours)");
   cmd->add_option("--time", a->slurm.time_limit, "Time limit of each tile and of the merge")->capture_default_str();
-  cmd->add_option("--mem", a->mem_mib, "MiB per task (default: the manifest's estimate per tile + 25 %)");
+  cmd->add_option("--mem", a->mem_mib, "MiB per tile task (default: the manifest's estimate per tile + 25 %)");
+  cmd->add_option("--merge-mem", a->merge_mem_mib,
+                  "MiB for the merge task, which holds the whole TIN (default: the manifest's estimate + 25 %)");
   cmd->add_option("--cpus", a->slurm.cpus, "CPUs per task")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--max-parallel", a->slurm.max_parallel, "At most this many tiles at once (0: no limit)")
       ->capture_default_str()

@@ -51,11 +51,16 @@ print(f"plan {plan_s:.1f} s ({gb(plan_peak):.2f} GB); tiles and merge {tiles_s:.
 for tile, loaded, p, s in tiles:
     print(f"  tile {tile:3d}: {loaded:9d} points loaded, {s:7.1f} s, peak {gb(p):.2f} GB ({p / loaded:.0f} B/point loaded)")
 print(f"  tiles: {sum(t[3] for t in tiles):.1f} s one after another; peak of one tile at most {gb(max(t[2] for t in tiles)):.2f} GB")
+m = json.load(open(f"{job}/manifest.json"))
+print(f"  the plan's estimates: {gb(m['memory_per_tile_bytes']):.2f} GB a tile, {gb(m['memory_merge_bytes']):.2f} GB the merge")
 # The seams: a valid TIN of every point, each curve either a ring or ending on the outline.
 bad = []
 def check(ok, what):
     if not ok:
         bad.append(what)
+# What Slurm is asked for (the estimates + 25 %) must cover what the steps took.
+check(max(t[2] for t in tiles) <= 1.25 * m["memory_per_tile_bytes"], "a tile's peak beyond its memory estimate + 25 %")
+check(r["peak_memory_bytes"] <= 1.25 * m["memory_merge_bytes"], "the merge's peak beyond its memory estimate + 25 %")
 for which in ("delaunay", "optimized"):
     v = r["tins"][which]["validation"]
     check(v["ok"] and v["problem_count"] == 0, f"{which} TIN not valid: {v['problems']}")

@@ -547,7 +547,8 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
   m["z_range"] = {s.zmin, s.zmax};
   m["mean_spacing"] = spacing;
   m["memory_budget_bytes"] = o.memory_budget;
-  m["memory_per_tile_bytes"] = static_cast<std::size_t>(with_halo * kTileBytesPerPoint) + (std::size_t{64} << 20);
+  m["memory_per_tile_bytes"] = static_cast<std::size_t>(with_halo * kTileBytesPerPoint) + kTileFixedBytes;
+  m["memory_merge_bytes"] = s.points * kMergeBytesPerPoint + kMergeFixedBytes;
   m["contours"] = {{"interval", job.levels_spec.interval > 0 ? json(job.levels_spec.interval) : json()},
                    {"offset", job.levels_spec.offset},
                    {"fixed", job.levels_spec.fixed},

@@ -45,8 +45,15 @@ namespace tinopt {
 inline constexpr int kTileCells = 16;  // cells per tile side in a tile file's index
 inline constexpr std::size_t kTileBudgetBytes = std::size_t{2} << 30;  // default peak memory of one tiles run
 // Peak memory of `tiles run` per point it loads (tile plus halo), the basis of the default tile size and of
-// memory_per_tile_bytes: measured by bench/tiles_scale.sh (docs/scale.md).
+// memory_per_tile_bytes: measured by bench/tiles_scale.sh (docs/scale.md). Plus the program's libraries.
 inline constexpr std::size_t kTileBytesPerPoint = 300;
+inline constexpr std::size_t kTileFixedBytes = std::size_t{64} << 20;
+// Peak memory of `tiles merge` per point of the job (memory_merge_bytes): it holds the whole TIN pair.
+// Measured 171 bytes a point at 20 M points without pictures and 177 at 4 M with them, plus 24 when the
+// output CRS moves the vertices (lon/lat, --t_srs); the fixed part covers the libraries and the pictures'
+// buffers (283 MB for a 1 M-point job).
+inline constexpr std::size_t kMergeBytesPerPoint = 200;
+inline constexpr std::size_t kMergeFixedBytes = std::size_t{128} << 20;
 
 struct TileInfo {
   int id = 0;

@@ -49,18 +49,18 @@ std::size_t check_manifest(const std::string& path, const nlohmann::json& m) {
       throw fail("tiles[" + std::to_string(i) + "] has no \"id\": " + std::to_string(i) +
                  " (the ids must be 0..N-1 in order, the Slurm array indices)");
   }
-  if (m.contains("memory_per_tile_bytes") &&
-      (!m["memory_per_tile_bytes"].is_number_integer() || m["memory_per_tile_bytes"].get<std::int64_t>() < 0))
-    throw fail("\"memory_per_tile_bytes\" is not a non-negative integer");
+  for (const char* key : {"memory_per_tile_bytes", "memory_merge_bytes"})
+    if (m.contains(key) && (!m[key].is_number_integer() || m[key].get<std::int64_t>() < 0))
+      throw fail("\"" + std::string(key) + "\" is not a non-negative integer");
   return tiles.size();
 }
 
-// MiB per task: the option, else the manifest's estimate plus 25 %; 0 when neither says.
-std::uint64_t mem_mib(const nlohmann::json& m, const SlurmOptions& o, const std::string& path) {
-  std::uint64_t bytes = o.mem_bytes;
-  if (bytes == 0 && m.contains("memory_per_tile_bytes")) {
-    const std::uint64_t est = m["memory_per_tile_bytes"].get<std::uint64_t>();
-    if (est > UINT64_MAX / 2) throw Error(path + ": \"memory_per_tile_bytes\" " + std::to_string(est) + " is too large");
+// MiB for a task: `given`, else the manifest's estimate `key` plus 25 %; 0 when neither says.
+std::uint64_t mem_mib(const nlohmann::json& m, std::uint64_t given, const char* key, const std::string& path) {
+  std::uint64_t bytes = given;
+  if (bytes == 0 && m.contains(key)) {
+    const std::uint64_t est = m[key].get<std::uint64_t>();
+    if (est > UINT64_MAX / 2) throw Error(path + ": \"" + key + "\" " + std::to_string(est) + " is too large");
     bytes = est + (est + 3) / 4;  // +25 %, rounded up
   }
   return bytes / kMiB + (bytes % kMiB != 0);
@@ -164,7 +164,9 @@ SlurmScripts slurm_scripts(const std::string& job_dir, const nlohmann::json& man
   const std::string mpath = manifest_path(job_dir);
   const std::size_t n = check_manifest(mpath, manifest);
   check_options(job_dir, o);
-  const std::uint64_t mib = mem_mib(manifest, o, mpath);
+  // A tile holds its tile and halo, the merge the whole TIN pair: each asks for its own estimate.
+  const std::uint64_t mib = mem_mib(manifest, o.mem_bytes, "memory_per_tile_bytes", mpath);
+  const std::uint64_t merge_mib = mem_mib(manifest, o.merge_mem_bytes, "memory_merge_bytes", mpath);
   const std::string slurm_dir = (fs::path(job_dir) / "slurm").string(), logs = slurm_dir + "/logs";
   const std::string array_path = slurm_dir + "/tiles.sbatch", merge_path = slurm_dir + "/merge.sbatch";
   const std::string tinopt = shell_quote(o.tinopt), job = shell_quote(job_dir);
@@ -186,7 +188,7 @@ SlurmScripts slurm_scripts(const std::string& job_dir, const nlohmann::json& man
   std::ostringstream m;
   m << "#!/bin/bash\n"
     << "#SBATCH --job-name=tinopt-merge\n"
-    << resource_lines(o, mib) << "#SBATCH --output=" << log_pattern(logs, "merge.out") << "\n"
+    << resource_lines(o, merge_mib) << "#SBATCH --output=" << log_pattern(logs, "merge.out") << "\n"
     << "#SBATCH --kill-on-invalid-dep=yes\n"
     << "# Written by tinopt tiles slurm: merges the tiles of " << job << " into " << shell_quote(o.merge_output) << ".\n"
     << "# submit.sh submits it to start once every tile succeeded (--dependency=afterok); when a tile\n"

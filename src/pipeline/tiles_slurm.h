@@ -18,9 +18,12 @@ struct SlurmOptions {
   std::string partition;          // empty: the cluster's default partition
   std::string account;            // empty: the user's default account
   std::string time_limit = "02:00:00";  // per tile, and for the merge; Slurm's formats (MM, HH:MM:SS, D-HH, ...)
-  // Memory per task. 0: the manifest's memory_per_tile_bytes plus 25 %; no --mem line (the cluster's
+  // Memory per tile task. 0: the manifest's memory_per_tile_bytes plus 25 %; no --mem line (the cluster's
   // default) when the manifest has no estimate. Always rounded up to MiB.
   std::size_t mem_bytes = 0;
+  // Memory of the merge task, which holds the whole TIN pair. 0: the manifest's memory_merge_bytes plus
+  // 25 %; no --mem line when the manifest has no estimate (a job planned by an earlier build). Rounded up to MiB.
+  std::size_t merge_mem_bytes = 0;
   int cpus = 2;          // --cpus-per-task, tiles and merge
   int max_parallel = 0;  // at most this many tiles at once (--array=...%N); 0: as many as Slurm schedules
 };

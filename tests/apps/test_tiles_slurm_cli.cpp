@@ -14,7 +14,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 const char* kManifest = R"({"format": "tinopt-tiles", "version": 1, "points": 300,
-  "memory_per_tile_bytes": 104857600, "tiles": [{"id": 0}, {"id": 1}, {"id": 2}]})";
+  "memory_per_tile_bytes": 104857600, "memory_merge_bytes": 209715200, "tiles": [{"id": 0}, {"id": 1}, {"id": 2}]})";
 
 // `tinopt ARGS` run from `cwd` with `env` before it (e.g. "PATH=/x").
 test::RunResult run_in(const std::string& cwd, const std::string& env, const std::string& args, const test::TempDir& tmp) {
@@ -36,8 +36,14 @@ TEST(TilesSlurmCli, WritesTheScriptsWithAbsolutePathsAndThisBinary) {
   // The jobs call the binary that wrote them, whatever the folder they start in.
   const std::string self = fs::canonical(TINOPT_EXE).string();
   EXPECT_THAT(tiles, HasSubstr("\nexec " + shell_quote(self) + " tiles run " + job + " --tile \"$SLURM_ARRAY_TASK_ID\"\n"));
-  EXPECT_THAT(test::read_file(job + "/slurm/merge.sbatch"),
-              HasSubstr("\nexec " + shell_quote(self) + " tiles merge " + job + " -o " + (tmp / "out") + "\n"));
+  const std::string merge = test::read_file(job + "/slurm/merge.sbatch");
+  EXPECT_THAT(merge, HasSubstr("\nexec " + shell_quote(self) + " tiles merge " + job + " -o " + (tmp / "out") + "\n"));
+  EXPECT_THAT(merge, HasSubstr("\n#SBATCH --mem=250M\n"));  // --mem is the tiles'; the merge has its estimate + 25 %
+
+  const test::RunResult given = run_in(tmp.path.string(), "", "tiles slurm job -o out --merge-mem 900", tmp);
+  ASSERT_EQ(given.status, 0) << given.err;
+  EXPECT_THAT(test::read_file(job + "/slurm/merge.sbatch"), HasSubstr("\n#SBATCH --mem=900M\n"));
+  EXPECT_THAT(test::read_file(job + "/slurm/tiles.sbatch"), HasSubstr("\n#SBATCH --mem=125M\n"));
 }
 
 TEST(TilesSlurmCli, SubmitRunsSubmitShOrSaysThatSbatchIsMissing) {

@@ -385,6 +385,8 @@ TEST(TilesPlan, EveryPointIsInExactlyOneTileFileInsideItsBounds) {
   EXPECT_EQ(m["tiles"].size(), job.tiles.size());
   EXPECT_EQ(m["format"], "tinopt-tiles");
   EXPECT_GT(m["memory_per_tile_bytes"].get<double>(), 0);
+  // The merge holds the whole job's TIN pair: its estimate grows with every point, not with the tile.
+  EXPECT_EQ(m["memory_merge_bytes"].get<std::size_t>(), points.size() * kMergeBytesPerPoint + kMergeFixedBytes);
   // A second plan into the same folder needs --overwrite.
   EXPECT_NE(test::error_of([&] { plan_tiles(p); }).find("--overwrite"), std::string::npos);
   p.overwrite = true;
@@ -401,7 +403,7 @@ TEST(TilesPlan, DefaultTileSizeKeepsOneTileUnderTheMemoryBudget) {
   const TileJob job = plan_tiles(p);
   EXPECT_GT(job.tiles.size(), 8u);
   const json m = read_json(tmp / "job/manifest.json");
-  EXPECT_LE(m["memory_per_tile_bytes"].get<double>(), 2.0 * static_cast<double>(p.memory_budget) + (64 << 20));
+  EXPECT_LE(m["memory_per_tile_bytes"].get<double>(), 2.0 * static_cast<double>(p.memory_budget) + kTileFixedBytes);
 }
 
 // --max-edge across seams: two lakes, one across a tile corner, one across a seam, and a bay cut into the
@@ -1098,7 +1100,7 @@ TEST(TilesCli, PlanRunListMergeRecordTheOptionsAndWriteTheRunOutputs) {
   const std::string planned =
       run("tiles plan '" + tmp / "p.xyz" + "' -o '" + tmp / "job" + "' --tile-size 34 --keep-noise --strategy greedy --seed 3 -i 2 --no-html").err;
   EXPECT_NE(planned.find("tinopt: 4000 points in 9 tiles of 34 x 34 (halo "), std::string::npos) << planned;
-  EXPECT_NE(planned.find(" GiB per tile run\n"), std::string::npos) << planned;
+  EXPECT_NE(planned.find(" GiB per tile run, 0.13 GiB for the merge\n"), std::string::npos) << planned;
   // The default tile of so few points is the whole job: one tile, said so.
   const std::string one = run("tiles plan '" + tmp / "p.xyz" + "' -o '" + tmp / "job1" + "'").err;
   EXPECT_NE(one.find("tinopt: 4000 points in 1 tile of "), std::string::npos) << one;

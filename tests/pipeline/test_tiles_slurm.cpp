@@ -20,11 +20,12 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-nlohmann::json manifest(int tiles, std::int64_t memory = -1) {
+nlohmann::json manifest(int tiles, std::int64_t memory = -1, std::int64_t merge_memory = -1) {
   nlohmann::json m = {{"format", "tinopt-tiles"}, {"version", 1}, {"points", 1000 * tiles}};
   m["tiles"] = nlohmann::json::array();
   for (int i = 0; i < tiles; ++i) m["tiles"].push_back({{"id", i}});
   if (memory >= 0) m["memory_per_tile_bytes"] = memory;
+  if (merge_memory >= 0) m["memory_merge_bytes"] = merge_memory;
   return m;
 }
 
@@ -80,7 +81,7 @@ TEST(TilesSlurm, SbatchQuoteUsesDoubleQuotesWithBackslashes) {
 }
 
 TEST(TilesSlurm, ArrayScriptHasOneTaskPerTileAndTheManifestsMemory) {
-  const SlurmScripts s = slurm_scripts("/data/job", manifest(3, 100 << 20), options());
+  const SlurmScripts s = slurm_scripts("/data/job", manifest(3, 100 << 20, 400 << 20), options());
   EXPECT_THAT(s.array_script, ::testing::StartsWith("#!/bin/bash\n#SBATCH --job-name=tinopt-tiles\n"));
   EXPECT_THAT(s.array_script, HasSubstr("\n#SBATCH --array=0-2\n"));
   EXPECT_THAT(s.array_script, HasSubstr("\n#SBATCH --cpus-per-task=2\n"));
@@ -96,7 +97,7 @@ TEST(TilesSlurm, ArrayScriptHasOneTaskPerTileAndTheManifestsMemory) {
   EXPECT_LT(s.array_script.rfind("#SBATCH"), s.array_script.find("set -euo"));
 
   EXPECT_THAT(s.merge_script, HasSubstr("\n#SBATCH --job-name=tinopt-merge\n"));
-  EXPECT_THAT(s.merge_script, HasSubstr("\n#SBATCH --mem=125M\n"));
+  EXPECT_THAT(s.merge_script, HasSubstr("\n#SBATCH --mem=500M\n"));  // its own estimate: the whole TIN pair
   EXPECT_THAT(s.merge_script, HasSubstr("\n#SBATCH --output=/data/job/slurm/logs/merge.out\n"));
   EXPECT_THAT(s.merge_script, HasSubstr("\n#SBATCH --kill-on-invalid-dep=yes\n"));
   EXPECT_THAT(s.merge_script, Not(HasSubstr("--array")));
@@ -114,9 +115,10 @@ TEST(TilesSlurm, OptionsReachTheDirectives) {
   o.account = "geo";
   o.time_limit = "1-00:00:00";
   o.cpus = 8;
-  o.mem_bytes = 3 * 1024 * 1024 + 1;  // the option wins over the manifest, rounded up to MiB
+  o.mem_bytes = 3 * 1024 * 1024 + 1;  // the options win over the manifest, rounded up to MiB
+  o.merge_mem_bytes = 7 * 1024 * 1024;
   o.overwrite = true;
-  const SlurmScripts s = slurm_scripts("/data/job", manifest(1, 100 << 20), o);
+  const SlurmScripts s = slurm_scripts("/data/job", manifest(1, 100 << 20, 400 << 20), o);
   EXPECT_THAT(s.array_script, HasSubstr("\n#SBATCH --array=0-0%4\n"));
   EXPECT_THAT(s.array_script, HasSubstr("\n#SBATCH --cpus-per-task=8\n"));
   EXPECT_THAT(s.array_script, HasSubstr("\n#SBATCH --mem=4M\n"));
@@ -124,6 +126,8 @@ TEST(TilesSlurm, OptionsReachTheDirectives) {
   EXPECT_THAT(s.array_script, HasSubstr("\n#SBATCH --partition=\"big mem\"\n"));
   EXPECT_THAT(s.array_script, HasSubstr("\n#SBATCH --account=geo\n"));
   EXPECT_THAT(s.merge_script, HasSubstr("\n#SBATCH --partition=\"big mem\"\n"));
+  EXPECT_THAT(s.merge_script, HasSubstr("\n#SBATCH --mem=7M\n"));
+  EXPECT_THAT(s.merge_script, HasSubstr("\n#SBATCH --cpus-per-task=8\n"));
   EXPECT_THAT(s.merge_script, ::testing::EndsWith(" -o /data/out --overwrite\n"));
   // Re-running some tiles from submit.sh keeps the throttle.
   EXPECT_THAT(s.submit_script, HasSubstr("${1:+--array=\"$1%4\"}"));
@@ -140,6 +144,14 @@ TEST(TilesSlurm, MemoryIsTheEstimatePlusAQuarterRoundedUpToMiB) {
   EXPECT_EQ(mem_line((4 << 20) + 1), "--mem=6M");
   EXPECT_EQ(mem_line(std::int64_t{8} << 30), "--mem=10240M");
   EXPECT_EQ(mem_line(-1), "(none)");  // no estimate: the cluster's default
+  // The merge from its own estimate, never the tiles': a plan written before it had one gets no --mem line.
+  const auto merge_mem_line = [](std::int64_t merge_estimate) {
+    const std::string s = slurm_scripts("/j", manifest(2, 4 << 20, merge_estimate), options()).merge_script;
+    const std::size_t at = s.find("--mem=");
+    return at == std::string::npos ? std::string("(none)") : s.substr(at, s.find('\n', at) - at);
+  };
+  EXPECT_EQ(merge_mem_line(std::int64_t{8} << 30), "--mem=10240M");
+  EXPECT_EQ(merge_mem_line(-1), "(none)");
 }
 
 TEST(TilesSlurm, PathsWithSpacesAndQuotesSurviveBashAndTheScriptsRun) {
@@ -225,6 +237,8 @@ TEST(TilesSlurm, BadManifestsAreOneLineNamingTheFile) {
             m + "/ids/manifest.json: tiles[1] has no \"id\": 1 (the ids must be 0..N-1 in order, the Slurm array indices)");
   EXPECT_EQ(error_for("mem", R"({"format": "tinopt-tiles", "version": 1, "tiles": [{"id": 0}], "memory_per_tile_bytes": -5})"),
             m + "/mem/manifest.json: \"memory_per_tile_bytes\" is not a non-negative integer");
+  EXPECT_EQ(error_for("merge-mem", R"({"format": "tinopt-tiles", "version": 1, "tiles": [{"id": 0}], "memory_merge_bytes": "4G"})"),
+            m + "/merge-mem/manifest.json: \"memory_merge_bytes\" is not a non-negative integer");
   fs::create_directories(tmp / "folder/manifest.json");
   EXPECT_THAT(test::error_of([&] { write_slurm_scripts(tmp / "folder", o); }), HasSubstr("no tiles manifest"));
 }
