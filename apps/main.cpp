@@ -2,11 +2,34 @@
 #include <malloc.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <new>
 
 #include "commands.h"
 #include "core/error.h"
+#include "core/huge_pages.h"
 #include "io/cleanup.h"
+
+// Every array of 4 MiB and more (the mmap threshold below) asks for 2 MiB pages before its first use: the
+// optimiser, CGAL and the statistics read their arrays at random, and with 4 KiB pages nearly every such
+// read also walks the page table. On the 2 M-triangle road greedy took 20 % less time and annealing 5 %
+// (docs/optimizer.md, "Speed and memory"). The sanitizers keep their own operator new. The default operator delete frees, as it
+// should: this one allocates with malloc, as the default does.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define TINOPT_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer) || __has_feature(memory_sanitizer)
+#define TINOPT_SANITIZED 1
+#endif
+#endif
+#ifndef TINOPT_SANITIZED
+void* operator new(std::size_t bytes) {
+  void* p = std::malloc(bytes > 0 ? bytes : 1);
+  if (!p) throw std::bad_alloc();
+  if (bytes >= (std::size_t{4} << 20)) tinopt::advise_huge_pages(p, bytes);
+  return p;
+}
+#endif
 
 int main(int argc, char** argv) {
   // Arrays of 4 MiB and more get pages of their own, given back when freed, so the resident size follows

@@ -15,11 +15,11 @@
 #include <memory>
 #include <thread>
 
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/huge_pages.h"
 #include "core/number_list.h"
 #include "io/laz/laz_decoder.h"
 #include "io/laz/laz_vlr.h"
@@ -50,20 +50,6 @@ std::string fixed_string(const unsigned char* p, std::size_t n) {
 }
 
 std::string num(std::uint64_t v) { return std::to_string(v); }
-
-// Faulting in a large output array 4 KiB at a time costs more than decoding the file (measured: 2 s
-// against 0.4 s for 10 M points on the project's VM); transparent huge pages make it 2 MiB at a time.
-void advise_huge_pages(void* data, std::size_t bytes) {
-#ifdef MADV_HUGEPAGE
-  constexpr std::uintptr_t kHuge = std::uintptr_t{1} << 21;
-  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
-  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
-  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);  // a hint: failure is fine
-#else
-  (void)data;
-  (void)bytes;
-#endif
-}
 
 struct FileCloser {
   void operator()(std::FILE* f) const { std::fclose(f); }
@@ -474,6 +460,8 @@ PointCloud read_las_points(const std::string& path, const LasReadOptions& option
   cloud.points.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(
       h.compressed ? std::min(h.point_count, h.file_size - h.point_data_offset) : h.point_count,
       runs ? 2 * kPointRun : UINT64_MAX)));
+  // Faulted in 4 KiB at a time, this array cost more than decoding the file (2 s against 0.4 s for 10 M
+  // points on the project's VM). The CLI advises every large array anyway (apps/main.cpp); a library caller may not.
   advise_huge_pages(cloud.points.data(), cloud.points.capacity() * sizeof(Vec3));
   const Filter filter = make_filter(options);
   Counts counts;
