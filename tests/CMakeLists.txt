@@ -18,6 +18,7 @@ add_executable(tinopt_tests
   core/test_spill.cpp
   core/test_grid_outline.cpp
   core/test_huge_pages.cpp
+  core/test_memory_available.cpp
   core/test_rasterize.cpp
   core/test_reorder.cpp
   core/test_tin_stats.cpp

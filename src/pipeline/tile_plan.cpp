@@ -414,6 +414,13 @@ std::size_t line_points(const Constraints& c) {
 
 }  // namespace
 
+std::size_t tile_memory_estimate(std::size_t points, double tile_size, double halo) {
+  const double with_halo = static_cast<double>(points) * std::pow((tile_size + 2 * halo) / tile_size, 2);
+  return static_cast<std::size_t>(with_halo * kTileBytesPerPoint) + kTileFixedBytes;
+}
+
+std::size_t merge_memory_estimate(std::size_t points) { return points * kMergeBytesPerPoint + kMergeFixedBytes; }
+
 TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
   check_options(o);
   if (o.run.inputs.empty()) throw Error("no input files given");
@@ -528,8 +535,6 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
     job.boundary_files = framed.boundary;
   }
 
-  // The fullest tile with its halo at the tile's own density.
-  const double with_halo = static_cast<double>(most) * std::pow((tile + 2 * halo) / tile, 2);
   json m;
   m["format"] = "tinopt-tiles";
   m["version"] = 1;
@@ -547,8 +552,8 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
   m["z_range"] = {s.zmin, s.zmax};
   m["mean_spacing"] = spacing;
   m["memory_budget_bytes"] = o.memory_budget;
-  m["memory_per_tile_bytes"] = static_cast<std::size_t>(with_halo * kTileBytesPerPoint) + kTileFixedBytes;
-  m["memory_merge_bytes"] = s.points * kMergeBytesPerPoint + kMergeFixedBytes;
+  m["memory_per_tile_bytes"] = tile_memory_estimate(most, tile, halo);  // the fullest tile
+  m["memory_merge_bytes"] = merge_memory_estimate(s.points);
   m["contours"] = {{"interval", job.levels_spec.interval > 0 ? json(job.levels_spec.interval) : json()},
                    {"offset", job.levels_spec.offset},
                    {"fixed", job.levels_spec.fixed},

@@ -12,6 +12,7 @@
 
 #include "contour/contour_pieces.h"
 #include "core/error.h"
+#include "core/memory_available.h"
 #include "core/predicates.h"
 #include "core/spill.h"
 #include "crs/frame.h"
@@ -429,6 +430,12 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
 json run_tile(const TileJob& job, int id, const RunOptions& o, const RunHooks& hooks) {
   if (id < 0 || static_cast<std::size_t>(id) >= job.tiles.size())
     throw Error("tile " + std::to_string(id) + ": the job has tiles 0 to " + std::to_string(job.tiles.size() - 1));
+  const TileInfo& t = job.tiles[static_cast<std::size_t>(id)];
+  if (hooks.warning) {
+    const std::string w = memory_shortfall(job.dir + ": tile " + std::to_string(id), "the plan's estimate for its points",
+                                           tile_memory_estimate(t.points, job.tile_size, job.halo), memory_available());
+    if (!w.empty()) hooks.warning(w);
+  }
   const fs::path failed = fs::path(job.dir) / "results" / (std::to_string(id) + ".failed");
   std::error_code ec;
   fs::remove(failed, ec);

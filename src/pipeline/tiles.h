@@ -54,6 +54,11 @@ inline constexpr std::size_t kTileFixedBytes = std::size_t{64} << 20;
 // buffers (283 MB for a 1 M-point job).
 inline constexpr std::size_t kMergeBytesPerPoint = 200;
 inline constexpr std::size_t kMergeFixedBytes = std::size_t{128} << 20;
+// The estimates from those figures: a tile of `points` in its own file with its halo at the same density,
+// and the merge of a job of `points`. `tiles run` and `tiles merge` warn when the memory available to them
+// (core/memory_available.h) is smaller.
+std::size_t tile_memory_estimate(std::size_t points, double tile_size, double halo);
+std::size_t merge_memory_estimate(std::size_t points);
 
 struct TileInfo {
   int id = 0;

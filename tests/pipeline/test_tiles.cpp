@@ -14,6 +14,7 @@
 
 #include "contour/contour_pieces.h"
 #include "core/energy.h"
+#include "core/memory_available.h"
 #include "core/tin_sample.h"
 #include "core/tin_stats.h"
 #include "core/validate.h"
@@ -961,6 +962,39 @@ TEST(TilesMerge, RefusesMissingAndFailedTilesAndNamesThem) {
   EXPECT_NE(e.find("tile 3 missing"), std::string::npos) << e;
   EXPECT_EQ(tile_states(job)[5].rfind("failed: ", 0), 0u);
   EXPECT_FALSE(fs::exists(tmp / "out/report.json"));
+}
+
+TEST(TilesMemory, RunAndMergeWarnWhenTheirEstimateExceedsTheMemoryAvailable) {
+  const std::optional<std::uint64_t> available = memory_available();
+  if (!available) GTEST_SKIP() << "this system says nothing of its memory";
+  TempDir tmp;
+  RunOptions o;
+  const TileJob job = plan_nine_tiles(tmp, Strategy::None, o);
+  std::vector<std::string> warnings;
+  RunHooks hooks;
+  hooks.warning = [&warnings](const std::string& w) { warnings.push_back(w); };
+  for (const TileInfo& t : job.tiles) run_tile(job, t.id, o, hooks);
+  RunOptions m = o;
+  m.outdir = tmp / "out";
+  merge_tiles(job, m, hooks);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();  // 3000 points fit anywhere
+  // The same job as if tile 4 and the whole job held a thousand times what this machine has room for.
+  const std::size_t huge = static_cast<std::size_t>(*available / kTileBytesPerPoint) * 1000;
+  TileJob big_tile = job;
+  big_tile.tiles[4].points = huge;
+  // The warning comes before any work; then the tile finds that its file does not hold those points.
+  EXPECT_NE(test::error_of([&] { run_tile(big_tile, 4, o, hooks); }).find("does not match"), std::string::npos);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0].rfind(job.dir + ": tile 4 needs about ", 0), 0u) << warnings[0];
+  EXPECT_NE(warnings[0].find("may be killed for lack of memory"), std::string::npos) << warnings[0];
+  run_tile(job, 4, o);  // done again
+  TileJob big = job;
+  big.points = huge;
+  m.overwrite = true;
+  merge_tiles(big, m, hooks);
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_EQ(warnings[1].rfind(job.dir + ": the merge needs about ", 0), 0u) << warnings[1];
+  EXPECT_TRUE(fs::exists(tmp / "out/report.json"));  // a warning, not a refusal
 }
 
 // The seam pass puts the band back in place and keeps the neighbour table true: sub's own inside it, the
