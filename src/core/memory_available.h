@@ -2,8 +2,8 @@
 // machine's MemAvailable (/proc/meminfo) and, for every memory cgroup above the process (Slurm's job and
 // step, a container), its limit less its use but the page cache it could drop (inactive_file of
 // memory.stat): memory.max and memory.current in cgroup v2, memory.limit_in_bytes and memory.usage_in_bytes
-// under memory/ in v1. Read before a step whose need is
-// known ahead (a tile, the merge), to warn where it cannot fit instead of being killed after minutes of work.
+// under memory/ in v1. Read before a step whose need is known ahead (a tile, the merge), to warn where it
+// cannot fit instead of being killed after minutes of work.
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -30,7 +30,7 @@ struct MemorySources {
 std::optional<std::uint64_t> memory_available(const MemorySources& sources = {});
 
 // A warning for a step that needs about `need` bytes where `available` are left, or "" when it fits.
-// `step` names it ("the merge"), `estimate` the manifest key the need comes from.
+// `step` names it ("job: the merge"), `estimate` says where the need comes from ("the plan's estimate").
 std::string memory_shortfall(const std::string& step, const std::string& estimate, std::uint64_t need,
                              std::optional<std::uint64_t> available);
 
