@@ -43,6 +43,11 @@ void run_optimize(const OptimizeCommandArgs& a) {
   const std::string staged_report = a.report.empty() ? std::string() : outputs.add(a.report);
 
   Tin tin = read_tin(a.input);
+  std::unique_ptr<TerminalProgress> bar;
+  const StageHooks hooks = terminal_hooks(a.quiet, bar);
+  warn_if_memory_short(hooks, a.input, tin.vertices.size(),
+                       tin.vertices.capacity() * sizeof(Vec3) + (tin.triangles.capacity() + tin.neighbours.capacity()) * sizeof(Triangle),
+                       kOptimizeMemory);
   if (!target.empty() && tin.crs.empty()) throw Error(a.input + ": --t_srs needs the TIN's CRS, and it has none");
   if (!a.optimize.general) {
     if (make_counter_clockwise(tin) && !a.quiet)
@@ -53,8 +58,7 @@ void run_optimize(const OptimizeCommandArgs& a) {
                   "); use --general for a 3D mesh");
   }
   // Lon/lat or feet over metres: optimise in the metric frame, then give back the vertices as read.
-  std::unique_ptr<TerminalProgress> bar;
-  FramedTin framed = tin_into_frame(std::move(tin), {.verb = "optimised"}, terminal_hooks(a.quiet, bar));
+  FramedTin framed = tin_into_frame(std::move(tin), {.verb = "optimised"}, hooks);
   const LevelFn on_level = level_display(a.quiet);
   const OptimizeReport r = optimize(framed.tin, options, on_level);
   if (on_level && !r.log.empty()) std::fputc('\n', stderr);

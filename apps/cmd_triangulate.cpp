@@ -35,7 +35,7 @@ void run_triangulate(const TriangulateArgs& a) {
   std::unique_ptr<TerminalProgress> bar;
   // z is left alone: the 2D (constrained) Delaunay triangulation does not look at it.
   PointsTin points = points_to_tin(a.inputs, read_options, tri_options, {.scale_z = false}, terminal_hooks(a.quiet, bar),
-                                   a.points.constraints);
+                                   a.points.constraints, kTriangulateMemory);
   const TriangulateResult& result = points.triangulation;
   const Tin tin = tin_for_output(points, std::move(points.triangulation.tin), target_crs);
   write_tin(tin, a.output, {.ascii = a.ascii, .overwrite = a.overwrite, .source = source_lines(points)});

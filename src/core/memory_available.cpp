@@ -103,10 +103,10 @@ std::optional<std::uint64_t> memory_available(const MemorySources& src) {
 }
 
 std::string memory_shortfall(const std::string& step, const std::string& estimate, std::uint64_t need,
-                             std::optional<std::uint64_t> available) {
+                             std::optional<std::uint64_t> available, const std::string& remedy) {
   if (!available || *available >= need) return "";
   return step + " needs about " + gb(need) + " (" + estimate + "), and " + gb(*available) +
-         " are available here: it may be killed for lack of memory (free some, or run it on a larger machine)";
+         " are available here: it may be killed for lack of memory (" + remedy + ")";
 }
 
 }  // namespace tinopt

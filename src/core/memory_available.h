@@ -30,8 +30,10 @@ struct MemorySources {
 std::optional<std::uint64_t> memory_available(const MemorySources& sources = {});
 
 // A warning for a step that needs about `need` bytes where `available` are left, or "" when it fits.
-// `step` names it ("job: the merge"), `estimate` says where the need comes from ("the plan's estimate").
+// `step` names it ("job: the merge"), `estimate` says where the need comes from ("the plan's estimate"),
+// `remedy` what the user can do.
+inline constexpr const char* kMoreMemory = "free some, or run it on a larger machine";
 std::string memory_shortfall(const std::string& step, const std::string& estimate, std::uint64_t need,
-                             std::optional<std::uint64_t> available);
+                             std::optional<std::uint64_t> available, const std::string& remedy = kMoreMemory);
 
 }  // namespace tinopt

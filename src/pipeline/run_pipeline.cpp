@@ -238,7 +238,7 @@ RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   RunStages stages(hooks);
 
   PointsTin points =
-      points_to_tin(o.inputs, o.read, o.triangulate, {.verb = "triangulated and optimised"}, hooks, o.constraints);
+      points_to_tin(o.inputs, o.read, o.triangulate, {.verb = "triangulated and optimised"}, hooks, o.constraints, kRunMemory);
   stages.add("read", points.read_seconds);
   stages.add("triangulate", points.triangulate_seconds);
   Tin& delaunay = points.triangulation.tin;  // in the geometry frame, like `optimized`

@@ -4,6 +4,7 @@
 #include <iterator>
 
 #include "core/error.h"
+#include "core/memory_available.h"
 #include "crs/crs.h"
 
 namespace tinopt {
@@ -118,9 +119,24 @@ Constraints read_constraints(const ConstraintFiles& files, std::vector<Constrain
   return c;
 }
 
+std::optional<std::uint64_t> memory_left(const StageHooks& hooks) {
+  return hooks.memory_available ? hooks.memory_available() : memory_available();
+}
+
+void warn_if_memory_short(const StageHooks& hooks, const std::string& source, std::size_t points, std::size_t held,
+                          const MemoryNeed& need) {
+  if (!hooks.warning || !need.command) return;
+  const std::uint64_t peak = std::uint64_t{points} * need.bytes_per_point + need.fixed_bytes;
+  const std::string step = source + ": " + need.command + " of " + std::to_string(points) + " " + need.unit;
+  const std::string estimate = "its estimate: " + std::to_string(need.bytes_per_point) + " bytes a point, less what it holds now";
+  const std::string w = memory_shortfall(step, estimate, peak - std::min(peak, std::uint64_t{held}), memory_left(hooks),
+                                         need.remedy ? need.remedy : kMoreMemory);
+  if (!w.empty()) hooks.warning(w);
+}
+
 PointsTin points_to_tin(const std::vector<std::string>& inputs, const PointReadOptions& read,
                         const TriangulateOptions& triangulate_options, const FrameOptions& frame_options,
-                        const StageHooks& hooks, const ConstraintFiles& constraint_files) {
+                        const StageHooks& hooks, const ConstraintFiles& constraint_files, const MemoryNeed& need) {
   PointsTin out;
   auto t = std::chrono::steady_clock::now();
   PointCloud cloud = step(hooks, "Reading points", [&](const ProgressFn& bar) {
@@ -143,6 +159,11 @@ PointsTin points_to_tin(const std::vector<std::string>& inputs, const PointReadO
   if (hooks.message && !out.frame.units_note.empty()) hooks.message("note: " + out.frame.units_note);
 
   Constraints constraints = read_constraints(constraint_files, std::move(cloud.outline), inputs.front(), out, hooks);
+  // The points are read and held; what the command builds from them is still to come.
+  const std::string source =
+      inputs.front() + (inputs.size() > 1 ? " and " + std::to_string(inputs.size() - 1) + " more" : std::string());
+  warn_if_memory_short(hooks, source, cloud.points.size(),
+                       (cloud.points.capacity() + out.original.capacity()) * sizeof(Vec3), need);
 
   t = std::chrono::steady_clock::now();
   try {

@@ -2,7 +2,9 @@
 // and a TIN file moved into its frame and back (optimize). The library never prints: a stage tells the
 // user through StageHooks, and the commands decide what to show.
 #pragma once
+#include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,7 +22,36 @@ struct StageHooks {
   std::function<void(const std::string&)> warning;  // a problem that did not stop the work ("f.las: ...")
   std::function<ProgressFn(const std::string& label)> progress;  // a bar for a labelled step; may be empty
   std::function<void()> step_done;                               // closes the bar of the last step
+  // The memory left to the process; empty: the system's own figures (core/memory_available.h).
+  std::function<std::optional<std::uint64_t>()> memory_available;
 };
+
+// hooks.memory_available, or the system's own figures.
+std::optional<std::uint64_t> memory_left(const StageHooks& hooks);
+
+// A command's peak memory: bytes a point (a TIN has about two triangles a point) plus a fixed part for the
+// program and its libraries. Measured with /usr/bin/time on the road of bench/run_stages.sh, default
+// settings (docs/architecture.md), rounded up by about 5 %.
+struct MemoryNeed {
+  const char* command = nullptr;  // "tinopt run"; none: no check
+  std::size_t bytes_per_point = 0, fixed_bytes = 0;
+  const char* remedy = nullptr;   // what the user can do; none: free memory or take a larger machine
+  const char* unit = "points";     // what it counts: the points read, or a TIN's vertices
+};
+inline constexpr std::size_t kProgramBytes = std::size_t{64} << 20;  // measured 40 MB
+// 238 at 1 M points, 237 at 10 M; the optimiser sets the peak.
+inline constexpr MemoryNeed kRunMemory{"tinopt run", 250, kProgramBytes,
+                                       "free some, run it on a larger machine, or in tiles: tinopt tiles plan, docs/scale.md"};
+// 207 at 1 M points; the triangulation stage of run: 220 at 10 M.
+inline constexpr MemoryNeed kTriangulateMemory{"tinopt triangulate", 230, kProgramBytes};
+// 260 at 1 M points (the default anneal; greedy 245).
+inline constexpr MemoryNeed kOptimizeMemory{"tinopt optimize", 270, kProgramBytes, nullptr, "vertices"};
+
+// Warns through hooks.warning when `need` for `points` points (or vertices), less the `held` bytes the command has already
+// taken (what it read), exceeds the memory left (memory_left): before the long work, instead of being killed
+// midway. `source` names the input.
+void warn_if_memory_short(const StageHooks& hooks, const std::string& source, std::size_t points, std::size_t held,
+                          const MemoryNeed& need);
 
 // Files of lines and polygons the TIN must follow (io/constraint_reader.h).
 struct ConstraintFiles {
@@ -41,12 +72,14 @@ struct PointsTin {
 };
 
 // read_points, then prepare_for_geometry, then the constraint files read in the points' CRS and moved into
-// the same frame, then triangulate. Reader warnings, what each filter dropped, the frame's notes and what
-// the constraints did go to the hooks. A triangulation that fails (too few or collinear points) is an Error
-// that names the input files and what their filters dropped.
+// the same frame, then triangulate. Reader warnings, what each filter dropped, the frame's notes, what
+// the constraints did and, before the triangulation, whether the command's `need` fits (warn_if_memory_short)
+// go to the hooks. A triangulation that fails (too few or collinear points) is an Error that names the input
+// files and what their filters dropped.
 PointsTin points_to_tin(const std::vector<std::string>& inputs, const PointReadOptions& read,
                         const TriangulateOptions& triangulate, const FrameOptions& frame,
-                        const StageHooks& hooks = {}, const ConstraintFiles& constraints = {});
+                        const StageHooks& hooks = {}, const ConstraintFiles& constraints = {},
+                        const MemoryNeed& need = {});
 
 // The constraint files read in out.crs and moved into out.frame, then `outline` (the input's raster outline,
 // in out.crs) as the boundary unless a boundary file was given. What each gave goes to out.breaklines and

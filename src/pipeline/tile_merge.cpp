@@ -156,7 +156,7 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
                 " tiles not done, nothing merged: " + bad + (n_bad > 20 ? "; ..." : ""));
   if (hooks.warning) {
     const std::string w = memory_shortfall(job.dir + ": the merge", "the plan's estimate, memory_merge_bytes",
-                                           merge_memory_estimate(job.points), memory_available());
+                                           merge_memory_estimate(job.points), memory_left(hooks));
     if (!w.empty()) hooks.warning(w);
   }
   const std::string target_crs = o.t_srs.empty() ? std::string() : crs_from_user_input(o.t_srs);

@@ -433,7 +433,7 @@ json run_tile(const TileJob& job, int id, const RunOptions& o, const RunHooks& h
   const TileInfo& t = job.tiles[static_cast<std::size_t>(id)];
   if (hooks.warning) {
     const std::string w = memory_shortfall(job.dir + ": tile " + std::to_string(id), "the plan's estimate for its points",
-                                           tile_memory_estimate(t.points, job.tile_size, job.halo), memory_available());
+                                           tile_memory_estimate(t.points, job.tile_size, job.halo), memory_left(hooks));
     if (!w.empty()) hooks.warning(w);
   }
   const fs::path failed = fs::path(job.dir) / "results" / (std::to_string(id) + ".failed");

@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "crs/crs.h"
+#include "pipeline/run_pipeline.h"
 #include "pipeline/stages.h"
 #include "test_util.h"
 
@@ -98,6 +99,66 @@ TEST(Stages, AFramedTinGetsItsOriginalVerticesBack) {
   } catch (const Error& e) {
     EXPECT_THAT(e.what(), HasSubstr("--t_srs needs the TIN's CRS"));
   }
+}
+
+TEST(StagesMemory, WhatTheCommandHoldsCountsAgainstItsNeed) {
+  std::vector<std::string> warnings;
+  std::uint64_t available = 700'000'000;
+  StageHooks hooks;
+  hooks.warning = [&](const std::string& s) { warnings.push_back(s); };
+  hooks.memory_available = [&]() -> std::optional<std::uint64_t> { return available; };
+  const MemoryNeed need{"tinopt test", 1000, 0};
+  warn_if_memory_short(hooks, "in.xyz", 1'000'000, 400'000'000, need);  // 0.6 GB to come, 0.7 left
+  EXPECT_TRUE(warnings.empty());
+  available = 500'000'000;
+  warn_if_memory_short(hooks, "in.xyz", 1'000'000, 400'000'000, need);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0],
+            "in.xyz: tinopt test of 1000000 points needs about 0.60 GB (its estimate: 1000 bytes a point, less what it "
+            "holds now), and 0.50 GB are available here: it may be killed for lack of memory (free some, or run it on "
+            "a larger machine)");
+  warn_if_memory_short(hooks, "in.xyz", 1'000'000, 2'000'000'000, need);  // holds more than its estimate
+  warn_if_memory_short(hooks, "in.xyz", 1'000'000, 0, {});                // no command, no check
+  hooks.memory_available = [] { return std::optional<std::uint64_t>{}; };  // nothing known
+  warn_if_memory_short(hooks, "in.xyz", 1'000'000, 0, need);
+  EXPECT_EQ(warnings.size(), 1u);
+}
+
+TEST(StagesMemory, RunWarnsAfterReadingAndBeforeTriangulatingWhenItWillNotFit) {
+  test::TempDir tmp;
+  const std::string f = std::string(TINOPT_SOURCE_DIR) + "/testdata/road.xyz";
+  std::vector<std::string> events;
+  std::uint64_t available = 10'000'000;
+  RunHooks hooks;
+  hooks.warning = [&](const std::string& s) { events.push_back("warning: " + s); };
+  hooks.progress = [&](const std::string& label) {
+    events.push_back("step: " + label);
+    return ProgressFn{};
+  };
+  hooks.memory_available = [&]() -> std::optional<std::uint64_t> { return available; };
+  RunOptions o;
+  o.inputs = {f};
+  o.outdir = tmp / "out";
+  o.optimize.strategy = Strategy::Greedy;
+  o.html = false;
+  const RunResult r = run_pipeline(o, hooks);
+  const auto warning = std::find_if(events.begin(), events.end(), [](const std::string& e) { return e.rfind("warning: ", 0) == 0; });
+  ASSERT_NE(warning, events.end());
+  const std::size_t points = r.report.at("input").at("points_read").get<std::size_t>();
+  EXPECT_THAT(*warning, StartsWith("warning: " + f + ": tinopt run of " + std::to_string(points) + " points needs about 0.07 GB"));
+  EXPECT_THAT(*warning, HasSubstr("0.01 GB are available here"));
+  EXPECT_THAT(*warning, HasSubstr("or in tiles: tinopt tiles plan"));
+  // Read, then the warning, then the long work; and the run goes on: a warning, not a refusal.
+  EXPECT_EQ(warning[-1], "step: Reading points");
+  EXPECT_EQ(warning[1], "step: Triangulating");
+  EXPECT_EQ(std::count_if(events.begin(), events.end(), [](const std::string& e) { return e.rfind("warning: ", 0) == 0; }), 1);
+  EXPECT_TRUE(std::filesystem::exists(tmp / "out/report.json"));
+  // With room to spare, or on its own (the command line's hooks), it says nothing.
+  available = std::uint64_t{1} << 40;
+  events.clear();
+  o.overwrite = true;
+  run_pipeline(o, hooks);
+  EXPECT_EQ(std::count_if(events.begin(), events.end(), [](const std::string& e) { return e.rfind("warning: ", 0) == 0; }), 0);
 }
 
 }  // namespace
