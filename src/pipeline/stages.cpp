@@ -123,15 +123,16 @@ std::optional<std::uint64_t> memory_left(const StageHooks& hooks) {
   return hooks.memory_available ? hooks.memory_available() : memory_available();
 }
 
-void warn_if_memory_short(const StageHooks& hooks, const std::string& source, std::size_t points, std::size_t held,
+bool warn_if_memory_short(const StageHooks& hooks, const std::string& source, std::size_t points, std::size_t held,
                           const MemoryNeed& need) {
-  if (!hooks.warning || !need.command) return;
+  if (!hooks.warning || !need.command) return false;
   const std::uint64_t peak = std::uint64_t{points} * need.bytes_per_point + need.fixed_bytes;
   const std::string step = source + ": " + need.command + " of " + std::to_string(points) + " " + need.unit;
   const std::string estimate = "its estimate: " + std::to_string(need.bytes_per_point) + " bytes a point, less what it holds now";
   const std::string w = memory_shortfall(step, estimate, peak - std::min(peak, std::uint64_t{held}), memory_left(hooks),
                                          need.remedy ? need.remedy : kMoreMemory);
   if (!w.empty()) hooks.warning(w);
+  return !w.empty();
 }
 
 PointsTin points_to_tin(const std::vector<std::string>& inputs, const PointReadOptions& read,

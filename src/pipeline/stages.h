@@ -49,8 +49,8 @@ inline constexpr MemoryNeed kOptimizeMemory{"tinopt optimize", 270, kProgramByte
 
 // Warns through hooks.warning when `need` for `points` points (or vertices), less the `held` bytes the command has already
 // taken (what it read), exceeds the memory left (memory_left): before the long work, instead of being killed
-// midway. `source` names the input.
-void warn_if_memory_short(const StageHooks& hooks, const std::string& source, std::size_t points, std::size_t held,
+// midway. `source` names the input. True when it warned.
+bool warn_if_memory_short(const StageHooks& hooks, const std::string& source, std::size_t points, std::size_t held,
                           const MemoryNeed& need);
 
 // Files of lines and polygons the TIN must follow (io/constraint_reader.h).

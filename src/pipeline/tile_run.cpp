@@ -189,12 +189,18 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
   std::vector<std::uint64_t> constrained_keys;  // of the TIN's constrained edges, sorted
   std::vector<std::uint64_t> input_ids;         // of the points triangulated, in their order
   std::size_t loaded_points = 0, checked = 0, rounds = 0;
+  bool warned = false;
   for (;;) {
     ++rounds;
     const auto t = std::chrono::steady_clock::now();
     Loaded in;
     src.load(loaded, in.points, in.ids);
     loaded_points = in.points.size();
+    // A halo grown across a void holds more points than the plan's estimate counted: once, say so.
+    if (rounds > 1 && !warned)
+      warned = warn_if_memory_short(hooks, job.dir + ": tile " + std::to_string(id) + " with its halo grown", loaded_points,
+                                    in.points.capacity() * sizeof(Vec3) + in.ids.capacity() * sizeof(std::uint64_t),
+                                    kTileRunMemory);
     const bool everything = loaded.cells.size() >= all_cells;
     try {
       // The convex hull first: the checks below compare the TIN's boundary with the hull of all points.
@@ -433,7 +439,8 @@ json run_tile(const TileJob& job, int id, const RunOptions& o, const RunHooks& h
   const TileInfo& t = job.tiles[static_cast<std::size_t>(id)];
   if (hooks.warning) {
     const std::string w = memory_shortfall(job.dir + ": tile " + std::to_string(id), "the plan's estimate for its points",
-                                           tile_memory_estimate(t.points, job.tile_size, job.halo), memory_left(hooks));
+                                           tile_memory_estimate(t.points, job.tile_size, job.halo), memory_left(hooks),
+                                           kTileRunMemory.remedy);
     if (!w.empty()) hooks.warning(w);
   }
   const fs::path failed = fs::path(job.dir) / "results" / (std::to_string(id) + ".failed");

@@ -54,6 +54,9 @@ inline constexpr std::size_t kTileFixedBytes = std::size_t{64} << 20;
 // buffers (283 MB for a 1 M-point job).
 inline constexpr std::size_t kMergeBytesPerPoint = 200;
 inline constexpr std::size_t kMergeFixedBytes = std::size_t{128} << 20;
+// One tile's run, for a check on the points it loaded (warn_if_memory_short, pipeline/stages.h).
+inline constexpr MemoryNeed kTileRunMemory{"tinopt tiles run", kTileBytesPerPoint, kTileFixedBytes,
+                                           "free some, run it on a larger machine, or plan smaller tiles"};
 // The estimates from those figures: a tile of `points` in its own file with its halo at the same density,
 // and the merge of a job of `points`. `tiles run` and `tiles merge` warn when the memory available to them
 // (core/memory_available.h) is smaller.

@@ -290,22 +290,26 @@ TEST(TilesOnAGrid, DelaunayMergeEqualsTheSingleProcessTin) {
 }
 
 // A lake wider than the halo: the triangles across it reach beyond the first halo, so the tiles around it
-// grow theirs until those triangles are final.
-TEST(TilesWithAVoid, HaloGrowsUntilEveryKeptTriangleIsFinal) {
-  TempDir tmp;
+// grow theirs until those triangles are final. The job in tmp/job, of tmp/lake.xyz.
+TileJob plan_lake_job(const TempDir& tmp, const RunOptions& o) {
   const terrains::RoadParams road{};
   std::vector<Vec3> points = terrains::sample_lidar(terrains::extent(road), 8000, terrains::LidarPattern::Jittered, 3,
                                                     [&](double x, double y) { return terrains::road_height(road, x, y); });
   // The lake: a disc of 35 m around a tile corner (500080, 5400080).
   std::erase_if(points, [&](const Vec3& p) { return std::hypot(p.x - 500080, p.y - 5400080) < 35; });
   write_xyz(tmp / "lake.xyz", points);
-  RunOptions o = base_options(tmp / "lake.xyz", Strategy::None);
   TilePlanOptions p;
   p.run = o;
   p.job_dir = tmp / "job";
   p.tile_size = 80;
   p.halo = 5;
-  const TileJob job = plan_tiles(p);
+  return plan_tiles(p);
+}
+
+TEST(TilesWithAVoid, HaloGrowsUntilEveryKeptTriangleIsFinal) {
+  TempDir tmp;
+  RunOptions o = base_options(tmp / "lake.xyz", Strategy::None);
+  const TileJob job = plan_lake_job(tmp, o);
   std::size_t grown = 0;
   for (const TileInfo& t : job.tiles) {
     const json s = run_tile(job, t.id, o);
@@ -962,6 +966,39 @@ TEST(TilesMerge, RefusesMissingAndFailedTilesAndNamesThem) {
   EXPECT_NE(e.find("tile 3 missing"), std::string::npos) << e;
   EXPECT_EQ(tile_states(job)[5].rfind("failed: ", 0), 0u);
   EXPECT_FALSE(fs::exists(tmp / "out/report.json"));
+}
+
+// The plan's estimate counts the first halo. A tile whose halo grows says so once, with the points it loaded.
+TEST(TilesMemory, ATileWhoseHaloGrowsWarnsWithThePointsItLoaded) {
+  TempDir tmp;
+  RunOptions o = base_options(tmp / "lake.xyz", Strategy::None);
+  const TileJob job = plan_lake_job(tmp, o);
+  std::vector<std::string> warnings;
+  int calls = 0;
+  RunHooks hooks;
+  hooks.warning = [&warnings](const std::string& w) { warnings.push_back(w); };
+  // Room for the plan's estimate, asked first; none left once the halo has grown.
+  hooks.memory_available = [&calls]() -> std::optional<std::uint64_t> { return calls++ == 0 ? UINT64_MAX : 1000; };
+  std::vector<int> grown;
+  for (const TileInfo& t : job.tiles) {
+    calls = 0;
+    const std::size_t before = warnings.size();
+    const json s = run_tile(job, t.id, o, hooks);
+    if (s["halo_grown"].get<bool>()) {
+      grown.push_back(t.id);
+      ASSERT_EQ(warnings.size(), before + 1) << "tile " << t.id;
+      const std::string head = job.dir + ": tile " + std::to_string(t.id) + " with its halo grown: tinopt tiles run of ";
+      EXPECT_EQ(warnings.back().rfind(head, 0), 0u) << warnings.back();
+      // It counts every point loaded, more than the tile itself holds.
+      const std::size_t n = std::stoul(warnings.back().substr(head.size()));
+      EXPECT_GT(n, t.points);
+      EXPECT_LE(n, s["points_loaded"].get<std::size_t>());
+      EXPECT_NE(warnings.back().find("or plan smaller tiles"), std::string::npos) << warnings.back();
+    } else {
+      EXPECT_EQ(warnings.size(), before) << "tile " << t.id << ": " << warnings.back();
+    }
+  }
+  EXPECT_GE(grown.size(), 1u);
 }
 
 TEST(TilesMemory, RunAndMergeWarnWhenTheirEstimateExceedsTheMemoryAvailable) {
