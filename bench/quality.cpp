@@ -1,6 +1,7 @@
 // Quality benchmark: vertical RMSE of optimised TINs against the analytic ground truth of several
 // terrains, for several strategies and schedules. Prints a Markdown table (docs/optimizer.md quotes it).
-// Annealing is a random search: its rows give the run with the median near-crease RMSE of seeds 1-3.
+// Annealing is a random search: its rows give the run with the median near-crease RMSE of seeds 1-3
+// (TINOPT_QUALITY_SEEDS), or on the smooth terrains, which have no creases, the median RMSE everywhere.
 //   build/bench/tinopt_quality [CONFIG [TERRAIN [DIR]]]   substrings of the configuration and terrain names
 //   to run; with DIR, the TIN of each run is also written there as PLY (to look at with `tinopt render`).
 //   The large sets (lidar-like, and a town of roofs; one annealing chain each) run only when TERRAIN
@@ -207,7 +208,7 @@ int main(int argc, char** argv) {
       {"anneal adaptive c g4, 1 chain, thin allowed", Strategy::Anneal, c4, Schedule::Adaptive, 0, 0, 1, 0},
       {"greedy c g4, thin allowed", Strategy::Greedy, c4, Schedule::Adaptive, 0, 0, 0, 0},
   };
-  std::printf("| terrain | configuration | RMSE all (mm) | near creases | elsewhere | near, best-worst seed | F after / before | levels | seconds | valid |\n");
+  std::printf("| terrain | configuration | RMSE all (mm) | near creases | elsewhere | best-worst seed (near; all when smooth) | F after / before | levels | seconds | valid |\n");
   std::printf("|---|---|---:|---:|---:|---|---:|---:|---:|---|\n");
   // Per configuration, over the lidar-like sets: log of near-crease RMSE / Delaunay's, and seconds.
   std::vector<double> log_ratio(configs.size(), 0), lidar_seconds(configs.size(), 0);
@@ -241,7 +242,9 @@ int main(int argc, char** argv) {
         if (!dump_dir.empty())
           write_tin(tin, dump_dir + "/" + file_stem(c.name + " " + k.name + " " + std::to_string(seed)) + ".ply");
       }
-      std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.e.near < b.e.near; });
+      // The median seed by near-crease RMSE, or on a smooth terrain (no creases: near is 0) by RMSE everywhere.
+      const auto key = [&c](const Errors& e) { return c.crease_distance ? e.near : e.all; };
+      std::sort(runs.begin(), runs.end(), [&key](const Run& a, const Run& b) { return key(a.e) < key(b.e); });
       const Errors& e = runs[runs.size() / 2].e;
       const OptimizeReport& r = runs[runs.size() / 2].r;
       const bool valid = std::all_of(runs.begin(), runs.end(), [](const Run& x) { return x.valid; });
@@ -252,8 +255,7 @@ int main(int argc, char** argv) {
         ++lidar_sets[ki];
       }
       char spread[64] = "-";
-      if (c.crease_distance && runs.size() > 1)
-        std::snprintf(spread, sizeof spread, "%.3g-%.3g", runs.front().e.near, runs.back().e.near);
+      if (runs.size() > 1) std::snprintf(spread, sizeof spread, "%.3g-%.3g", key(runs.front().e), key(runs.back().e));
       std::printf("| %s | %s | %.2f | %s | %s | %s | %.3f | %d | %.2f | %s |\n", c.name.c_str(), k.name.c_str(), e.all,
                   c.crease_distance ? std::to_string(e.near).substr(0, 5).c_str() : "-",
                   c.crease_distance ? std::to_string(e.far).substr(0, 5).c_str() : "-", spread,

@@ -94,6 +94,11 @@ if(NOT TINOPT_SANITIZE)
   endforeach()
   set_tests_properties(Bench.tiles_scaleSmoke PROPERTIES PASS_REGULAR_EXPRESSION "F tiles .* contour lines [0-9]+ vs [0-9]+.*line pieces per tile: most [0-9]+, mean [0-9]+, read at most [0-9]+")
   set_tests_properties(Bench.run_stagesSmoke PROPERTIES PASS_REGULAR_EXPRESSION "Maximum resident.*total +[0-9.]+ s")
+  # The quality table on one small smooth terrain, three seeds of one chain: its rows, and their spread of RMSE
+  # everywhere (a smooth terrain has no creases to take the median by).
+  add_test(NAME Bench.qualitySmoke COMMAND $<TARGET_FILE:tinopt_quality> "c g4, 1 chain" "4 m grid")
+  set_tests_properties(Bench.qualitySmoke PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION
+                       "smooth hill, 4 m grid \\| anneal adaptive c g4, 1 chain \\| [0-9.]+ \\| - \\| - \\| [0-9.]+-[0-9.]+ \\| 0\\.[0-9]+ \\| [0-9]+ \\| [0-9.]+ \\| yes \\|")
   # One job through scripts/tiles-parallel.sh and its seams checked against `tinopt run` (GNU parallel needed).
   add_test(NAME Bench.tiles_jobSmoke COMMAND ${CMAKE_COMMAND} -E env TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/bench-tiles_job
            TINOPT=$<TARGET_FILE:tinopt> MAKE_TESTDATA=$<TARGET_FILE:make_testdata>
