@@ -45,9 +45,9 @@ void run_optimize(const OptimizeCommandArgs& a) {
   Tin tin = read_tin(a.input);
   std::unique_ptr<TerminalProgress> bar;
   const StageHooks hooks = terminal_hooks(a.quiet, bar);
-  warn_if_memory_short(hooks, a.input, tin.vertices.size(),
-                       tin.vertices.capacity() * sizeof(Vec3) + (tin.triangles.capacity() + tin.neighbours.capacity()) * sizeof(Triangle),
-                       kOptimizeMemory);
+  const std::size_t held =
+      tin.vertices.capacity() * sizeof(Vec3) + (tin.triangles.capacity() + tin.neighbours.capacity()) * sizeof(Triangle);
+  warn_if_memory_short(hooks, a.input, tin.vertices.size(), held, kOptimizeMemory);
   if (!target.empty() && tin.crs.empty()) throw Error(a.input + ": --t_srs needs the TIN's CRS, and it has none");
   if (!a.optimize.general) {
     if (make_counter_clockwise(tin) && !a.quiet)

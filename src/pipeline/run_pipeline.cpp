@@ -237,8 +237,8 @@ RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   OutputDir out(o.outdir, o.overwrite);
   RunStages stages(hooks);
 
-  PointsTin points =
-      points_to_tin(o.inputs, o.read, o.triangulate, {.verb = "triangulated and optimised"}, hooks, o.constraints, kRunMemory);
+  PointsTin points = points_to_tin(o.inputs, o.read, o.triangulate, {.verb = "triangulated and optimised"}, hooks,
+                                   o.constraints, kRunMemory);
   stages.add("read", points.read_seconds);
   stages.add("triangulate", points.triangulate_seconds);
   Tin& delaunay = points.triangulation.tin;  // in the geometry frame, like `optimized`

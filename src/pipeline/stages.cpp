@@ -123,16 +123,21 @@ std::optional<std::uint64_t> memory_left(const StageHooks& hooks) {
   return hooks.memory_available ? hooks.memory_available() : memory_available();
 }
 
-bool warn_if_memory_short(const StageHooks& hooks, const std::string& source, std::size_t points, std::size_t held,
-                          const MemoryNeed& need) {
-  if (!hooks.warning || !need.command) return false;
-  const std::uint64_t peak = std::uint64_t{points} * need.bytes_per_point + need.fixed_bytes;
-  const std::string step = source + ": " + need.command + " of " + std::to_string(points) + " " + need.unit;
-  const std::string estimate = "its estimate: " + std::to_string(need.bytes_per_point) + " bytes a point, less what it holds now";
-  const std::string w = memory_shortfall(step, estimate, peak - std::min(peak, std::uint64_t{held}), memory_left(hooks),
-                                         need.remedy ? need.remedy : kMoreMemory);
+bool warn_if_short(const StageHooks& hooks, const std::string& step, const std::string& estimate, std::uint64_t need,
+                   const char* remedy) {
+  if (!hooks.warning) return false;
+  const std::string w = memory_shortfall(step, estimate, need, memory_left(hooks), remedy ? remedy : kMoreMemory);
   if (!w.empty()) hooks.warning(w);
   return !w.empty();
+}
+
+bool warn_if_memory_short(const StageHooks& hooks, const std::string& source, std::size_t points, std::size_t held,
+                          const MemoryNeed& need) {
+  if (!need.command) return false;
+  const std::uint64_t peak = std::uint64_t{points} * need.bytes_per_point + need.fixed_bytes;
+  return warn_if_short(hooks, source + ": " + need.command + " of " + std::to_string(points) + " " + need.unit,
+                       "its estimate: " + std::to_string(need.bytes_per_point) + " bytes a point, less what it holds now",
+                       peak - std::min(peak, std::uint64_t{held}), need.remedy);
 }
 
 PointsTin points_to_tin(const std::vector<std::string>& inputs, const PointReadOptions& read,

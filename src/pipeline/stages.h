@@ -28,6 +28,10 @@ struct StageHooks {
 
 // hooks.memory_available, or the system's own figures.
 std::optional<std::uint64_t> memory_left(const StageHooks& hooks);
+// Warns through hooks.warning when a step needs more than memory_left, in memory_shortfall's words (`remedy`
+// none: free memory or take a larger machine). True when it warned.
+bool warn_if_short(const StageHooks& hooks, const std::string& step, const std::string& estimate, std::uint64_t need,
+                   const char* remedy = nullptr);
 
 // A command's peak memory: bytes a point (a TIN has about two triangles a point) plus a fixed part for the
 // program and its libraries. Measured with /usr/bin/time on the road of bench/run_stages.sh, default
@@ -40,16 +44,15 @@ struct MemoryNeed {
 };
 inline constexpr std::size_t kProgramBytes = std::size_t{64} << 20;  // measured 40 MB
 // 238 at 1 M points, 237 at 10 M; the optimiser sets the peak.
-inline constexpr MemoryNeed kRunMemory{"tinopt run", 250, kProgramBytes,
-                                       "free some, run it on a larger machine, or in tiles: tinopt tiles plan, docs/scale.md"};
+inline constexpr MemoryNeed kRunMemory{
+    "tinopt run", 250, kProgramBytes, "free some, run it on a larger machine, or in tiles: tinopt tiles plan, docs/scale.md"};
 // 207 at 1 M points; the triangulation stage of run: 220 at 10 M.
 inline constexpr MemoryNeed kTriangulateMemory{"tinopt triangulate", 230, kProgramBytes};
 // 260 at 1 M points (the default anneal; greedy 245).
 inline constexpr MemoryNeed kOptimizeMemory{"tinopt optimize", 270, kProgramBytes, nullptr, "vertices"};
 
-// Warns through hooks.warning when `need` for `points` points (or vertices), less the `held` bytes the command has already
-// taken (what it read), exceeds the memory left (memory_left): before the long work, instead of being killed
-// midway. `source` names the input. True when it warned.
+// warn_if_short for a command of `points` points (or vertices): its `need`, less the `held` bytes it has already
+// taken (what it read). Called before the long work, instead of being killed midway. `source` names the input.
 bool warn_if_memory_short(const StageHooks& hooks, const std::string& source, std::size_t points, std::size_t held,
                           const MemoryNeed& need);
 

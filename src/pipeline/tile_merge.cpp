@@ -10,7 +10,6 @@
 #include "contour/contour_pieces.h"
 #include "core/energy.h"
 #include "core/error.h"
-#include "core/memory_available.h"
 #include "core/number_list.h"
 #include "core/spill.h"
 #include "io/tin_io.h"
@@ -154,11 +153,8 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
   if (n_bad > 0)
     throw Error(job.dir + ": " + std::to_string(n_bad) + " of " + std::to_string(states.size()) +
                 " tiles not done, nothing merged: " + bad + (n_bad > 20 ? "; ..." : ""));
-  if (hooks.warning) {
-    const std::string w = memory_shortfall(job.dir + ": the merge", "the plan's estimate, memory_merge_bytes",
-                                           merge_memory_estimate(job.points), memory_left(hooks));
-    if (!w.empty()) hooks.warning(w);
-  }
+  warn_if_short(hooks, job.dir + ": the merge", "the plan's estimate, memory_merge_bytes",
+                merge_memory_estimate(job.points));
   const std::string target_crs = o.t_srs.empty() ? std::string() : crs_from_user_input(o.t_srs);
   OutputDir out(o.outdir, o.overwrite);
   RunStages stages(hooks);

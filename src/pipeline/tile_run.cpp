@@ -12,7 +12,6 @@
 
 #include "contour/contour_pieces.h"
 #include "core/error.h"
-#include "core/memory_available.h"
 #include "core/predicates.h"
 #include "core/spill.h"
 #include "crs/frame.h"
@@ -198,7 +197,8 @@ json run_tile_checked(const TileJob& job, int id, const RunOptions& o, const Run
     loaded_points = in.points.size();
     // A halo grown across a void holds more points than the plan's estimate counted: once, say so.
     if (rounds > 1 && !warned)
-      warned = warn_if_memory_short(hooks, job.dir + ": tile " + std::to_string(id) + " with its halo grown", loaded_points,
+      warned = warn_if_memory_short(hooks, job.dir + ": tile " + std::to_string(id) + " with its halo grown",
+                                    loaded_points,
                                     in.points.capacity() * sizeof(Vec3) + in.ids.capacity() * sizeof(std::uint64_t),
                                     kTileRunMemory);
     const bool everything = loaded.cells.size() >= all_cells;
@@ -437,12 +437,8 @@ json run_tile(const TileJob& job, int id, const RunOptions& o, const RunHooks& h
   if (id < 0 || static_cast<std::size_t>(id) >= job.tiles.size())
     throw Error("tile " + std::to_string(id) + ": the job has tiles 0 to " + std::to_string(job.tiles.size() - 1));
   const TileInfo& t = job.tiles[static_cast<std::size_t>(id)];
-  if (hooks.warning) {
-    const std::string w = memory_shortfall(job.dir + ": tile " + std::to_string(id), "the plan's estimate for its points",
-                                           tile_memory_estimate(t.points, job.tile_size, job.halo), memory_left(hooks),
-                                           kTileRunMemory.remedy);
-    if (!w.empty()) hooks.warning(w);
-  }
+  warn_if_short(hooks, job.dir + ": tile " + std::to_string(id), "the plan's estimate for its points",
+                tile_memory_estimate(t.points, job.tile_size, job.halo), kTileRunMemory.remedy);
   const fs::path failed = fs::path(job.dir) / "results" / (std::to_string(id) + ".failed");
   std::error_code ec;
   fs::remove(failed, ec);
