@@ -119,14 +119,11 @@ Constraints read_constraints(const ConstraintFiles& files, std::vector<Constrain
   return c;
 }
 
-std::optional<std::uint64_t> memory_left(const StageHooks& hooks) {
-  return hooks.memory_available ? hooks.memory_available() : memory_available();
-}
-
 bool warn_if_short(const StageHooks& hooks, const std::string& step, const std::string& estimate, std::uint64_t need,
                    const char* remedy) {
   if (!hooks.warning) return false;
-  const std::string w = memory_shortfall(step, estimate, need, memory_left(hooks), remedy ? remedy : kMoreMemory);
+  const std::optional<std::uint64_t> left = hooks.memory_available ? hooks.memory_available() : memory_available();
+  const std::string w = memory_shortfall(step, estimate, need, left, remedy ? remedy : kMoreMemory);
   if (!w.empty()) hooks.warning(w);
   return !w.empty();
 }

@@ -26,10 +26,9 @@ struct StageHooks {
   std::function<std::optional<std::uint64_t>()> memory_available;
 };
 
-// hooks.memory_available, or the system's own figures.
-std::optional<std::uint64_t> memory_left(const StageHooks& hooks);
-// Warns through hooks.warning when a step needs more than memory_left, in memory_shortfall's words (`remedy`
-// none: free memory or take a larger machine). True when it warned.
+// Warns through hooks.warning when a step needs more than the memory left (hooks.memory_available, or the
+// system's own figures), in memory_shortfall's words (`remedy` none: free memory or take a larger machine).
+// True when it warned.
 bool warn_if_short(const StageHooks& hooks, const std::string& step, const std::string& estimate, std::uint64_t need,
                    const char* remedy = nullptr);
 
