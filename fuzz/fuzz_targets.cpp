@@ -129,7 +129,15 @@ void tile_points(std::string_view bytes) {
 
 void tile_originals(std::string_view bytes) { read_tile_originals(memory_file(bytes), {0}); }
 
-void tile_share(std::string_view bytes) { read_tile_share(memory_file(bytes)); }
+// The merge reads a share in two parts, the vertices and then the rest: each reader on its own, then the whole.
+void tile_share(std::string_view bytes) {
+  const std::string path = memory_file(bytes);
+  for (const ShareParts parts : {ShareParts::Vertices, ShareParts::Triangles}) try {
+      read_tile_share(path, parts);
+    } catch (const Error&) {
+    }
+  read_tile_share(path);
+}
 
 void tile_constraints(std::string_view bytes) { read_tile_constraints(memory_file(bytes)); }
 

@@ -89,4 +89,19 @@ void ParkedTin::put_back(Tin& tin) {
   tin.neighbours = neighbours_.take();
 }
 
+Tin& TinPair::use(int k) {
+  Tin& tin = *tins_[k];
+  if (!lean_ || in_memory_ == k) return tin;
+  Tin& other = *tins_[1 - k];
+  parked_[1 - k].emplace(other, false);
+  if (tin.vertices.empty()) tin.vertices = std::move(other.vertices);
+  std::vector<Vec3>().swap(other.vertices);
+  if (parked_[k]) {
+    parked_[k]->put_back(tin);
+    parked_[k].reset();
+  }
+  in_memory_ = k;
+  return tin;
+}
+
 }  // namespace tinopt

@@ -4,6 +4,7 @@
 // folder), the array simply stays in memory: parking saves memory, it never fails a run.
 #pragma once
 #include <cstddef>
+#include <optional>
 #include <type_traits>
 #include <vector>
 
@@ -67,6 +68,23 @@ class ParkedTin {
   bool with_vertices_;
   Parked<Vec3> vertices_;
   Parked<Triangle> triangles_, neighbours_;
+};
+
+// Two TINs over the same vertices (a run's Delaunay and optimised TINs), and with `lean` only one of them in
+// memory at a time: use(k) parks the other's triangles and neighbours and hands its vertices to TIN k (the
+// bits are the same), so a stage on one TIN does not hold both (72 bytes a point less). Without `lean` both
+// stay and use(k) only returns TIN k. A TIN may come in without vertices when the other has them.
+class TinPair {
+ public:
+  TinPair(Tin& a, Tin& b, bool lean) : tins_{&a, &b}, lean_(lean) {}
+  Tin& use(int k);
+  bool lean() const { return lean_; }
+
+ private:
+  Tin* tins_[2];
+  bool lean_;
+  int in_memory_ = -1;  // -1: both as they were given
+  std::optional<ParkedTin> parked_[2];
 };
 
 }  // namespace tinopt

@@ -28,12 +28,16 @@ Grid grid_over(const Tin& tin, std::size_t target_nodes) {
 }
 
 TinDifference tin_difference(const Tin& a, const Tin& b, const Grid& grid, bool keep_diff) {
+  const GridPair z = sample_grids(a, b, grid);
+  const auto [zmin, zmax] = height_range(a);
+  return tin_difference(z.a, z.b, grid, zmax - zmin, keep_diff);
+}
+
+TinDifference tin_difference(const std::vector<double>& za, const std::vector<double>& zb, const Grid& grid,
+                             double height_span, bool keep_diff) {
   TinDifference d;
   d.grid = grid;
-  const GridPair z = sample_grids(a, b, grid);
-  const std::vector<double>&za = z.a, &zb = z.b;
-  const auto [zmin, zmax] = height_range(a);
-  const double changed_tol = 1e-9 * std::max(zmax - zmin, 1e-300);
+  const double changed_tol = 1e-9 * std::max(height_span, 1e-300);
   if (keep_diff) d.diff.assign(za.size(), std::numeric_limits<float>::quiet_NaN());
   double sum2 = 0, sum_abs = 0;
   for (std::size_t k = 0; k < za.size(); ++k) {

@@ -24,5 +24,9 @@ Grid grid_over(const Tin& tin, std::size_t target_nodes);
 // Samples both TINs on the grid. The surfaces are piecewise linear and agree at the vertices, so the
 // figures converge to the exact ones as the grid gets finer; keep_diff keeps the per-node map.
 TinDifference tin_difference(const Tin& a, const Tin& b, const Grid& grid, bool keep_diff = false);
+// The same from each TIN's sample_grid on `grid`, for two TINs that are not in memory together;
+// `height_span`: zmax - zmin of a's vertices.
+TinDifference tin_difference(const std::vector<double>& za, const std::vector<double>& zb, const Grid& grid,
+                             double height_span, bool keep_diff = false);
 
 }  // namespace tinopt

@@ -98,7 +98,18 @@ std::vector<double> sample_grid(const Tin& tin, const Grid& g) {
   std::vector<double> z(g.nx * g.ny, std::numeric_limits<double>::quiet_NaN());
   if (g.nx == 0 || g.ny == 0) return z;
   const auto last = static_cast<std::ptrdiff_t>(g.ny) - 1;
-  for (std::size_t t = 0; t < tin.triangles.size(); ++t) scan_triangle(tin, static_cast<Index>(t), g, 0, last, z.data(), 0);
+  const std::size_t nt = tin.triangles.size();
+  const bool split = worth_two_threads(nt);
+  // A large TIN in two halves of its triangles, the second into a grid of its own: a node takes the value of
+  // the last triangle that covers it, as on one thread, so it comes from the second half when that covers it.
+  std::vector<double> second(split ? z.size() : 0, std::numeric_limits<double>::quiet_NaN());
+  in_halves(split, [&](int part) {
+    const HalfRange range = half_of(nt, part, split);
+    double* out = part == 0 ? z.data() : second.data();
+    for (std::size_t t = range.begin; t < range.end; ++t) scan_triangle(tin, static_cast<Index>(t), g, 0, last, out, 0);
+  });
+  for (std::size_t k = 0; k < second.size(); ++k)
+    if (!std::isnan(second[k])) z[k] = second[k];
   return z;
 }
 

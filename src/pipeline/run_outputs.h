@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/spill.h"
 #include "io/output_dir.h"
 #include "optimize/optimize.h"
 #include "pipeline/contour_frame.h"
@@ -71,10 +72,10 @@ nlohmann::json input_file_json(const InputFileReport& file);
 nlohmann::json constraint_files_json(const std::vector<ConstraintFileReport>& files);
 std::vector<ConstraintFileReport> constraint_files_from_json(const nlohmann::json& files);
 
-// Writes every output of `run` into `out` and commits it. points.triangulation.tin and `optimized` are in
-// points.frame. `curves`: the height curves when the caller has them (null: contoured here). `extra`: keys
-// added to report.json.
-RunResult finish_run(const RunOptions& o, PointsTin& points, Tin& optimized, const OptimizeReport& report,
+// Writes every output of `run` into `out` and commits it. `pair`: points.triangulation.tin and the optimised
+// TIN, both in points.frame; with pair.lean() it never needs both in memory. `curves`: the height curves when
+// the caller has them (null: contoured here). `extra`: keys added to report.json.
+RunResult finish_run(const RunOptions& o, PointsTin& points, TinPair& pair, const OptimizeReport& report,
                      const std::string& target_crs, OutputDir& out, RunStages& stages, RunClock::time_point t0,
                      const RunCurves* curves = nullptr, const nlohmann::json& extra = {});
 

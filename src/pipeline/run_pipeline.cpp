@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <optional>
 
 #include "contour/contour_interval.h"
 #include "pipeline/contour_frame.h"
@@ -109,42 +110,59 @@ MapOptions constraint_map(const Tin& tin, const SourceLines& source) {
   return m;
 }
 
-Pictures draw(const Tin& del, const Tin& opt, const FrameCurves& del_curves, const FrameCurves& opt_curves,
-              const ContourLevels& spec, int px, const SourceLines& source) {
+// What the pictures need of one TIN besides its maps, taken while it is in memory.
+struct PictureSamples {
+  DifferenceSamples difference;
+  DihedralHistogram histogram;
+};
+PictureSamples picture_samples(const Tin& tin, int px) {
+  DifferenceOptions diff;
+  diff.size_px = px;
+  return {difference_samples(tin, diff), dihedral_histogram(tin)};
+}
+
+// The optimised TIN's maps, then the Delaunay TIN's and the difference map, each TIN's on two threads:
+// each picture is drawn by one thread from start to end, so its bytes do not depend on the other.
+Pictures draw(TinPair& pair, const PictureSamples (&samples)[2], const RunCurves& c, int px, const SourceLines& source) {
   Pictures p;
-  const Window inset = most_changed_window(del, opt);
-  MapOptions wire = constraint_map(del, source);
+  const Tin& any = pair.use(1);  // both have these vertices
+  const Window inset = most_changed_window(any, samples[0].difference, samples[1].difference);
+  MapOptions wire = constraint_map(any, source);
   wire.size_px = px;
   wire.wireframe = true;
   wire.highlight = {inset};
-  MapOptions zoom = constraint_map(del, source);
+  MapOptions zoom = constraint_map(any, source);
   zoom.size_px = px;
   zoom.wireframe = true;
   zoom.window = inset;
-  MapOptions curves = constraint_map(del, source);
+  MapOptions curves = constraint_map(any, source);
   curves.size_px = px;
   curves.hillshade = false;
-  curves.index_interval = spec.interval > 0 ? 5 * spec.interval : 0;
-  // The Delaunay TIN's pictures on this thread, the optimised one's on a second: each picture is drawn by
-  // one thread from start to end, so its bytes do not depend on the other.
-  RenderInfo info;
-  in_halves(true, [&](int k) {
-    const Tin& tin = k == 0 ? del : opt;
-    ReportImages& im = p.images;
-    (k == 0 ? im.wire_delaunay : im.wire_optimized) = render_map_png(tin, {}, wire, k == 0 ? &info : nullptr);
-    (k == 0 ? im.inset_delaunay : im.inset_optimized) = render_map_png(tin, {}, zoom);
-    (k == 0 ? im.contours_delaunay : im.contours_optimized) =
-        render_map_png(tin, (k == 0 ? del_curves : opt_curves).frame, curves);
-  });
-  p.info["overview_wireframe_skipped"] = info.wireframe_skipped;
-  p.info["inset"] = {{"xmin", inset.xmin}, {"ymin", inset.ymin}, {"xmax", inset.xmax}, {"ymax", inset.ymax}};
+  curves.index_interval = c.spec.interval > 0 ? 5 * c.spec.interval : 0;
   DifferenceOptions diff;
   diff.size_px = px;
   diff.highlight = {inset};
-  p.images.difference = render_difference_png(del, opt, diff);
-  // One after the other, each on both cores.
-  const DihedralHistogram before = dihedral_histogram(del);
-  p.images.histogram = render_histogram_chart_png(before, dihedral_histogram(opt), {});
+  RenderInfo info;
+  ReportImages& im = p.images;
+  for (int k : {1, 0}) {
+    const Tin& tin = pair.use(k);
+    // The overview samples the whole TIN at every pixel (on two threads itself when the TIN is large); the
+    // other pictures read only the triangles they show.
+    in_halves(true, [&](int part) {
+      if (part == 0) {
+        (k == 0 ? im.wire_delaunay : im.wire_optimized) = render_map_png(tin, {}, wire, k == 0 ? &info : nullptr);
+        return;
+      }
+      (k == 0 ? im.inset_delaunay : im.inset_optimized) = render_map_png(tin, {}, zoom);
+      (k == 0 ? im.contours_delaunay : im.contours_optimized) =
+          render_map_png(tin, (k == 0 ? c.delaunay : c.optimized).frame, curves);
+      // The outline from the Delaunay TIN: the same edges as the optimised TIN's, drawn in its order.
+      if (k == 0) im.difference = render_difference_png(tin, samples[0].difference, samples[1].difference, diff);
+    });
+  }
+  p.info["overview_wireframe_skipped"] = info.wireframe_skipped;
+  p.info["inset"] = {{"xmin", inset.xmin}, {"ymin", inset.ymin}, {"xmax", inset.xmax}, {"ymax", inset.ymax}};
+  im.histogram = render_histogram_chart_png(samples[0].histogram, samples[1].histogram, {});
   return p;
 }
 
@@ -154,9 +172,8 @@ bool output_moves_vertices(const GeometryFrame& frame, const std::string& target
 }
 
 // zmin and zmax: the heights as written, which set the levels.
-RunCurves contour_both(const Tin& delaunay_frame, const Tin& optimized_frame, double zmin, double zmax,
-                       const GeometryFrame& frame, const RunOptions& o, const std::string& target_crs,
-                       const ProgressFn& bar) {
+RunCurves contour_both(TinPair& pair, double zmin, double zmax, const GeometryFrame& frame, const RunOptions& o,
+                       const std::string& target_crs, const ProgressFn& bar) {
   RunCurves c;
   c.spec = o.levels;
   if (c.spec.fixed.empty() && c.spec.interval == 0) c.spec.interval = auto_contour_interval(zmin, zmax);
@@ -164,8 +181,8 @@ RunCurves contour_both(const Tin& delaunay_frame, const Tin& optimized_frame, do
   auto half = [&](double base) {
     return bar ? ProgressFn([&bar, base](double f) { bar(base + f / 2); }) : ProgressFn{};
   };
-  c.delaunay = contour_in_frame(delaunay_frame, frame, c.levels, o.simplify, target_crs, half(0));
-  c.optimized = contour_in_frame(optimized_frame, frame, c.levels, o.simplify, target_crs, half(0.5));
+  c.delaunay = contour_in_frame(pair.use(0), frame, c.levels, o.simplify, target_crs, half(0));
+  c.optimized = contour_in_frame(pair.use(1), frame, c.levels, o.simplify, target_crs, half(0.5));
   return c;
 }
 
@@ -259,7 +276,8 @@ RunResult run_pipeline(const RunOptions& o, const RunHooks& hooks) {
   delaunay.crs = optimized.crs;
   stages.end();
 
-  return finish_run(o, points, optimized, opt_report, target_crs, out, stages, t0);
+  TinPair pair(delaunay, optimized, false);  // both fit: the optimiser's peak was higher
+  return finish_run(o, points, pair, opt_report, target_crs, out, stages, t0);
 }
 
 json constraint_files_json(const std::vector<ConstraintFileReport>& files) {
@@ -295,53 +313,73 @@ std::vector<ConstraintFileReport> constraint_files_from_json(const json& files) 
   return out;
 }
 
-RunResult finish_run(const RunOptions& o, PointsTin& points, Tin& optimized, const OptimizeReport& opt_report,
+RunResult finish_run(const RunOptions& o, PointsTin& points, TinPair& pair, const OptimizeReport& opt_report,
                      const std::string& target_crs, OutputDir& out, RunStages& stages, RunClock::time_point t0,
                      const RunCurves* given_curves, const nlohmann::json& extra) {
   const std::string tin_ext = kTinFormats.at(o.tin_format).extension;
   const std::string contour_ext = kVectorFormats.at(o.contour_format).extensions[0];
-  Tin& delaunay = points.triangulation.tin;
-  // The TINs as written, and their statistics, one TIN at a time. Both have the same vertices, bit for bit.
-  // When the output CRS moves them (lon/lat, a vertical unit, --t_srs), they are moved once, and each TIN
-  // lends its triangles to the moved copy while it is written and checked: 24 bytes a point more instead of
-  // two whole TINs in the output CRS (144).
+  // The TINs as written, their statistics, and their samples for the comparison and the pictures, one TIN at a
+  // time. Both have the same vertices, bit for bit. When the output CRS moves them (lon/lat, a vertical unit,
+  // --t_srs), they are moved once, and each TIN lends its triangles to the moved copy while it is written and
+  // checked: 24 bytes a point more instead of two whole TINs in the output CRS (144).
   const bool moved = output_moves_vertices(points.frame, target_crs);
+  const Tin& first = pair.use(0);
+  json input = input_json(points.read, points.triangulation, o.triangulate, points.crs, points.frame);  // its vertices
   Tin written;
   if (moved) {
-    written.vertices = delaunay.vertices;
+    written.vertices = first.vertices;
     written = tin_for_output(points, std::move(written), target_crs);
   }
   const std::string out_crs = moved ? written.crs : points.frame.crs;
-  delaunay.crs = optimized.crs = points.frame.crs;  // what restore() would set
-  const auto [zmin, zmax] = height_range(moved ? written : delaunay);
+  const auto [zmin, zmax] = height_range(moved ? written : first);
+  const auto [frame_zmin, frame_zmax] = height_range(first);
+  const Grid diff_grid = grid_over(first, std::size_t{1} << 22);
   const TinWriteOptions write_options{.overwrite = true, .source = source_lines(points)};
   const double gamma = o.optimize.energy.gamma;
   json tins_json;
-  for (const auto& [key, tin, table] : {std::tuple{"delaunay", &delaunay, &opt_report.before},
-                                        std::tuple{"optimized", &optimized, &opt_report.after}}) {
+  std::vector<double> diff_z[2];
+  std::optional<Parked<double>> first_diff;
+  PictureSamples samples[2];
+  for (int k : {0, 1}) {
+    const char* key = k == 0 ? "delaunay" : "optimized";
+    const EnergyTable& table = k == 0 ? opt_report.before : opt_report.after;
+    Tin& tin = pair.use(k);
+    tin.crs = points.frame.crs;  // what restore() would set
     const std::string name = std::string(key) + tin_ext;
     if (moved) {
-      written.triangles.swap(tin->triangles);
-      written.neighbours.swap(tin->neighbours);
+      written.triangles.swap(tin.triangles);
+      written.neighbours.swap(tin.neighbours);
     }
-    const Tin& as_written = moved ? written : *tin;
+    const Tin& as_written = moved ? written : tin;
     stages.begin("write_tins", "Writing TINs");
     write_tin(as_written, out.staged(name), write_options);
     stages.end();
     stages.begin("stats", "Checking");
     // The optimiser's Table 1 is of these very TINs unless the output CRS moved the vertices.
-    tins_json[key] = tin_json(as_written, name, moved ? energy_table(as_written, gamma) : *table);
+    tins_json[key] = tin_json(as_written, name, moved ? energy_table(as_written, gamma) : table);
     stages.end();
     if (moved) {
-      written.triangles.swap(tin->triangles);
-      written.neighbours.swap(tin->neighbours);
+      written.triangles.swap(tin.triangles);
+      written.neighbours.swap(tin.neighbours);
+    }
+    stages.begin("difference", "");
+    diff_z[k] = sample_grid(tin, diff_grid);
+    if (k == 0) {  // 32 MB on disk while the other TIN is written and checked
+      first_diff.emplace(diff_z[0]);
+      std::vector<double>().swap(diff_z[0]);
+    }
+    stages.end();
+    if (o.html) {
+      stages.begin("render", "");
+      samples[k] = picture_samples(tin, o.image_px);
+      stages.end();
     }
   }
   std::vector<Vec3>().swap(written.vertices);
 
   const ProgressFn contour_bar = stages.begin("contour", "Contouring");
   RunCurves computed;
-  if (!given_curves) computed = contour_both(delaunay, optimized, zmin, zmax, points.frame, o, target_crs, contour_bar);
+  if (!given_curves) computed = contour_both(pair, zmin, zmax, points.frame, o, target_crs, contour_bar);
   const RunCurves& curves = given_curves ? *given_curves : computed;
   stages.end();
   stages.begin("write_contours", "Writing contours");
@@ -349,13 +387,15 @@ RunResult finish_run(const RunOptions& o, PointsTin& points, Tin& optimized, con
   stages.end();
 
   stages.begin("difference", "Comparing");
-  const TinDifference diff = tin_difference(delaunay, optimized, grid_over(delaunay, std::size_t{1} << 22));
+  diff_z[0] = first_diff->take();
+  const TinDifference diff = tin_difference(diff_z[0], diff_z[1], diff_grid, frame_zmax - frame_zmin);
+  for (std::vector<double>& z : diff_z) std::vector<double>().swap(z);  // 64 MB the pictures can use
   stages.end();
 
   json r;
   r["tinopt_version"] = TINOPT_VERSION;
   r["command_line"] = o.command_line;
-  r["input"] = input_json(points.read, points.triangulation, o.triangulate, points.crs, points.frame);
+  r["input"] = std::move(input);
   if (!points.breaklines.empty() || !points.boundary.empty() || o.triangulate.max_edge > 0)
     r["constraints"] = constraints_json(points, o.triangulate);
   r["tins"] = std::move(tins_json);
@@ -367,7 +407,7 @@ RunResult finish_run(const RunOptions& o, PointsTin& points, Tin& optimized, con
   Pictures pictures;
   if (o.html) {
     stages.begin("render", "Drawing");
-    pictures = draw(delaunay, optimized, curves.delaunay, curves.optimized, curves.spec, o.image_px, source_lines(points));
+    pictures = draw(pair, samples, curves, o.image_px, source_lines(points));
     r["pictures"] = pictures.info;
     stages.end();
   }

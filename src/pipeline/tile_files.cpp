@@ -57,11 +57,23 @@ class Reader {
   // n items of T must fit in what is left of the file: checked before the allocation.
   template <class T>
   std::vector<T> get_all(std::uint64_t n, const char* what) {
-    if (n > (size_ - std::min(size_, offset())) / sizeof(T))
-      fail(offset(), std::string("claims ") + std::to_string(n) + " " + what + ", more than the file holds");
+    fits<T>(n, what);
     std::vector<T> v(n);
     bytes(v.data(), n * sizeof(T), what);
     return v;
+  }
+  // The same, or with keep false only checked and passed over.
+  template <class T>
+  std::vector<T> get_or_skip(bool keep, std::uint64_t n, const char* what) {
+    if (keep) return get_all<T>(n, what);
+    fits<T>(n, what);
+    seek(offset() + n * sizeof(T));
+    return {};
+  }
+  template <class T>
+  void fits(std::uint64_t n, const char* what) {
+    if (n > (size_ - std::min(size_, offset())) / sizeof(T))
+      fail(offset(), std::string("claims ") + std::to_string(n) + " " + what + ", more than the file holds");
   }
   void magic(const char (&m)[8], const char* kind) {
     char got[8];
@@ -192,27 +204,36 @@ void write_tile_share(const std::string& path, const TileShare& s) {
   finish(out, file);
 }
 
-TileShare read_tile_share(const std::string& path) {
+TileShare read_tile_share(const std::string& path, ShareParts parts) {
   Reader in(path);
   in.magic(kShareMagic, "tinopt tile result");
+  const bool vertices = parts != ShareParts::Triangles, triangles = parts != ShareParts::Vertices;
   TileShare s;
   const auto n = in.get<std::uint64_t>("the vertex count");
+  s.counts.vertices = n;
   struct Record {
     std::uint64_t id;
     Vec3 p;
   };
   static_assert(sizeof(Record) == 32);
-  const std::vector<Record> records = in.get_all<Record>(n, "vertices");
-  s.ids.reserve(n);
-  s.vertices.reserve(n);
-  for (const Record& r : records) s.ids.push_back(r.id), s.vertices.push_back(r.p);
+  const std::uint64_t records_at = in.offset();
+  const std::vector<Record> records = in.get_or_skip<Record>(vertices, n, "vertices");
+  s.ids.reserve(records.size());
+  s.vertices.reserve(records.size());
+  for (const Record& r : records) {
+    // The merge walks the shares' lists side by side, in id order.
+    if (!s.ids.empty() && r.id <= s.ids.back())
+      in.fail(records_at + s.ids.size() * sizeof(Record), "vertex ids not in increasing order");
+    s.ids.push_back(r.id), s.vertices.push_back(r.p);
+  }
   const std::uint64_t flag_at = in.offset();
   const auto has_original = in.get<std::uint8_t>("the originals flag");
   if (has_original > 1) in.fail(flag_at, "bad originals flag " + std::to_string(has_original));
-  if (has_original) s.original = in.get_all<Vec3>(n, "original points");
-  for (std::vector<Triangle>* t : {&s.delaunay, &s.optimized}) {
+  if (has_original) s.original = in.get_or_skip<Vec3>(vertices, n, "original points");
+  for (auto [t, count] : {std::pair{&s.delaunay, &s.counts.delaunay}, std::pair{&s.optimized, &s.counts.optimized}}) {
     const std::uint64_t at = in.offset();
-    *t = in.get_all<Triangle>(in.get<std::uint64_t>("the triangle count"), "triangles");
+    *count = in.get<std::uint64_t>("the triangle count");
+    *t = in.get_or_skip<Triangle>(triangles, *count, "triangles");
     for (const Triangle& tri : *t)
       for (Index v : tri)
         if (v < 0 || static_cast<std::uint64_t>(v) >= n) in.fail(at, "a triangle names vertex " + std::to_string(v));
@@ -221,10 +242,12 @@ TileShare read_tile_share(const std::string& path) {
     if (v < 0 || static_cast<std::uint64_t>(v) >= n) in.fail(at, "an edge names vertex " + std::to_string(v));
   };
   std::uint64_t at = in.offset();
-  s.constrained = in.get_all<std::array<Index, 2>>(in.get<std::uint64_t>("the constrained edge count"), "constrained edges");
+  s.counts.constrained = in.get<std::uint64_t>("the constrained edge count");
+  s.constrained = in.get_or_skip<std::array<Index, 2>>(triangles, s.counts.constrained, "constrained edges");
   for (const auto& e : s.constrained) check(at, e[0]), check(at, e[1]);
   at = in.offset();
-  s.breakline_edges = in.get_all<std::array<Index, 3>>(in.get<std::uint64_t>("the breakline edge count"), "breakline edges");
+  s.counts.breakline_edges = in.get<std::uint64_t>("the breakline edge count");
+  s.breakline_edges = in.get_or_skip<std::array<Index, 3>>(triangles, s.counts.breakline_edges, "breakline edges");
   for (const auto& e : s.breakline_edges) {
     check(at, e[0]), check(at, e[1]);
     if (e[2] < 0) in.fail(at, "a breakline edge names line " + std::to_string(e[2]));

@@ -65,9 +65,14 @@ struct TileShare {
   std::vector<Triangle> delaunay, optimized;
   std::vector<std::array<Index, 2>> constrained;     // the constrained edges of owned triangles (both TINs have them)
   std::vector<std::array<Index, 3>> breakline_edges; // {from, to, line}: consecutive vertices of a breakline's chain
+  struct {
+    std::size_t vertices = 0, delaunay = 0, optimized = 0, constrained = 0, breakline_edges = 0;
+  } counts;  // the file's, also when read_tile_share passed over those parts
 };
 void write_tile_share(const std::string& path, const TileShare& share);
-TileShare read_tile_share(const std::string& path);
+// The whole file, or only the vertices (ids, points, originals) or only the rest; every part is checked.
+enum class ShareParts { All, Vertices, Triangles };
+TileShare read_tile_share(const std::string& path, ShareParts parts = ShareParts::All);
 
 // Which entries (pieces, or kCellVertex | vertex) each cell (gy, gx) lists, and those every tile inserts.
 inline constexpr std::uint32_t kCellVertex = 0x80000000u;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <queue>
 #include <set>
 
 #include "contour/contour_pieces.h"
@@ -91,12 +92,8 @@ std::vector<std::vector<Index>> link_breaklines(std::vector<std::array<Index, 3>
   return chains;
 }
 
-// A curve may stop only on the TIN's boundary (outline, lakes, voids). An end that matched nothing on an
-// interior edge is a seam where a tile's pieces are missing or come from another run: the merged contours
-// would break there, so nothing is written.
-void check_loose_ends(const JoinReport& jr, const Tin& tin, const std::vector<std::uint64_t>& ids, const TileJob& job,
-                      const std::string& which) {
-  if (jr.loose.empty()) return;
+// The TIN's boundary edges as sorted pairs of global ids, each pair sorted.
+std::vector<std::array<std::uint64_t, 2>> boundary_edges(const Tin& tin, const std::vector<std::uint64_t>& ids) {
   std::vector<std::array<std::uint64_t, 2>> boundary;
   for (std::size_t t = 0; t < tin.triangles.size(); ++t)
     for (Index k = 0; k < 3; ++k)
@@ -105,6 +102,15 @@ void check_loose_ends(const JoinReport& jr, const Tin& tin, const std::vector<st
         boundary.push_back({std::min(a, b), std::max(a, b)});
       }
   std::sort(boundary.begin(), boundary.end());
+  return boundary;
+}
+
+// A curve may stop only on the TIN's boundary (outline, lakes, voids). An end that matched nothing on an
+// interior edge is a seam where a tile's pieces are missing or come from another run: the merged contours
+// would break there, so nothing is written.
+void check_loose_ends(const JoinReport& jr, const std::vector<std::array<std::uint64_t, 2>>& boundary, const TileJob& job,
+                      const std::string& which) {
+  if (jr.loose.empty()) return;
   std::size_t inside = 0;
   const LooseEnd* first = nullptr;
   for (const LooseEnd& l : jr.loose)
@@ -154,7 +160,7 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
     throw Error(job.dir + ": " + std::to_string(n_bad) + " of " + std::to_string(states.size()) +
                 " tiles not done, nothing merged: " + bad + (n_bad > 20 ? "; ..." : ""));
   warn_if_short(hooks, job.dir + ": the merge", "the plan's estimate, memory_merge_bytes",
-                merge_memory_estimate(job.points));
+                merge_memory_estimate(job.points, job.frame, !o.t_srs.empty()));
   const std::string target_crs = o.t_srs.empty() ? std::string() : crs_from_user_input(o.t_srs);
   OutputDir out(o.outdir, o.overwrite);
   RunStages stages(hooks);
@@ -165,7 +171,8 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
   std::vector<json> statuses;
   std::size_t distinct = 0;
   for (const TileInfo& t : job.tiles) {
-    shares.push_back(read_tile_share((result_dir(job, t.id) / "tin.bin").string()));
+    // The vertices now; each share's triangles once the vertices are joined and freed.
+    shares.push_back(read_tile_share((result_dir(job, t.id) / "tin.bin").string(), ShareParts::Vertices));
     statuses.push_back(read_json(result_dir(job, t.id) / "status.json"));
     distinct += json_integer<std::size_t>(statuses.back(), "distinct_points", (result_dir(job, t.id) / "status.json").string());
     if (bar) bar(static_cast<double>(shares.size()) / static_cast<double>(job.tiles.size()));
@@ -173,53 +180,54 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
   stages.end();
 
   stages.begin("join", "Joining tiles");
-  // Every vertex of every share by global id, as 16-byte references into the shares rather than copies of
-  // the points; a share's vertex then maps to its merged index in one step. Ties (a point two tiles' triangles
-  // use) go in tile order, so the merge keeps the same copy whatever the sort does with equal keys.
-  struct Use {
-    std::uint64_t id;
-    std::uint32_t share, k;
-  };
-  std::vector<Use> uses;
+  // Every vertex of every share in global id order: a merge of the shares' sorted lists, ties (a point two
+  // tiles' triangles use) in tile order, so the merge keeps the same copy. A share's vertex then maps to its
+  // merged index in one step.
   std::size_t n_uses = 0, n_delaunay = 0, n_optimized = 0, n_constrained = 0, n_breakline = 0;
   for (const TileShare& s : shares) {
     n_uses += s.ids.size();
-    n_delaunay += s.delaunay.size();
-    n_optimized += s.optimized.size();
-    n_constrained += s.constrained.size();
-    n_breakline += s.breakline_edges.size();
+    n_delaunay += s.counts.delaunay;
+    n_optimized += s.counts.optimized;
+    n_constrained += s.counts.constrained;
+    n_breakline += s.counts.breakline_edges;
   }
-  uses.reserve(n_uses);
-  for (std::size_t i = 0; i < shares.size(); ++i)
-    for (std::size_t k = 0; k < shares[i].ids.size(); ++k)
-      uses.push_back({shares[i].ids[k], static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(k)});
-  std::sort(uses.begin(), uses.end(), [](const Use& a, const Use& b) { return a.id != b.id ? a.id < b.id : a.share < b.share; });
-  std::size_t n_distinct = 0;
-  for (std::size_t k = 0; k < uses.size(); ++k) n_distinct += k == 0 || uses[k].id != uses[k - 1].id;
   std::vector<std::uint64_t> ids;
   PointsTin points;
   Tin& del = points.triangulation.tin;
-  ids.reserve(n_distinct);
-  del.vertices.reserve(n_distinct);
-  if (job.frame.geographic) points.original.reserve(n_distinct);
+  ids.reserve(n_uses);  // the distinct points are a little fewer: the seams' are in several shares
+  del.vertices.reserve(n_uses);
+  if (job.frame.geographic) points.original.reserve(n_uses);
   std::vector<std::vector<Index>> merged(shares.size());  // per share: its vertices' merged indices
   for (std::size_t i = 0; i < shares.size(); ++i) merged[i].resize(shares[i].ids.size());
-  for (std::size_t k = 0; k < uses.size(); ++k) {
-    const Use& u = uses[k];
-    const TileShare& s = shares[u.share];
-    if (k > 0 && u.id == uses[k - 1].id) {
-      if (!(s.vertices[u.k] == shares[uses[k - 1].share].vertices[uses[k - 1].k]))
-        throw Error(job.dir + ": two tiles disagree on the coordinates of point " +
-                    std::to_string(u.id & ((std::uint64_t{1} << kTileIdShift) - 1)) + " of tile " +
-                    std::to_string(u.id >> kTileIdShift));
-    } else {
-      ids.push_back(u.id);
-      del.vertices.push_back(s.vertices[u.k]);
-      if (job.frame.geographic) points.original.push_back(s.original.empty() ? Vec3{} : s.original[u.k]);
+  {
+    using Head = std::pair<std::uint64_t, std::uint32_t>;  // a share's next id, and the share
+    std::priority_queue<Head, std::vector<Head>, std::greater<Head>> heads;
+    std::vector<std::size_t> next(shares.size(), 0);
+    for (std::size_t i = 0; i < shares.size(); ++i)
+      if (!shares[i].ids.empty()) heads.push({shares[i].ids[0], static_cast<std::uint32_t>(i)});
+    std::uint32_t last_share = 0;
+    std::size_t last_k = 0;
+    while (!heads.empty()) {
+      const auto [id, share] = heads.top();
+      heads.pop();
+      const TileShare& s = shares[share];
+      const std::size_t k = next[share]++;
+      if (next[share] < s.ids.size()) heads.push({s.ids[next[share]], share});
+      if (!ids.empty() && id == ids.back()) {
+        if (!(s.vertices[k] == shares[last_share].vertices[last_k]))
+          throw Error(job.dir + ": two tiles disagree on the coordinates of point " +
+                      std::to_string(id & ((std::uint64_t{1} << kTileIdShift) - 1)) + " of tile " +
+                      std::to_string(id >> kTileIdShift));
+      } else {
+        ids.push_back(id);
+        del.vertices.push_back(s.vertices[k]);
+        if (job.frame.geographic) points.original.push_back(s.original.empty() ? Vec3{} : s.original[k]);
+      }
+      merged[share][k] = static_cast<Index>(ids.size() - 1);
+      last_share = share, last_k = k;
     }
-    merged[u.share][u.k] = static_cast<Index>(ids.size() - 1);
   }
-  std::vector<Use>().swap(uses);  // (`uses = {}` would keep the capacity)
+  std::vector<TileShare>().swap(shares);
   // The lines' vertices sort last (kConstraintTile): the data points come first.
   const std::size_t data_vertices = static_cast<std::size_t>(
       std::lower_bound(ids.begin(), ids.end(), kConstraintTile << kTileIdShift) - ids.begin());
@@ -233,32 +241,29 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
   optimized.triangles.reserve(n_optimized);
   constrained.reserve(n_constrained);
   breakline_edges.reserve(n_breakline);
-  for (std::size_t i = 0; i < shares.size(); ++i) {
+  for (std::size_t i = 0; i < job.tiles.size(); ++i) {
+    const std::string path = (result_dir(job, job.tiles[i].id) / "tin.bin").string();
+    const TileShare share = read_tile_share(path, ShareParts::Triangles);
     const std::vector<Index>& global = merged[i];
-    for (const Triangle& t : shares[i].delaunay) del.triangles.push_back({global[t[0]], global[t[1]], global[t[2]]});
-    for (const Triangle& t : shares[i].optimized) optimized.triangles.push_back({global[t[0]], global[t[1]], global[t[2]]});
-    for (const auto& e : shares[i].constrained)
+    if (share.counts.vertices != global.size()) throw Error(path + ": changed while the merge read it; nothing merged");
+    for (const Triangle& t : share.delaunay) del.triangles.push_back({global[t[0]], global[t[1]], global[t[2]]});
+    for (const Triangle& t : share.optimized) optimized.triangles.push_back({global[t[0]], global[t[1]], global[t[2]]});
+    for (const auto& e : share.constrained)
       constrained.push_back({std::min(global[e[0]], global[e[1]]), std::max(global[e[0]], global[e[1]])});
-    for (const auto& e : shares[i].breakline_edges) breakline_edges.push_back({e[2], global[e[0]], global[e[1]]});
-    shares[i] = TileShare{};  // each share goes as soon as it is joined
+    for (const auto& e : share.breakline_edges) breakline_edges.push_back({e[2], global[e[0]], global[e[1]]});
     std::vector<Index>().swap(merged[i]);
   }
-  std::vector<TileShare>().swap(shares);
   // An edge two tiles' triangles share came from both.
   std::sort(constrained.begin(), constrained.end());
   constrained.erase(std::unique(constrained.begin(), constrained.end()), constrained.end());
   points.triangulation.breakline_vertices = link_breaklines(std::move(breakline_edges), points.triangulation.breakline_chain_lines);
   malloc_trim(0);  // the shares' small blocks, before the neighbours take their place
+  // From here on one TIN is in memory at a time, the other on disk: no stage needs both, and the pair with
+  // its neighbours was the merge's peak (docs/scale.md). The optimised TIN comes in first for the seam pass.
+  TinPair pair(del, optimized, true);
   // A triangle claimed twice, or two tiles triangulating a seam differently, shows here as a non-manifold edge.
-  build_neighbours(del, job.dir + ": merged Delaunay TIN");
-  {
-    // The Delaunay TIN's triangles wait on disk while the optimised TIN's neighbours are found: two tables
-    // and the search's lists at once were the merge's peak (48 bytes a point).
-    optimized.vertices = del.vertices;
-    ParkedTin parked(del, false);
-    build_neighbours(optimized, job.dir + ": merged optimised TIN");
-    parked.put_back(del);
-  }
+  build_neighbours(pair.use(0), job.dir + ": merged Delaunay TIN");
+  build_neighbours(pair.use(1), job.dir + ": merged optimised TIN");
   stages.end();
 
   // The seam pass: the band around the seams optimised with everything else locked.
@@ -290,6 +295,8 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
   curves.spec = job.levels_spec;
   curves.levels = job.levels;
   json joins;
+  // Both TINs have this outline: a swap changes interior edges only.
+  const std::vector<std::array<std::uint64_t, 2>> boundary = boundary_edges(optimized, ids);
   for (const char* which : {"delaunay", "optimized"}) {
     std::vector<ContourPiece> pieces;
     if (std::string(which) == "optimized") {
@@ -308,8 +315,7 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
     }
     JoinReport jr;
     std::vector<ContourLine> lines = join_pieces(std::move(pieces), &jr);
-    const bool is_delaunay = std::string(which) == "delaunay";
-    check_loose_ends(jr, is_delaunay ? del : optimized, ids, job, is_delaunay ? "Delaunay" : "optimised");
+    check_loose_ends(jr, boundary, job, std::string(which) == "delaunay" ? "Delaunay" : "optimised");
     joins[which] = {{"pieces", jr.pieces}, {"joins", jr.joins}, {"loose_ends", jr.loose_ends}};
     FrameCurves fc = curves_in_frame(std::move(lines), points.frame, job.levels, o.simplify, target_crs);
     (std::string(which) == "delaunay" ? curves.delaunay : curves.optimized) = std::move(fc);
@@ -370,16 +376,16 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
     tiles_json.push_back(s);
   }
   stages.begin("energies", "");
-  rep.before = energy_table(del, o.optimize.energy.gamma);
-  rep.after = energy_table(optimized, o.optimize.energy.gamma);
   // Table 1 holds F of the c and alpha energies at the chosen gamma, to the bit (the same terms, summed
   // exactly: core/energy.h); only the curvature energy needs a pass of its own.
   const auto chosen_f = [&](const Tin& tin, const EnergyTable& table) {
     const EnergyKind kind = o.optimize.energy.kind;
     return kind == EnergyKind::Cosine ? table.Fc : kind == EnergyKind::Angle ? table.Fa : total_energy(tin, o.optimize.energy);
   };
-  rep.energy_before = chosen_f(del, rep.before);
+  rep.after = energy_table(pair.use(1), o.optimize.energy.gamma);
   rep.energy_after = chosen_f(optimized, rep.after);
+  rep.before = energy_table(pair.use(0), o.optimize.energy.gamma);  // the TIN finish_run starts with
+  rep.energy_before = chosen_f(del, rep.before);
   stages.end();
   json extra;
   extra["tiles"] = {{"job", job.dir},
@@ -398,7 +404,7 @@ RunResult merge_tiles(const TileJob& job, const RunOptions& o, const RunHooks& h
                     {"tile_seconds_sum", tile_seconds},
                     {"tile_peak_memory_bytes_max", peak},
                     {"status", tiles_json}};
-  return finish_run(o, points, optimized, rep, target_crs, out, stages, t0, &curves, extra);
+  return finish_run(o, points, pair, rep, target_crs, out, stages, t0, &curves, extra);
 }
 
 }  // namespace tinopt

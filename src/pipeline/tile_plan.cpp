@@ -419,7 +419,11 @@ std::size_t tile_memory_estimate(std::size_t points, double tile_size, double ha
   return static_cast<std::size_t>(with_halo * kTileBytesPerPoint) + kTileFixedBytes;
 }
 
-std::size_t merge_memory_estimate(std::size_t points) { return points * kMergeBytesPerPoint + kMergeFixedBytes; }
+std::size_t merge_memory_estimate(std::size_t points, const GeometryFrame& frame, bool reprojected) {
+  const bool moved = frame.geographic || frame.z_scale != 1 || reprojected;
+  const std::size_t per_point = kMergeBytesPerPoint + (moved ? kMergeVertexCopyBytes : 0) + (frame.geographic ? kMergeVertexCopyBytes : 0);
+  return points * per_point + kMergeFixedBytes;
+}
 
 TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
   check_options(o);
@@ -553,7 +557,7 @@ TileJob plan_tiles(const TilePlanOptions& o, const StageHooks& hooks) {
   m["mean_spacing"] = spacing;
   m["memory_budget_bytes"] = o.memory_budget;
   m["memory_per_tile_bytes"] = tile_memory_estimate(most, tile, halo);  // the fullest tile
-  m["memory_merge_bytes"] = merge_memory_estimate(s.points);
+  m["memory_merge_bytes"] = merge_memory_estimate(s.points, s.frame, !o.run.t_srs.empty());
   m["contours"] = {{"interval", job.levels_spec.interval > 0 ? json(job.levels_spec.interval) : json()},
                    {"offset", job.levels_spec.offset},
                    {"fixed", job.levels_spec.fixed},

@@ -48,11 +48,11 @@ inline constexpr std::size_t kTileBudgetBytes = std::size_t{2} << 30;  // defaul
 // memory_per_tile_bytes: measured by bench/tiles_scale.sh (docs/scale.md). Plus the program's libraries.
 inline constexpr std::size_t kTileBytesPerPoint = 300;
 inline constexpr std::size_t kTileFixedBytes = std::size_t{64} << 20;
-// Peak memory of `tiles merge` per point of the job (memory_merge_bytes): it holds the whole TIN pair.
-// Measured 171 bytes a point at 20 M points without pictures and 177 at 4 M with them, plus 24 when the
-// output CRS moves the vertices (lon/lat, --t_srs); the fixed part covers the libraries and the pictures'
-// buffers (283 MB for a 1 M-point job).
-inline constexpr std::size_t kMergeBytesPerPoint = 200;
+// Peak memory of `tiles merge` per point of the job (memory_merge_bytes). It holds one of the two TINs at a
+// time, the other on disk (TinPair): measured 110 bytes a point at 20 M points (171 while it held both). A copy
+// of the vertices in the output CRS adds 24 when that CRS moves them (lon/lat, a vertical unit, --t_srs), and
+// lon/lat input 24 more (the points as read). The fixed part covers the libraries and the pictures' buffers.
+inline constexpr std::size_t kMergeBytesPerPoint = 130, kMergeVertexCopyBytes = 24;
 inline constexpr std::size_t kMergeFixedBytes = std::size_t{128} << 20;
 // One tile's run, for a check on the points it loaded (warn_if_memory_short, pipeline/stages.h).
 inline constexpr MemoryNeed kTileRunMemory{"tinopt tiles run", kTileBytesPerPoint, kTileFixedBytes,
@@ -61,7 +61,8 @@ inline constexpr MemoryNeed kTileRunMemory{"tinopt tiles run", kTileBytesPerPoin
 // and the merge of a job of `points`. `tiles run` and `tiles merge` warn when the memory available to them
 // (core/memory_available.h) is smaller.
 std::size_t tile_memory_estimate(std::size_t points, double tile_size, double halo);
-std::size_t merge_memory_estimate(std::size_t points);
+// `reprojected`: the outputs go to another CRS (--t_srs).
+std::size_t merge_memory_estimate(std::size_t points, const GeometryFrame& frame, bool reprojected);
 
 struct TileInfo {
   int id = 0;

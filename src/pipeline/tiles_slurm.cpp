@@ -164,7 +164,7 @@ SlurmScripts slurm_scripts(const std::string& job_dir, const nlohmann::json& man
   const std::string mpath = manifest_path(job_dir);
   const std::size_t n = check_manifest(mpath, manifest);
   check_options(job_dir, o);
-  // A tile holds its tile and halo, the merge the whole TIN pair: each asks for its own estimate.
+  // A tile holds its tile and halo, the merge a whole TIN of the job: each asks for its own estimate.
   const std::uint64_t mib = mem_mib(manifest, o.mem_bytes, "memory_per_tile_bytes", mpath);
   const std::uint64_t merge_mib = mem_mib(manifest, o.merge_mem_bytes, "memory_merge_bytes", mpath);
   const std::string slurm_dir = (fs::path(job_dir) / "slurm").string(), logs = slurm_dir + "/logs";

@@ -21,7 +21,7 @@ struct SlurmOptions {
   // Memory per tile task. 0: the manifest's memory_per_tile_bytes plus 25 %; no --mem line (the cluster's
   // default) when the manifest has no estimate. Always rounded up to MiB.
   std::size_t mem_bytes = 0;
-  // Memory of the merge task, which holds the whole TIN pair. 0: the manifest's memory_merge_bytes plus
+  // Memory of the merge task, which holds one whole TIN of the job. 0: the manifest's memory_merge_bytes plus
   // 25 %; no --mem line when the manifest has no estimate (a job planned by an earlier build). Rounded up to MiB.
   std::size_t merge_mem_bytes = 0;
   int cpus = 2;          // --cpus-per-task, tiles and merge

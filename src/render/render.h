@@ -15,6 +15,7 @@
 #include "contour/contour.h"
 #include "core/enum_table.h"
 #include "core/tin.h"
+#include "core/tin_sample.h"
 #include "core/tin_stats.h"
 
 namespace tinopt {
@@ -108,6 +109,19 @@ RenderInfo render_difference(const Tin& a, const Tin& b, const DifferenceOptions
                              bool overwrite = false);
 std::string render_difference_png(const Tin& a, const Tin& b, const DifferenceOptions& options,
                                   RenderInfo* info = nullptr);
+// The same pictures and window from each TIN's samples, taken while that TIN was in memory, for two TINs
+// that are not in memory together (tiles merge). Both TINs have the same vertices, so `a` may be either.
+struct DifferenceSamples {
+  Grid window_grid;            // most_changed_window's grid
+  std::vector<double> window;  // at its nodes
+  std::vector<double> pixels;  // at the difference picture's pixel centres
+  double height_span = 0;
+};
+DifferenceSamples difference_samples(const Tin& tin, const DifferenceOptions& options, std::size_t grid_nodes = 65536);
+// `a`: the TIN whose outline is drawn (the Delaunay TIN's, the same edges as the optimised TIN's in another order).
+std::string render_difference_png(const Tin& a, const DifferenceSamples& sa, const DifferenceSamples& sb,
+                                  const DifferenceOptions& options, RenderInfo* info = nullptr);
+Window most_changed_window(const Tin& a, const DifferenceSamples& sa, const DifferenceSamples& sb, double fraction = 0.125);
 // Width of the legend strip render_difference adds to the right of a map of longest side size_px.
 int difference_legend_width(int size_px);
 

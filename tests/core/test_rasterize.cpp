@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/fork_join.h"
 #include "crs/gdal_util.h"
 #include "io/geotiff_writer.h"
 #include "mesh_fixtures.h"
@@ -185,6 +186,42 @@ TEST(Rasterize, BandsDoNotChangeValuesAndMatchSampleGrid) {
   const std::vector<double> z = sample_grid(tin, grid);
   for (std::size_t k = 0; k < z.size(); ++k)
     ASSERT_EQ(one[k], std::isnan(z[k]) ? kNodata : static_cast<float>(z[k])) << k;
+}
+
+TEST(SampleGrid, TwoThreadsGiveTheOneThreadValuesAlsoOnSharedEdges) {
+  // A lattice TIN large enough for two threads, its lower triangles first and the upper ones second, so that
+  // every diagonal joins the two halves; nodes at every vertex and edge midpoint. A node two triangles cover
+  // takes the later one's value, and the two differ in their last bits on some nodes.
+  const std::size_t n = 250;
+  Tin tin;
+  std::uint64_t state = 7;
+  for (std::size_t j = 0; j < n; ++j)
+    for (std::size_t i = 0; i < n; ++i) {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      tin.vertices.push_back({500000.0 + 3.0 * static_cast<double>(i), 5400000.0 + 3.0 * static_cast<double>(j),
+                              100 + static_cast<double>(state >> 40) * 1e-6});
+    }
+  const auto v = [&](std::size_t i, std::size_t j) { return static_cast<Index>(j * n + i); };
+  for (int upper : {0, 1})
+    for (std::size_t j = 0; j + 1 < n; ++j)
+      for (std::size_t i = 0; i + 1 < n; ++i)
+        tin.triangles.push_back(upper ? Triangle{v(i, j), v(i + 1, j + 1), v(i, j + 1)}
+                                      : Triangle{v(i, j), v(i + 1, j), v(i + 1, j + 1)});
+  ASSERT_TRUE(worth_two_threads(tin.triangles.size()));
+  const Grid g{.x0 = 500000, .y0 = 5400000, .dx = 1.5, .dy = 1.5, .nx = 2 * n - 1, .ny = 2 * n - 1};
+  std::vector<Index> all(tin.triangles.size()), first(all.size() / 2), second(all.size() - all.size() / 2);
+  for (std::size_t t = 0; t < all.size(); ++t) all[t] = static_cast<Index>(t);
+  std::copy(all.begin(), all.begin() + static_cast<std::ptrdiff_t>(first.size()), first.begin());
+  std::copy(all.begin() + static_cast<std::ptrdiff_t>(first.size()), all.end(), second.begin());
+  const std::vector<double> two = sample_grid(tin, g), one = sample_grid(tin, g, all);
+  const std::vector<double> a = sample_grid(tin, g, first), b = sample_grid(tin, g, second);
+  ASSERT_EQ(two.size(), one.size());
+  std::size_t ties = 0;
+  for (std::size_t k = 0; k < one.size(); ++k) {
+    ASSERT_EQ(std::memcmp(&two[k], &one[k], sizeof(double)), 0) << k << ": " << two[k] << " " << one[k];
+    ties += !std::isnan(a[k]) && !std::isnan(b[k]) && a[k] != b[k];
+  }
+  EXPECT_GT(ties, 100u);  // what the test is about
 }
 
 TEST(Rasterize, CentresOnEdgesAndOnTheHullAreNotLost) {

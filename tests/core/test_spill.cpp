@@ -96,4 +96,46 @@ TEST(ParkedTin, FreesTheArraysAndPutsTheSameOnesBack) {
   }
 }
 
+TEST(TinPair, KeepsOneTinInMemoryAndGivesBothBackAsTheyWere) {
+  const tinopt::test::TempDir dir;
+  const TmpdirVariable tmp(dir.path.string());
+  tinopt::Tin a, b;
+  a.triangles = triangles(150'000);
+  a.neighbours = triangles(150'000);
+  b.triangles = a.neighbours;  // another connectivity over the same vertices
+  std::reverse(b.triangles.begin(), b.triangles.end());
+  b.neighbours = a.triangles;
+  for (int i = 0; i < 80'000; ++i) a.vertices.push_back({i * 0.5, -i * 0.25, i * 1e-3});
+  b.vertices = a.vertices;
+  const tinopt::Tin a0 = a, b0 = b;
+  tinopt::TinPair lean(a, b, true);
+  for (int k : {1, 0, 0, 1, 0}) {
+    SCOPED_TRACE(k);
+    const tinopt::Tin& in = lean.use(k);
+    const tinopt::Tin& out = k == 0 ? b : a;
+    EXPECT_EQ(&in, k == 0 ? &a : &b);
+    EXPECT_EQ(in.vertices, a0.vertices);
+    EXPECT_EQ(in.triangles, (k == 0 ? a0 : b0).triangles);
+    EXPECT_EQ(in.neighbours, (k == 0 ? a0 : b0).neighbours);
+    // The other one freed, not only emptied.
+    EXPECT_EQ(out.vertices.capacity(), 0u);
+    EXPECT_EQ(out.triangles.capacity(), 0u);
+    EXPECT_EQ(out.neighbours.capacity(), 0u);
+  }
+  // Without `lean` both stay, and a TIN without vertices (the merge's optimised TIN) takes none from the other.
+  tinopt::Tin c = a0, d = b0;
+  tinopt::TinPair both(c, d, false);
+  EXPECT_EQ(both.use(1).triangles, b0.triangles);
+  EXPECT_EQ(c.triangles, a0.triangles);
+  EXPECT_EQ(c.vertices, a0.vertices);
+  tinopt::Tin e = a0, f;
+  f.triangles = b0.triangles;
+  tinopt::TinPair joined(e, f, true);
+  EXPECT_EQ(joined.use(0).vertices, a0.vertices);
+  EXPECT_EQ(f.triangles.capacity(), 0u);
+  EXPECT_EQ(joined.use(1).vertices, a0.vertices);  // handed over
+  EXPECT_EQ(f.triangles, b0.triangles);
+  EXPECT_EQ(e.vertices.capacity(), 0u);
+}
+
 }  // namespace

@@ -390,8 +390,13 @@ TEST(TilesPlan, EveryPointIsInExactlyOneTileFileInsideItsBounds) {
   EXPECT_EQ(m["tiles"].size(), job.tiles.size());
   EXPECT_EQ(m["format"], "tinopt-tiles");
   EXPECT_GT(m["memory_per_tile_bytes"].get<double>(), 0);
-  // The merge holds the whole job's TIN pair: its estimate grows with every point, not with the tile.
+  // The merge holds a whole TIN of the job: its estimate grows with every point, not with the tile.
   EXPECT_EQ(m["memory_merge_bytes"].get<std::size_t>(), points.size() * kMergeBytesPerPoint + kMergeFixedBytes);
+  // A copy of the vertices in another output CRS, and lon/lat input's points as read, add to it.
+  GeometryFrame lonlat;
+  lonlat.geographic = true;
+  EXPECT_EQ(merge_memory_estimate(1000, GeometryFrame{}, true), 1000 * (kMergeBytesPerPoint + kMergeVertexCopyBytes) + kMergeFixedBytes);
+  EXPECT_EQ(merge_memory_estimate(1000, lonlat, false), 1000 * (kMergeBytesPerPoint + 2 * kMergeVertexCopyBytes) + kMergeFixedBytes);
   // A second plan into the same folder needs --overwrite.
   EXPECT_NE(test::error_of([&] { plan_tiles(p); }).find("--overwrite"), std::string::npos);
   p.overwrite = true;
@@ -1119,6 +1124,15 @@ TEST(TilesMerge, RefusesSharesThatDisagreeOnAPointOrLeaveOneOut) {
   write_tile_share(centre, empty);
   e = test::error_of([&] { merge_tiles(job, m); });
   EXPECT_NE(e.find("distinct points: the tiles do not fit together"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(tmp / "out/report.json"));
+  // Ids out of order: the merge walks the shares' lists side by side, so the reader refuses them, with the
+  // place of the first record out of order (32-byte records after the 8-byte magic and the count).
+  TileShare swapped = kept;
+  ASSERT_GT(swapped.ids.size(), 3u);
+  std::swap(swapped.ids[1], swapped.ids[2]);
+  write_tile_share(centre, swapped);
+  e = test::error_of([&] { merge_tiles(job, m); });
+  EXPECT_NE(e.find(centre + ": byte " + std::to_string(16 + 2 * 32) + ": vertex ids not in increasing order"), std::string::npos) << e;
   EXPECT_FALSE(fs::exists(tmp / "out/report.json"));
   write_tile_share(centre, kept);
   ASSERT_NO_THROW(merge_tiles(job, m));

@@ -97,7 +97,7 @@ TEST(TilesSlurm, ArrayScriptHasOneTaskPerTileAndTheManifestsMemory) {
   EXPECT_LT(s.array_script.rfind("#SBATCH"), s.array_script.find("set -euo"));
 
   EXPECT_THAT(s.merge_script, HasSubstr("\n#SBATCH --job-name=tinopt-merge\n"));
-  EXPECT_THAT(s.merge_script, HasSubstr("\n#SBATCH --mem=500M\n"));  // its own estimate: the whole TIN pair
+  EXPECT_THAT(s.merge_script, HasSubstr("\n#SBATCH --mem=500M\n"));  // its own estimate: a whole TIN of the job
   EXPECT_THAT(s.merge_script, HasSubstr("\n#SBATCH --output=/data/job/slurm/logs/merge.out\n"));
   EXPECT_THAT(s.merge_script, HasSubstr("\n#SBATCH --kill-on-invalid-dep=yes\n"));
   EXPECT_THAT(s.merge_script, Not(HasSubstr("--array")));

@@ -14,6 +14,8 @@
 #include "core/error.h"
 #include "mesh_fixtures.h"
 #include "render/render.h"
+#include "core/tin_sample.h"
+#include "core/tin_diff.h"
 #include "render/render_cairo.h"
 #include "test_util.h"
 #include "core/tin_stats.h"
@@ -484,6 +486,34 @@ TEST(RenderDifference, MostChangedWindowFindsTheBump) {
   EXPECT_LE(k.ymax, 100);
   EXPECT_LT(k.xmin, 5);
   EXPECT_GT(k.ymax, 95);
+}
+
+TEST(RenderDifference, FromEachTinsSamplesTheSamePictureAndWindow) {
+  // What tiles merge does, with one TIN in memory at a time: each sampled alone, then compared.
+  const Tin a = grid_tin(20, 5, 14, 6, 5.0, false), b = grid_tin(20, 5, 14, 6, 5.0, true);
+  DifferenceOptions o;
+  o.size_px = 300;
+  const DifferenceSamples sa = difference_samples(a, o), sb = difference_samples(b, o);
+  const Window w = most_changed_window(a, b), ws = most_changed_window(a, sa, sb);
+  EXPECT_EQ(ws.xmin, w.xmin);
+  EXPECT_EQ(ws.ymin, w.ymin);
+  EXPECT_EQ(ws.xmax, w.xmax);
+  EXPECT_EQ(ws.ymax, w.ymax);
+  EXPECT_NEAR((ws.xmin + ws.xmax) / 2, 70, 2.5);  // on the bump, not the centre
+  o.highlight = {w};
+  RenderInfo info, info_s;
+  EXPECT_EQ(render_difference_png(a, sa, sb, o, &info_s), render_difference_png(a, b, o, &info));
+  EXPECT_EQ(info_s.max_difference, info.max_difference);
+  EXPECT_GT(info_s.max_difference, 2.3);
+  // And the report's figures from the grids of each TIN.
+  const Grid g = grid_over(a, 10'000);
+  const auto [zmin, zmax] = height_range(a);
+  const TinDifference d = tin_difference(a, b, g), ds = tin_difference(sample_grid(a, g), sample_grid(b, g), g, zmax - zmin);
+  EXPECT_EQ(ds.nodes, d.nodes);
+  EXPECT_EQ(ds.changed, d.changed);
+  EXPECT_EQ(ds.max_abs, d.max_abs);
+  EXPECT_EQ(ds.rms, d.rms);
+  EXPECT_GT(ds.changed, 0u);
 }
 
 TEST(RenderChart, HistogramChartIsNotBlank) {
