@@ -78,7 +78,6 @@ class TinPair {
  public:
   TinPair(Tin& a, Tin& b, bool lean) : tins_{&a, &b}, lean_(lean) {}
   Tin& use(int k);
-  bool lean() const { return lean_; }
 
  private:
   Tin* tins_[2];

@@ -73,7 +73,7 @@ nlohmann::json constraint_files_json(const std::vector<ConstraintFileReport>& fi
 std::vector<ConstraintFileReport> constraint_files_from_json(const nlohmann::json& files);
 
 // Writes every output of `run` into `out` and commits it. `pair`: points.triangulation.tin and the optimised
-// TIN, both in points.frame; with pair.lean() it never needs both in memory. `curves`: the height curves when
+// TIN, both in points.frame; with a lean pair it holds one TIN at a time. `curves`: the height curves when
 // the caller has them (null: contoured here). `extra`: keys added to report.json.
 RunResult finish_run(const RunOptions& o, PointsTin& points, TinPair& pair, const OptimizeReport& report,
                      const std::string& target_crs, OutputDir& out, RunStages& stages, RunClock::time_point t0,
