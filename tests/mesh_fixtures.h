@@ -186,11 +186,20 @@ inline double ref_energy(const Tin& tin, EnergyKind kind, double gamma) {
 
 
 // Table 1 of two TINs, to the bit.
+inline void expect_same_histogram(const DihedralHistogram& got, const DihedralHistogram& want) {
+  EXPECT_EQ(got.edges_deg, want.edges_deg);
+  EXPECT_EQ(got.counts, want.counts);
+  EXPECT_EQ(got.interior_edges, want.interior_edges);
+  EXPECT_EQ(got.flat, want.flat);
+  EXPECT_EQ(got.max_deg, want.max_deg);
+}
+
 inline void expect_same_table(const EnergyTable& got, const EnergyTable& want) {
   EXPECT_EQ(got.Fc_g1, want.Fc_g1);
   EXPECT_EQ(got.Fc, want.Fc);
   EXPECT_EQ(got.Fa_g1, want.Fa_g1);
   EXPECT_EQ(got.Fa, want.Fa);
+  expect_same_histogram(got.dihedral, want.dihedral);
 }
 
 }  // namespace tinopt::test

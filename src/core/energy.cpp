@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <numbers>
 #include <vector>
 
 #include "core/exact_sum.h"
@@ -108,6 +109,7 @@ EnergyTable energy_table(const Tin& tin, double gamma, const std::vector<Index>*
     return number ? triangle_normal(tin, tri[0], tri[1], tri[2], *number) : triangle_normal(tin, tri[0], tri[1], tri[2]);
   };
   std::array<ExactSum, 4> partial[2];  // Fc_g1, Fc, Fa_g1, Fa
+  DihedralHistogram dihedral[2] = {empty_dihedral_histogram(), empty_dihedral_histogram()};
   in_halves(split, [&](int k) {
     std::array<ExactSum, 4>& e = partial[k];
     const HalfRange half = half_of(nt, k, split);
@@ -125,8 +127,12 @@ EnergyTable energy_table(const Tin& tin, double gamma, const std::vector<Index>*
             const auto un = static_cast<std::size_t>(n);
             const Vec3& a = block[static_cast<std::size_t>(t) - lo];
             const Vec3 b = un < hi ? block[un - lo] : normal_of(un);
-            const double c1 = edge_energy(EnergyKind::Cosine, 1.0, l, a, b);
-            const double a1 = edge_energy(EnergyKind::Angle, 1.0, l, a, b);
+            // edge_energy's two gamma = 1 energies, from one gap and one angle, which the histogram counts too.
+            const double g = normal_gap2(a, b), angle = angle_from_gap2(g);
+            count_dihedral(dihedral[k], angle * 180 / std::numbers::pi);
+            const bool none = is_zero(a) || is_zero(b) || g == 0;
+            const double c1 = none ? 0 : bias(l * (g / 2.0), 1.0);
+            const double a1 = none ? 0 : bias(l * angle, 1.0);
             e[0].add(c1);
             e[1].add(bias(c1, gamma));  // [l x]^(1/gamma) = bias of the gamma = 1 energy
             e[2].add(a1);
@@ -135,9 +141,11 @@ EnergyTable energy_table(const Tin& tin, double gamma, const std::vector<Index>*
           lo, hi);
     }
   });
-  if (split)
+  if (split) {
     for (int c = 0; c < 4; ++c) partial[0][c].add(partial[1][c]);
-  return {partial[0][0].value(), partial[0][1].value(), partial[0][2].value(), partial[0][3].value()};
+    add_dihedrals(dihedral[0], dihedral[1]);
+  }
+  return {partial[0][0].value(), partial[0][1].value(), partial[0][2].value(), partial[0][3].value(), std::move(dihedral[0])};
 }
 
 }  // namespace tinopt

@@ -10,6 +10,7 @@
 
 #include "core/enum_table.h"
 #include "core/tin.h"
+#include "core/tin_stats.h"
 
 namespace tinopt {
 
@@ -97,6 +98,7 @@ double total_energy(const Tin& tin, const EnergyParams& params);
 // cache-friendly order.
 struct EnergyTable {
   double Fc_g1 = 0, Fc = 0, Fa_g1 = 0, Fa = 0;
+  DihedralHistogram dihedral = empty_dihedral_histogram();  // dihedral_histogram(tin), from the same pass
 };
 EnergyTable energy_table(const Tin& tin, double gamma, const std::vector<Index>* number = nullptr);
 

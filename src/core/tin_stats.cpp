@@ -41,11 +41,31 @@ TinStats compute_stats(const Tin& tin) {
   return s;
 }
 
-DihedralHistogram dihedral_histogram(const Tin& tin) {
+DihedralHistogram empty_dihedral_histogram() {
   DihedralHistogram h;
   // Terrain angles are mostly small: fine bins near 0, coarse ones beyond.
   h.edges_deg = {0, 0.5, 1, 2, 5, 10, 20, 45, 90, 180};
   h.counts.assign(h.edges_deg.size() - 1, 0);
+  return h;
+}
+
+void count_dihedral(DihedralHistogram& h, double deg) {
+  ++h.interior_edges;
+  h.flat += deg == 0;
+  h.max_deg = std::max(h.max_deg, deg);
+  const std::size_t b = std::upper_bound(h.edges_deg.begin(), h.edges_deg.end(), deg) - h.edges_deg.begin() - 1;
+  h.counts[std::min(b, h.counts.size() - 1)]++;
+}
+
+void add_dihedrals(DihedralHistogram& into, const DihedralHistogram& from) {
+  into.interior_edges += from.interior_edges;
+  into.flat += from.flat;
+  into.max_deg = std::max(into.max_deg, from.max_deg);
+  for (std::size_t b = 0; b < into.counts.size(); ++b) into.counts[b] += from.counts[b];
+}
+
+DihedralHistogram dihedral_histogram(const Tin& tin) {
+  DihedralHistogram h = empty_dihedral_histogram();
   // Each normal is computed where an edge needs it (triangle_normal: the bits triangle_normals gives), not kept
   // for the whole TIN: 24 bytes a triangle that set the report's peak at 1 M points. Two halves of the
   // triangles count into their own histograms; sums and a maximum do not depend on the split.
@@ -65,21 +85,11 @@ DihedralHistogram dihedral_histogram(const Tin& tin) {
       for (const Index n : tin.neighbours[t]) {
         if (n == kNone || n <= static_cast<Index>(t)) continue;  // each interior edge from its lower triangle
         if (!have) a = normal(static_cast<Index>(t)), have = true;
-        ++p.interior_edges;
-        const double deg = angle_from_gap2(normal_gap2(a, normal(n))) * 180 / std::numbers::pi;
-        p.flat += deg == 0;
-        p.max_deg = std::max(p.max_deg, deg);
-        const std::size_t b = std::upper_bound(p.edges_deg.begin(), p.edges_deg.end(), deg) - p.edges_deg.begin() - 1;
-        p.counts[std::min(b, p.counts.size() - 1)]++;
+        count_dihedral(p, angle_from_gap2(normal_gap2(a, normal(n))) * 180 / std::numbers::pi);
       }
     }
   });
-  for (const DihedralHistogram& p : part) {
-    h.interior_edges += p.interior_edges;
-    h.flat += p.flat;
-    h.max_deg = std::max(h.max_deg, p.max_deg);
-    for (std::size_t b = 0; b < h.counts.size(); ++b) h.counts[b] += p.counts[b];
-  }
+  for (const DihedralHistogram& p : part) add_dihedrals(h, p);
   return h;
 }
 

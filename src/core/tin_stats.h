@@ -26,5 +26,10 @@ struct DihedralHistogram {
   double max_deg = 0;
 };
 DihedralHistogram dihedral_histogram(const Tin& tin);
+// The histogram's bins with nothing counted, one interior edge of `deg` degrees counted, and another
+// histogram's counts added (for energy_table, which sees every interior edge's angle anyway).
+DihedralHistogram empty_dihedral_histogram();
+void count_dihedral(DihedralHistogram& h, double deg);
+void add_dihedrals(DihedralHistogram& into, const DihedralHistogram& from);
 
 }  // namespace tinopt

@@ -115,10 +115,10 @@ struct PictureSamples {
   DifferenceSamples difference;
   DihedralHistogram histogram;
 };
-PictureSamples picture_samples(const Tin& tin, int px) {
+PictureSamples picture_samples(const Tin& tin, int px, const EnergyTable& table) {
   DifferenceOptions diff;
   diff.size_px = px;
-  return {difference_samples(tin, diff), dihedral_histogram(tin)};
+  return {difference_samples(tin, diff), table.dihedral};
 }
 
 // The optimised TIN's maps, then the Delaunay TIN's and the difference map, each TIN's on two threads:
@@ -371,7 +371,7 @@ RunResult finish_run(const RunOptions& o, PointsTin& points, TinPair& pair, cons
     stages.end();
     if (o.html) {
       stages.begin("render", "");
-      samples[k] = picture_samples(tin, o.image_px);
+      samples[k] = picture_samples(tin, o.image_px, table);  // the table's histogram: of this TIN in the frame
       stages.end();
     }
   }

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "core/energy.h"
+#include "core/tin_stats.h"
 #include "core/reorder.h"
 #include "mesh_fixtures.h"
 #include "optimize/swap.h"
@@ -166,6 +167,16 @@ TEST(EnergyTotal, DegenerateTriangleAddsNoEnergy) {
   }
 }
 
+TEST(EnergyTable, HistogramCountsADegenerateTrianglesEdgeAsThePicturesDo) {
+  // A sliver's zero normal gives its edge no energy, but the histogram counts the edge (at 60 degrees).
+  const Tin tin = test::make_tin({{0, 0, 0}, {1, 0, 0}, {0.5, 1e-6, 0}, {0.5, -1, 1}}, {{0, 1, 2}, {1, 0, 3}});
+  const EnergyTable t = energy_table(tin, 4.0);
+  EXPECT_EQ(t.Fc, 0.0);
+  EXPECT_EQ(t.Fa, 0.0);
+  EXPECT_EQ(t.dihedral.interior_edges, 1u);
+  test::expect_same_histogram(t.dihedral, dihedral_histogram(tin));
+}
+
 TEST(EnergyTable, FieldsEqualTotalEnergy) {
   const Tin tin = test::random_terrain(200, 31);
   for (double gamma : {1.0, 2.5, 4.0}) {
@@ -183,6 +194,10 @@ TEST(EnergyTable, SameBitsInAnyTriangleOrderAndInTheOptimisersNumbering) {
   const Tin tin = test::random_terrain(60000, 41);
   const EnergyTable want = energy_table(tin, 4.0);
   EXPECT_EQ(want.Fc, total_energy(tin, {EnergyKind::Cosine, 4.0}));
+  // Its dihedral histogram is the pictures': the pass that sums the energies counts the angles too.
+  test::expect_same_histogram(want.dihedral, dihedral_histogram(tin));
+  EXPECT_GT(want.dihedral.interior_edges, 170'000u);
+  EXPECT_GT(want.dihedral.max_deg, 0.0);
 
   // The triangles shuffled and each rotated: the same triangles, so the same bits.
   Tin shuffled = tin;
